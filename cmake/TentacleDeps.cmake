@@ -1,0 +1,42 @@
+# The dependencies, as imported targets. scripts/install-deps installs them on Debian.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(SQLITE REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
+pkg_check_modules(CHECK IMPORTED_TARGET check)
+
+# GSL's pkg-config links gslcblas; the surrogates use OpenBLAS's CBLAS instead.
+find_library(GSL_ONLY_LIB gsl REQUIRED)
+add_library(tn_gsl INTERFACE)
+target_include_directories(tn_gsl INTERFACE ${GSL_INCLUDE_DIRS})
+target_link_libraries(tn_gsl INTERFACE ${GSL_ONLY_LIB} PkgConfig::OPENBLAS m)
+
+foreach(lib sundials_cvode sundials_arkode sundials_nvecserial sundials_sunmatrixdense
+            sundials_sunmatrixband sundials_sunlinsoldense sundials_sunlinsolband
+            sundials_sunnonlinsolnewton)
+  string(TOUPPER ${lib} LIBVAR)
+  find_library(${LIBVAR}_LIB ${lib} REQUIRED)
+endforeach()
+add_library(tn_sundials INTERFACE)
+target_link_libraries(tn_sundials INTERFACE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_ARKODE_LIB}
+  ${SUNDIALS_NVECSERIAL_LIB} ${SUNDIALS_SUNMATRIXDENSE_LIB} ${SUNDIALS_SUNMATRIXBAND_LIB}
+  ${SUNDIALS_SUNLINSOLDENSE_LIB} ${SUNDIALS_SUNLINSOLBAND_LIB} ${SUNDIALS_SUNNONLINSOLNEWTON_LIB} m)
+
+set(TN_HAVE_MPI OFF)
+if(NOT TN_MPI STREQUAL "OFF")
+  if(TN_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS C)
+  else()
+    find_package(MPI QUIET COMPONENTS C)
+  endif()
+  if(MPI_C_FOUND)
+    set(TN_HAVE_MPI ON)
+  endif()
+endif()
+message(STATUS "tentacle: MPI ${TN_HAVE_MPI}, PLplot ${PLPLOT_FOUND}, Check ${CHECK_FOUND}")

@@ -1,0 +1,17 @@
+# Warnings and sanitizers for every target in the tree.
+add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+                    -Wno-unused-parameter)
+if(TN_WERROR)
+  add_compile_options(-Werror)
+endif()
+set(TN_SAN_FLAGS "")
+if(TN_ASAN)
+  list(APPEND TN_SAN_FLAGS -fsanitize=address)
+endif()
+if(TN_UBSAN)
+  list(APPEND TN_SAN_FLAGS -fsanitize=undefined -fno-sanitize-recover=undefined)
+endif()
+if(TN_SAN_FLAGS)
+  add_compile_options(${TN_SAN_FLAGS} -fno-omit-frame-pointer)
+  add_link_options(${TN_SAN_FLAGS})
+endif()

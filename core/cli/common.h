@@ -1,0 +1,52 @@
+/* Options shared by the subcommands: -c FILE, --set S.K=V, --plugin-path DIR, -o DIR, --json,
+ * --resume, --quiet; and the runtime they open. */
+#ifndef TENTACLE_CLI_COMMON_H
+#define TENTACLE_CLI_COMMON_H
+
+#include <tentacle/runtime.h>
+
+#define TN_CLI_MAX_SETS 256
+
+typedef struct tn_cli {
+    const char *config_file;
+    const char *sets[TN_CLI_MAX_SETS];
+    int nsets;
+    const char *paths[64];
+    int npaths;
+    const char *output;   /* -o DIR */
+    int json;
+    int resume;
+    int quiet;
+    int nrest;            /* arguments that are not options, in order */
+    char *rest[256];
+    const char *flag_name[32];  /* extra flags seen, and their values ("" for a switch) */
+    const char *flag_value[32];
+    int nflags;
+    tn_context *ctx;
+    tn_runtime *rt;
+} tn_cli;
+
+/** Parses the common options; other words go to rest. Unknown "--x" flags are refused unless
+ * listed in extra_flags (NULL-terminated, e.g. "--timeseries" with a value: "--timeseries=").
+ * Returns 0, or 2 after printing the error and the usage. */
+int tn_cli_parse(tn_cli *cli, int argc, char **argv, const char *usage,
+                 const char *const *extra_flags);
+
+/** The value of an extra flag from the parsed rest ("--timeseries" -> its value), or NULL. */
+const char *tn_cli_flag(const tn_cli *cli, const char *flag);
+
+/** Creates the context and opens the runtime; prints the error and returns 2 (or 1 for a
+ * failure that is not the user's input) on failure. */
+int tn_cli_open(tn_cli *cli);
+
+/** Frees what tn_cli_open made. */
+void tn_cli_close(tn_cli *cli);
+
+/** Prints "tentacle: <message>" from the context's last error to stderr and returns the exit
+ * status for the status: 2 for invalid input, plugins and versions, 1 otherwise. */
+int tn_cli_fail(tn_cli *cli, int status);
+
+/** The exit status for a status code (0, 1 or 2). */
+int tn_cli_exit_code(int status);
+
+#endif

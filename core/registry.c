@@ -1,0 +1,251 @@
+/* The plugin loader: dlopen, the entry symbol, the checks of the ABI, the search path. */
+#define _GNU_SOURCE
+#include <dirent.h>
+#include <dlfcn.h>
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <tentacle/registry.h>
+
+typedef struct reg_entry {
+    const tn_plugin_desc *desc;
+    char *file;
+    char *dir;  /* the folder it was found in, for "first match wins" */
+} reg_entry;
+
+struct tn_registry {
+    reg_entry *e;
+    int n, cap;
+    void **handles;
+    int nh, caph;
+};
+
+tn_registry *tn_registry_new(void) { return calloc(1, sizeof(tn_registry)); }
+
+void tn_registry_free(tn_registry *reg) {
+    if (!reg) return;
+    for (int i = 0; i < reg->n; i++) {
+        free(reg->e[i].file);
+        free(reg->e[i].dir);
+    }
+    free(reg->e);
+    for (int i = 0; i < reg->nh; i++) dlclose(reg->handles[i]);
+    free(reg->handles);
+    free(reg);
+}
+
+int tn_registry_count(const tn_registry *reg) { return reg->n; }
+
+const tn_plugin_desc *tn_registry_at(const tn_registry *reg, int i, const char **file) {
+    if (file) *file = reg->e[i].file;
+    return reg->e[i].desc;
+}
+
+const tn_plugin_desc *tn_registry_find(const tn_registry *reg, int kind, const char *name) {
+    for (int i = 0; i < reg->n; i++)
+        if ((int)reg->e[i].desc->kind == kind && strcmp(reg->e[i].desc->name, name) == 0)
+            return reg->e[i].desc;
+    return NULL;
+}
+
+const tn_plugin_desc *tn_registry_find_any(const tn_registry *reg, const char *name) {
+    for (int i = 0; i < reg->n; i++)
+        if (strcmp(reg->e[i].desc->name, name) == 0) return reg->e[i].desc;
+    return NULL;
+}
+
+static const reg_entry *find_entry(const tn_registry *reg, int kind, const char *name) {
+    for (int i = 0; i < reg->n; i++)
+        if ((int)reg->e[i].desc->kind == kind && strcmp(reg->e[i].desc->name, name) == 0)
+            return &reg->e[i];
+    return NULL;
+}
+
+/* Checks one descriptor; on refusal records "FILE: refused: reason". */
+static int check_desc(const tn_registry *reg, tn_context *ctx, const tn_plugin_desc *d,
+                      const char *file) {
+    if (d->abi_major != TN_ABI_MAJOR)
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: built for plugin ABI %u.%u, this core has ABI %d.%d (another major version)",
+                        file, d->abi_major, d->abi_minor, TN_ABI_MAJOR, TN_ABI_MINOR);
+    if (d->abi_minor > TN_ABI_MINOR)
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: built for plugin ABI %u.%u, newer than this core's %d.%d",
+                        file, d->abi_major, d->abi_minor, TN_ABI_MAJOR, TN_ABI_MINOR);
+    if (d->struct_size < TN_PLUGIN_DESC_MIN_SIZE)
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: its descriptor is %u bytes, smaller than the %zu bytes of ABI %d.0",
+                        file, d->struct_size, (size_t)TN_PLUGIN_DESC_MIN_SIZE, TN_ABI_MAJOR);
+    const char *kname = tn_kind_name((int)d->kind);
+    if (!kname)
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: unknown plugin kind %u (known: model, waveform, integrator, sampler, surrogate, optimizer)",
+                        file, d->kind);
+    if (!d->name || !*d->name)
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: the %s plugin has no name", file, kname);
+    if (!d->ops)
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: %s plugin '%s' has no ops table", file, kname, d->name);
+    size_t ops_size = *(const size_t *)d->ops, need = tn_kind_ops_min_size((int)d->kind);
+    if (ops_size < need)
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: %s plugin '%s' has an ops table of %zu bytes, smaller than the %zu bytes this core reads",
+                        file, kname, d->name, ops_size, need);
+    const reg_entry *dup = find_entry(reg, (int)d->kind, d->name);
+    if (dup)
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: a %s plugin named '%s' is already loaded from %s",
+                        file, kname, d->name, dup->file);
+    return 0;
+}
+
+static int push(tn_registry *reg, const tn_plugin_desc *d, const char *file, const char *dir) {
+    if (reg->n == reg->cap) {
+        int cap = reg->cap ? 2 * reg->cap : 32;
+        reg_entry *e = realloc(reg->e, (size_t)cap * sizeof *e);
+        if (!e) return TN_ERR_NOMEM;
+        reg->e = e;
+        reg->cap = cap;
+    }
+    reg->e[reg->n].desc = d;
+    reg->e[reg->n].file = strdup(file);
+    reg->e[reg->n].dir = strdup(dir ? dir : "");
+    reg->n++;
+    return 0;
+}
+
+int tn_registry_add(tn_registry *reg, tn_context *ctx, const tn_plugin_desc *desc, const char *origin) {
+    int rc = check_desc(reg, ctx, desc, origin);
+    return rc ? rc : push(reg, desc, origin, NULL);
+}
+
+static int load_in(tn_registry *reg, tn_context *ctx, const char *path, const char *dir) {
+    void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!h) return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: cannot be loaded: %s", path, dlerror());
+    void *sym = dlsym(h, TN_PLUGIN_ENTRY_NAME);
+    if (!sym) {
+        dlclose(h);
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: no entry symbol '%s'", path, TN_PLUGIN_ENTRY_NAME);
+    }
+    tn_plugin_entry_fn entry;
+    memcpy(&entry, &sym, sizeof entry);
+    const tn_plugin_desc *const *list = entry();
+    if (!list || !list[0]) {
+        dlclose(h);
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: its entry returned no descriptor", path);
+    }
+    /* First match wins: a file whose plugin was already found in an earlier folder is skipped. */
+    if (dir) {
+        for (int i = 0; list[i]; i++) {
+            const tn_plugin_desc *d = list[i];
+            if (d->abi_major != TN_ABI_MAJOR || d->struct_size < TN_PLUGIN_DESC_MIN_SIZE || !d->name) continue;
+            const reg_entry *dup = find_entry(reg, (int)d->kind, d->name);
+            if (dup && strcmp(dup->dir, dir) != 0) {
+                dlclose(h);
+                return 1;
+            }
+        }
+    }
+    int first = reg->n, rc = 0;
+    for (int i = 0; list[i] && !rc; i++) {
+        rc = check_desc(reg, ctx, list[i], path);
+        if (!rc) rc = push(reg, list[i], path, dir);
+    }
+    if (rc) {
+        while (reg->n > first) {
+            reg->n--;
+            free(reg->e[reg->n].file);
+            free(reg->e[reg->n].dir);
+        }
+        dlclose(h);
+        return rc;
+    }
+    if (reg->nh == reg->caph) {
+        int cap = reg->caph ? 2 * reg->caph : 16;
+        void **hs = realloc(reg->handles, (size_t)cap * sizeof *hs);
+        if (!hs) { dlclose(h); return TN_ERR_NOMEM; }
+        reg->handles = hs;
+        reg->caph = cap;
+    }
+    reg->handles[reg->nh++] = h;
+    return 0;
+}
+
+int tn_registry_load(tn_registry *reg, tn_context *ctx, const char *path) {
+    return load_in(reg, ctx, path, NULL);
+}
+
+static int cmp_str(const void *a, const void *b) {
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+int tn_registry_scan(tn_registry *reg, tn_context *ctx, const char *dir) {
+    DIR *d = opendir(dir);
+    if (!d) return tn_error(ctx, TN_ERR_IO, "cannot read plugin folder '%s': %s", dir, strerror(errno));
+    char **names = NULL;
+    int n = 0, cap = 0;
+    struct dirent *de;
+    while ((de = readdir(d))) {
+        size_t l = strlen(de->d_name);
+        if (l < 4 || strcmp(de->d_name + l - 3, ".so") != 0) continue;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 32;
+            char **nn = realloc(names, (size_t)cap * sizeof *nn);
+            if (!nn) break;
+            names = nn;
+        }
+        names[n++] = strdup(de->d_name);
+    }
+    closedir(d);
+    if (n) qsort(names, (size_t)n, sizeof *names, cmp_str);
+    int loaded = 0;
+    for (int i = 0; i < n; i++) {
+        char path[PATH_MAX];
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        free(names[i]);
+        int before = reg->n;
+        int rc = load_in(reg, ctx, path, dir);
+        if (rc == 0) loaded += reg->n - before;
+        if (rc < 0) {
+            tn_log(ctx, TN_LOG_WARN, "%s", tn_errmsg(ctx));
+            tn_error_clear(ctx);
+        }
+    }
+    free(names);
+    return loaded;
+}
+
+static int is_dir(const char *p) {
+    DIR *d = opendir(p);
+    if (!d) return 0;
+    closedir(d);
+    return 1;
+}
+
+int tn_registry_load_search_path(tn_registry *reg, tn_context *ctx, const char *const *extra, int nextra) {
+    for (int i = 0; i < nextra; i++) {
+        if (!is_dir(extra[i]))
+            return tn_error(ctx, TN_ERR_IO, "--plugin-path '%s': not a readable folder", extra[i]);
+        tn_registry_scan(reg, ctx, extra[i]);
+    }
+    const char *env = getenv("TENTACLE_PLUGIN_PATH");
+    if (env && *env) {
+        char *copy = strdup(env), *save = NULL;
+        for (char *p = strtok_r(copy, ":", &save); p; p = strtok_r(NULL, ":", &save))
+            if (is_dir(p)) tn_registry_scan(reg, ctx, p);
+            else tn_log(ctx, TN_LOG_WARN, "TENTACLE_PLUGIN_PATH: '%s' is not a readable folder", p);
+        free(copy);
+    }
+    /* The build tree's plugins folder, when the running program is in the build tree. */
+    char exe[PATH_MAX];
+    ssize_t k = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (k > 0) {
+        exe[k] = 0;
+        char *rb = realpath(TN_BUILD_BIN_DIR, NULL);
+        if (rb) {
+            size_t lb = strlen(rb);
+            if (strncmp(exe, rb, lb) == 0 && exe[lb] == '/' && is_dir(TN_BUILD_PLUGIN_DIR))
+                tn_registry_scan(reg, ctx, TN_BUILD_PLUGIN_DIR);
+            free(rb);
+        }
+    }
+    if (is_dir(TN_INSTALL_PLUGIN_DIR)) tn_registry_scan(reg, ctx, TN_INSTALL_PLUGIN_DIR);
+    return 0;
+}

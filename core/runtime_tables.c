@@ -1,0 +1,29 @@
+/* The option tables of [study] and [active]: the paper's study is their defaults. */
+#include <limits.h>
+#include <math.h>
+
+#include "runtime_tables.h"
+
+const tn_option tn_study_table[] = {
+    TN_OPT_INT_(tn_study_opts, seed, "seed", "1", 0, INT_MAX, "seed of every random-number stream of the study"),
+    TN_OPT_STRING_(tn_study_opts, output, "output", "tentacle-out", "output folder (-o overrides it)"),
+    TN_OPT_INT_(tn_study_opts, threads, "threads", "0", 0, 1024, "simulation threads; 0: one per core"),
+    TN_OPT_DOUBLE_(tn_study_opts, sim_timeout, "sim_timeout", "0", 0, INFINITY, "s",
+                   "wall-time limit of one simulation; 0: none"),
+    TN_OPT_BOOL_(tn_study_opts, progress, "progress", "true", "show progress on stderr"),
+    TN_OPT_END
+};
+
+const tn_option tn_active_table[] = {
+    TN_OPT_INT_(tn_active_opts, batch, "batch", "50", 1, 1000000, "designs simulated per active-learning iteration"),
+    TN_OPT_DLIST_(tn_active_opts, sigma, "sigma", NULL, 0, INFINITY, 1, TN_MAX_DIM, NULL,
+                  "standard deviation of the perturbation, per design variable (default: 0.2 0.2 0.4 10 for l c f A, a tenth of the range for others)"),
+    TN_OPT_DOUBLE_(tn_active_opts, hv_tolerance, "hv_tolerance", "0.01", 0, INFINITY, "mW",
+                   "a change of hypervolume below this counts as no progress"),
+    TN_OPT_INT_(tn_active_opts, patience, "patience", "5", 1, 100000, "iterations without progress before stopping"),
+    TN_OPT_INT_(tn_active_opts, max_iterations, "max_iterations", "100", 0, 1000000, "stop after this many iterations"),
+    TN_OPT_INT_(tn_active_opts, verify, "verify", "50", 0, 1000000,
+                "front designs simulated at the end to check the surrogate; 0: all"),
+    TN_OPT_BOOL_(tn_active_opts, polish, "polish", "true", "polish the two ends of the front with the nlopt optimizer"),
+    TN_OPT_END
+};

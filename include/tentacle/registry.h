@@ -1,0 +1,55 @@
+/* tentacle: the plugin loader and registry. */
+#ifndef TENTACLE_REGISTRY_H
+#define TENTACLE_REGISTRY_H
+
+#include "tentacle/plugin.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct tn_registry tn_registry;
+
+/** A new empty registry; NULL on no memory. */
+TN_API tn_registry *tn_registry_new(void);
+
+/** Unloads every plugin and frees the registry. NULL is allowed. */
+TN_API void tn_registry_free(tn_registry *reg);
+
+/** Loads one shared object. Refuses, naming the file and the reason, and closing the handle:
+ * no entry symbol, another ABI major, a newer minor, a descriptor or ops table smaller than
+ * the core must read, an unknown kind, a missing name or ops, a name already loaded for the
+ * kind. Returns TN_ERR_PLUGIN on refusal. */
+TN_API int tn_registry_load(tn_registry *reg, tn_context *ctx, const char *path);
+
+/** Loads every "*.so" of a folder, in name order. A refused file is logged as a warning and
+ * skipped; a name already loaded from an earlier folder is skipped silently (first match
+ * wins). Returns the number loaded, or a negative status if the folder cannot be read. */
+TN_API int tn_registry_scan(tn_registry *reg, tn_context *ctx, const char *dir);
+
+/** Loads the search path, first match wins: the extra folders (--plugin-path), then
+ * TENTACLE_PLUGIN_PATH (colon separated), then the build tree's plugins folder when the
+ * running program is in the build tree, then the install folder. */
+TN_API int tn_registry_load_search_path(tn_registry *reg, tn_context *ctx,
+                                        const char *const *extra, int nextra);
+
+/** The number of plugins loaded. */
+TN_API int tn_registry_count(const tn_registry *reg);
+
+/** The i-th plugin's descriptor, and the file it came from (file may be NULL). */
+TN_API const tn_plugin_desc *tn_registry_at(const tn_registry *reg, int i, const char **file);
+
+/** The plugin of a kind with this name, or NULL. */
+TN_API const tn_plugin_desc *tn_registry_find(const tn_registry *reg, int kind, const char *name);
+
+/** The plugin of any kind with this name (the first), or NULL. */
+TN_API const tn_plugin_desc *tn_registry_find_any(const tn_registry *reg, const char *name);
+
+/** Registers a descriptor linked into the program (tests, built-ins); same checks as load. */
+TN_API int tn_registry_add(tn_registry *reg, tn_context *ctx, const tn_plugin_desc *desc,
+                           const char *origin);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,109 @@
+/* tentacle: the runtime, a study's resolved configuration. It loads the plugins, reads the
+ * configuration (the built-in paper study, a file, --set overrides), validates every section
+ * against its option table, and makes plugin instances from it. */
+#ifndef TENTACLE_RUNTIME_H
+#define TENTACLE_RUNTIME_H
+
+#include <stdio.h>
+
+#include "tentacle/config.h"
+#include "tentacle/instance.h"
+#include "tentacle/registry.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TN_MAX_DIM 16
+
+/** The design space: the model's variables, then the waveform's, with their bounds. */
+typedef struct tn_space {
+    int dim;
+    const char *name[TN_MAX_DIM];
+    const char *unit[TN_MAX_DIM];
+    double lo[TN_MAX_DIM], hi[TN_MAX_DIM];
+    int nmodel;  /* the first nmodel variables are the model's, the rest the waveform's */
+} tn_space;
+
+/** [study] */
+typedef struct tn_study_opts {
+    int seed;
+    char output[TN_STR_MAX];
+    int threads;          /* 0: one per core */
+    double sim_timeout;   /* seconds of wall time per simulation; 0: no limit */
+    int progress;         /* 1: progress on stderr */
+} tn_study_opts;
+
+/** [active] */
+typedef struct tn_active_opts {
+    int batch;
+    tn_dlist sigma;       /* per design variable, in the space's order and units */
+    double hv_tolerance;  /* mW */
+    int patience;
+    int max_iterations;
+    int verify;           /* front designs simulated at the end; 0: all */
+    int polish;           /* polish the two ends with the nlopt optimizer */
+} tn_active_opts;
+
+typedef struct tn_runtime_args {
+    const char *config_file;          /* NULL: the built-in configuration */
+    const char *const *sets;          /* "section.key=value" */
+    int nsets;
+    const char *const *plugin_paths;  /* --plugin-path folders */
+    int npaths;
+} tn_runtime_args;
+
+typedef struct tn_runtime tn_runtime;
+
+/** Loads plugins and configuration and validates everything; on error the message names the
+ * file, line, section, key, value and what was expected, and the status is TN_ERR_INVALID
+ * (or TN_ERR_PLUGIN / TN_ERR_IO). */
+TN_API int tn_runtime_open(tn_context *ctx, const tn_runtime_args *args, tn_runtime **out);
+
+/** Frees the runtime and unloads its plugins. NULL is allowed. */
+TN_API void tn_runtime_free(tn_runtime *rt);
+
+TN_API const tn_registry *tn_runtime_registry(const tn_runtime *rt);
+TN_API const tn_config *tn_runtime_config(const tn_runtime *rt);
+TN_API const tn_space *tn_runtime_space(const tn_runtime *rt);
+TN_API const tn_study_opts *tn_runtime_study(const tn_runtime *rt);
+TN_API const tn_active_opts *tn_runtime_active(const tn_runtime *rt);
+
+/** The plugin selected for a kind. */
+TN_API const tn_plugin_desc *tn_runtime_plugin(const tn_runtime *rt, int kind);
+
+/** A new initialised instance of a kind's selected plugin, with the configured options. */
+TN_API int tn_runtime_instance(const tn_runtime *rt, tn_context *ctx, int kind, tn_instance **out);
+
+/** As tn_runtime_instance, for a named plugin of the kind configured from the kind's section
+ * only where the section selects that plugin (otherwise at its defaults), then kv overrides. */
+TN_API int tn_runtime_instance_named(const tn_runtime *rt, tn_context *ctx, int kind,
+                                     const char *name, const char *const *kv, tn_instance **out);
+
+/** Writes the resolved configuration, every option with its value, as INI that reads back to
+ * the same configuration. */
+TN_API int tn_runtime_write_ini(const tn_runtime *rt, FILE *out);
+
+/** A hash of what determines a simulation's result: the design variables and the resolved
+ * model, waveform and integrator sections. */
+TN_API uint64_t tn_runtime_sim_hash(const tn_runtime *rt);
+
+/** The option table of a core section ("study" or "active"), or NULL. */
+TN_API const tn_option *tn_runtime_core_table(const char *section);
+
+/** The option table of [design] (built from the plugins' design variables). */
+TN_API const tn_option *tn_runtime_design_table(const tn_runtime *rt);
+
+/** Maps a unit-cube point to the design box. */
+TN_API void tn_space_from_unit(const tn_space *s, const double *u, double *x);
+
+/** Maps a design point to the unit cube. */
+TN_API void tn_space_to_unit(const tn_space *s, const double *x, double *u);
+
+/** The index of a design variable by name, or -1. */
+TN_API int tn_space_index(const tn_space *s, const char *name);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,37 @@
+/* Helpers for the Check suites. */
+#ifndef TENTACLE_TESTUTIL_H
+#define TENTACLE_TESTUTIL_H
+
+#include <check.h>
+#include <math.h>
+
+#include <tentacle/context.h>
+
+/** Runs a shell command; captures stdout and stderr (malloc'd, may be NULL) and returns the
+ * exit status (or -1). */
+int tt_run(const char *cmd, char **out, char **err);
+
+/** A fresh empty folder under the build's tests/tmp, named after tag; returns a static path
+ * valid until the next call. */
+const char *tt_tmpdir(const char *tag);
+
+/** Writes text to a file; returns 0 on success. */
+int tt_write_file(const char *path, const char *text);
+
+/** Reads a whole file (malloc'd), or NULL. */
+char *tt_read_file(const char *path);
+
+/** Asserts |a - b| <= tol, with both values in the message. */
+#define tt_assert_close(a, b, tol) do { double a_ = (a), b_ = (b), t_ = (tol); \
+    ck_assert_msg(fabs(a_ - b_) <= t_, "%s = %.17g, expected %.17g within %g", #a, a_, b_, t_); } while (0)
+
+/** Asserts |a - b| <= rel * |b|. */
+#define tt_assert_rel(a, b, rel) do { double a_ = (a), b_ = (b), r_ = (rel); \
+    ck_assert_msg(fabs(a_ - b_) <= r_ * fabs(b_), "%s = %.17g, expected %.17g within %g relative", #a, a_, b_, r_); } while (0)
+
+/** The main() of a suite file: runs the suite made by fn and returns nonzero on failure. */
+#define TT_MAIN(fn) int main(void) { \
+    SRunner *sr_ = srunner_create(fn()); srunner_run_all(sr_, CK_NORMAL); \
+    int nf_ = srunner_ntests_failed(sr_); srunner_free(sr_); return nf_ ? 1 : 0; }
+
+#endif
