@@ -139,7 +139,8 @@ static int handle(void *user, const char *section, const char *key, const char *
 static int parse(reader *r) {
     r->first_of_file = r->cfg->n;
     int rc = ini_parse_stream(read_line, r, handle, r);
-    if (r->status) return r->status;
+    /* inih reports the first syntax error after the whole file: it wins if it comes first. */
+    if (r->status && !(rc > 0 && rc < r->line)) return r->status;
     if (rc > 0)
         return tn_error(r->ctx, TN_ERR_INVALID,
                         "%s:%d: syntax error: expected '[section]', 'key = value' or a comment",

@@ -343,7 +343,8 @@ const tn_option *tn_runtime_core_table(const char *section) {
 const tn_option *tn_runtime_design_table(const tn_runtime *rt) { return rt->design_table; }
 
 void tn_space_from_unit(const tn_space *s, const double *u, double *x) {
-    for (int i = 0; i < s->dim; i++) x[i] = s->lo[i] + u[i] * (s->hi[i] - s->lo[i]);
+    /* Exact at both ends: u = 0 gives lo and u = 1 gives hi, bit for bit. */
+    for (int i = 0; i < s->dim; i++) x[i] = s->lo[i] * (1.0 - u[i]) + s->hi[i] * u[i];
 }
 
 void tn_space_to_unit(const tn_space *s, const double *x, double *u) {

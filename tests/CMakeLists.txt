@@ -43,7 +43,7 @@ foreach(src ${TN_TEST_SOURCES})
 endforeach()
 
 # Malformed configurations: tests/data/config/NAME.ini with the message expected on stderr in
-# NAME.expect (a substring, after replacing @DATA@ with the folder).
+# NAME.expect (a substring, after replacing %DATA% with the folder).
 file(GLOB TN_BAD_CONFIGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/config/bad_*.ini)
 list(SORT TN_BAD_CONFIGS)
 foreach(ini ${TN_BAD_CONFIGS})

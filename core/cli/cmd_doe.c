@@ -1,0 +1,60 @@
+/* tentacle doe: the design of experiments into DIR/samples.db and DIR/samples.csv. */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include <tentacle/study.h>
+
+#include "commands.h"
+#include "common.h"
+
+int tn_cmd_doe(int argc, char **argv) {
+    tn_cli cli;
+    int rc = tn_cli_parse(&cli, argc, argv, "tentacle doe [-c FILE] [--set S.K=V]... [-o DIR] [--resume]", NULL);
+    if (rc) return rc;
+    if (cli.nrest) {
+        fprintf(stderr, "tentacle: doe: unexpected argument '%s'\n", cli.rest[0]);
+        return 2;
+    }
+    tn_mpi_init(&argc, &argv);
+    if ((rc = tn_cli_open(&cli))) {
+        tn_mpi_finalize();
+        return rc;
+    }
+    const char *dir = cli.output ? cli.output : tn_runtime_study(cli.rt)->output;
+    tn_evaluator *ev = NULL;
+    tn_store *st = NULL;
+    double *x = NULL;
+    int n = 0, status = 0;
+    rc = tn_evaluator_new(cli.rt, cli.ctx, &ev);
+    int nout = 0;
+    const tn_output_desc *outs = rc ? NULL : tn_evaluator_outputs(ev, &nout);
+    if (!rc && tn_mpi_rank() == 0) rc = tn_outdir_open(cli.rt, cli.ctx, dir, cli.resume, 0, outs, nout, &st);
+    if (!rc) rc = tn_doe_points(cli.rt, cli.ctx, &x, &n);
+    tn_eval_stats s = { 0, 0, 0, 0, 0 };
+    if (!rc) rc = tn_evaluate(ev, cli.ctx, st, n, x, 0, NULL, cli.quiet ? NULL : "doe", &s);
+    if (st && (!rc || rc == TN_ERR_INTERRUPTED)) {
+        char csv[2048];
+        snprintf(csv, sizeof csv, "%s/samples.csv", dir);
+        int erc = tn_store_export_csv(st, cli.ctx, csv);
+        if (!rc) rc = erc;
+    }
+    if (tn_mpi_rank() == 0) {
+        if (rc == TN_ERR_INTERRUPTED) {
+            fprintf(stderr, "tentacle: doe: %s; run the same command with --resume to finish\n", tn_errmsg(cli.ctx));
+            status = 1;
+        } else if (rc) {
+            status = tn_cli_fail(&cli, rc);
+        } else {
+            printf("doe: %ld designs (%ld simulated, %ld already in the store, %ld failed) in %.1f s on %d thread%s x %d rank%s -> %s/samples.db\n",
+                   s.total, s.simulated, s.cached, s.failed, s.wall_s, tn_evaluator_threads(ev),
+                   tn_evaluator_threads(ev) > 1 ? "s" : "", tn_mpi_size(), tn_mpi_size() > 1 ? "s" : "", dir);
+            if (s.failed) printf("doe: %ld simulations failed; their reasons are in %s/samples.csv (status, message)\n", s.failed, dir);
+        }
+    }
+    free(x);
+    tn_store_close(st);
+    tn_evaluator_free(ev);
+    tn_cli_close(&cli);
+    tn_mpi_finalize();
+    return status;
+}

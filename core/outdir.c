@@ -1,0 +1,137 @@
+/* The output folder: its creation, the check that it holds this configuration, study.ini. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <tentacle/study.h>
+
+int tn_write_file_atomic(tn_context *ctx, const char *dir, const char *name, const char *text) {
+    char path[2048], tmp[2100];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    snprintf(tmp, sizeof tmp, "%s.tmp.%d", path, (int)getpid());
+    FILE *f = fopen(tmp, "w");
+    if (!f) return tn_error(ctx, TN_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
+    int bad = fputs(text, f) < 0;
+    bad |= fflush(f) != 0;
+    bad |= fsync(fileno(f)) != 0;
+    bad |= fclose(f) != 0;
+    if (bad || rename(tmp, path) != 0) {
+        int e = errno;
+        unlink(tmp);
+        return tn_error(ctx, TN_ERR_IO, "cannot write '%s': %s", path, strerror(e));
+    }
+    return 0;
+}
+
+static char *resolved_ini(const tn_runtime *rt) {
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return NULL;
+    tn_runtime_write_ini(rt, f);
+    fclose(f);
+    return buf;
+}
+
+static char *read_all(const char *path) {
+    FILE *f = fopen(path, "r");
+    if (!f) return NULL;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&buf, &len);
+    char line[4096];
+    while (fgets(line, sizeof line, f)) fputs(line, m);
+    fclose(m);
+    fclose(f);
+    return buf;
+}
+
+/* Whether a line of study.ini takes part in the comparison: not comments, and not the [study]
+ * keys that do not change results. */
+static int significant(const char *line, const char *section) {
+    if (line[0] == '#' || line[0] == ';' || line[0] == '\n' || line[0] == 0) return 0;
+    if (strcmp(section, "study") == 0)
+        for (const char *k = "threads\0progress\0output\0"; *k; k += strlen(k) + 1)
+            if (strncmp(line, k, strlen(k)) == 0 && (line[strlen(k)] == ' ' || line[strlen(k)] == '=')) return 0;
+    return 1;
+}
+
+/* Compares two resolved configurations; on a difference, describes the first one. */
+static int same_config(const char *a, const char *b, char *diff, size_t size) {
+    char sa[64] = "", sb[64] = "";
+    const char *pa = a, *pb = b;
+    for (;;) {
+        char la[4096] = "", lb[4096] = "";
+        while (*pa) {
+            const char *e = strchr(pa, '\n');
+            size_t l = e ? (size_t)(e - pa) : strlen(pa);
+            snprintf(la, sizeof la, "%.*s", (int)l, pa);
+            pa += l + (e ? 1 : 0);
+            if (la[0] == '[') sscanf(la, "[%63[^]]", sa);
+            if (significant(la, sa)) break;
+            la[0] = 0;
+        }
+        while (*pb) {
+            const char *e = strchr(pb, '\n');
+            size_t l = e ? (size_t)(e - pb) : strlen(pb);
+            snprintf(lb, sizeof lb, "%.*s", (int)l, pb);
+            pb += l + (e ? 1 : 0);
+            if (lb[0] == '[') sscanf(lb, "[%63[^]]", sb);
+            if (significant(lb, sb)) break;
+            lb[0] = 0;
+        }
+        if (strcmp(la, lb) != 0) {
+            snprintf(diff, size, "[%s] '%s' in the folder, '%s' now", sa, la, lb);
+            return 0;
+        }
+        if (!la[0]) return 1;
+    }
+}
+
+int tn_outdir_open(const tn_runtime *rt, tn_context *ctx, const char *dir, int resume, int require_new,
+                   const tn_output_desc *outputs, int nout, tn_store **st) {
+    *st = NULL;
+    struct stat sb;
+    if (stat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode))
+        return tn_error(ctx, TN_ERR_IO, "output folder '%s' exists and is not a folder", dir);
+    if (stat(dir, &sb) != 0 && mkdir(dir, 0777) != 0)
+        return tn_error(ctx, TN_ERR_IO, "cannot create output folder '%s': %s", dir, strerror(errno));
+    if (access(dir, W_OK) != 0)
+        return tn_error(ctx, TN_ERR_IO, "output folder '%s' cannot be written: %s", dir, strerror(errno));
+    char path[2048];
+    snprintf(path, sizeof path, "%s/study.ini", dir);
+    char *now = resolved_ini(rt);
+    if (!now) return tn_error(ctx, TN_ERR_NOMEM, "out of memory");
+    char *before = read_all(path);
+    if (before) {
+        char diff[9000];
+        if (!same_config(before, now, diff, sizeof diff)) {
+            free(before);
+            free(now);
+            return tn_error(ctx, TN_ERR_INVALID,
+                            "%s holds another configuration (%s); it is left untouched: choose another output folder (-o DIR)",
+                            path, diff);
+        }
+        char hist[2048];
+        snprintf(hist, sizeof hist, "%s/history.csv", dir);
+        if (require_new && !resume && access(hist, F_OK) == 0) {
+            free(before);
+            free(now);
+            return tn_error(ctx, TN_ERR_INVALID,
+                            "%s already holds a study; add --resume to continue it, or choose another output folder (-o DIR)", dir);
+        }
+    }
+    int rc = tn_store_open(ctx, dir, resume ? TN_STORE_RESUME : TN_STORE_CREATE, rt, outputs, nout, st);
+    if (!rc && !before) rc = tn_write_file_atomic(ctx, dir, "study.ini", now);
+    if (rc) {
+        tn_store_close(*st);
+        *st = NULL;
+    }
+    free(before);
+    free(now);
+    return rc;
+}

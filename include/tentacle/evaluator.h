@@ -1,0 +1,61 @@
+/* tentacle: the evaluator. It simulates batches of designs in parallel, on threads (one per
+ * core by default) or across MPI ranks, looking each design up in the store first and storing
+ * each new result as it arrives. The results do not depend on the number of threads or ranks. */
+#ifndef TENTACLE_EVALUATOR_H
+#define TENTACLE_EVALUATOR_H
+
+#include "tentacle/sim.h"
+#include "tentacle/store.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct tn_evaluator tn_evaluator;
+
+typedef struct tn_eval_stats {
+    long total;      /* designs asked for */
+    long cached;     /* found in the store */
+    long simulated;  /* simulated now */
+    long failed;     /* among all, failed (stored with their reason) */
+    double wall_s;
+} tn_eval_stats;
+
+/** An evaluator with [study] threads simulators (0: one per core). */
+TN_API int tn_evaluator_new(const tn_runtime *rt, tn_context *ctx, tn_evaluator **out);
+
+/** Frees an evaluator. NULL is allowed. */
+TN_API void tn_evaluator_free(tn_evaluator *ev);
+
+/** The number of simulation threads. */
+TN_API int tn_evaluator_threads(const tn_evaluator *ev);
+
+/** The model's outputs (as tn_sim_outputs). */
+TN_API const tn_output_desc *tn_evaluator_outputs(const tn_evaluator *ev, int *n);
+
+/** Simulates n designs (n x dim) tagged with an iteration; res (n entries) may be NULL. A
+ * design already in the store (or twice in the batch) is simulated once. Shows progress under
+ * label when [study] progress is on. Returns 0, TN_ERR_INTERRUPTED after Ctrl-C (what finished
+ * is stored), or the store's error. Under MPI, every rank calls it with the same designs; rank
+ * 0 alone writes the store (st is NULL on the other ranks). */
+TN_API int tn_evaluate(tn_evaluator *ev, tn_context *ctx, tn_store *st, int n, const double *x,
+                       int iteration, tn_sim_result *res, const char *label, tn_eval_stats *stats);
+
+/** The MPI rank and size (0 and 1 without MPI). */
+TN_API int tn_mpi_rank(void);
+TN_API int tn_mpi_size(void);
+
+/** Initialises MPI when the program was started by mpirun (and built with MPI); finalises it. */
+TN_API void tn_mpi_init(int *argc, char ***argv);
+TN_API void tn_mpi_finalize(void);
+
+/** Progress of a long loop on stderr: a bar on a terminal, a line every few seconds elsewhere. */
+typedef struct tn_progress tn_progress;
+TN_API tn_progress *tn_progress_new(const char *label, long total, int enabled);
+TN_API void tn_progress_update(tn_progress *p, long done, long failed);
+TN_API void tn_progress_finish(tn_progress *p, long done, long failed);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,35 @@
+/* tentacle: the study: the output folder, the design of experiments, and the active-learning
+ * loop of the paper's section 4. */
+#ifndef TENTACLE_STUDY_H
+#define TENTACLE_STUDY_H
+
+#include "tentacle/evaluator.h"
+#include "tentacle/runtime.h"
+#include "tentacle/store.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Prepares an output folder: creates it, refuses one holding another configuration (compared
+ * with its study.ini, ignoring [study] threads, progress and output), refuses an existing study
+ * without resume when require_new is set, writes study.ini (atomically) and opens the store.
+ * Nothing is written before every check has passed. */
+TN_API int tn_outdir_open(const tn_runtime *rt, tn_context *ctx, const char *dir, int resume,
+                          int require_new, const tn_output_desc *outputs, int nout, tn_store **st);
+
+/** Writes text to DIR/name through a temporary file and a rename: never half-written. */
+TN_API int tn_write_file_atomic(tn_context *ctx, const char *dir, const char *name, const char *text);
+
+/** The design of experiments: the configured sampler's points mapped to the design bounds,
+ * seeded by [study] seed. *x (n x dim) is malloc'd. */
+TN_API int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n);
+
+/** Runs the whole study (design of experiments, then active learning, then verification) in
+ * dir; resume continues a killed study. Writes the files of the output folder. */
+TN_API int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int resume);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
