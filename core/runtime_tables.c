@@ -25,5 +25,9 @@ const tn_option tn_active_table[] = {
     TN_OPT_INT_(tn_active_opts, verify, "verify", "50", 0, 1000000,
                 "front designs simulated at the end to check the surrogate; 0: all"),
     TN_OPT_BOOL_(tn_active_opts, polish, "polish", "true", "polish the two ends of the front with the nlopt optimizer"),
+    TN_OPT_DOUBLE_(tn_active_opts, hv_scale, "hv_scale", "0.01", 0, INFINITY, NULL,
+                   "factor from the product of the objectives' units to mW (mN x cm/s x 0.01 = mW)"),
+    TN_OPT_INT_(tn_active_opts, sweep_points, "sweep_points", "61", 2, 100000,
+                "points per variable in the one-at-a-time sweeps of the surrogate (figure 7)"),
     TN_OPT_END
 };

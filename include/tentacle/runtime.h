@@ -43,6 +43,8 @@ typedef struct tn_active_opts {
     int max_iterations;
     int verify;           /* front designs simulated at the end; 0: all */
     int polish;           /* polish the two ends with the nlopt optimizer */
+    double hv_scale;      /* from the product of the objectives' units to mW */
+    int sweep_points;     /* points per variable in the one-at-a-time sweeps (figure 7) */
 } tn_active_opts;
 
 typedef struct tn_runtime_args {

@@ -25,6 +25,17 @@ TN_API int tn_write_file_atomic(tn_context *ctx, const char *dir, const char *na
  * seeded by [study] seed. *x (n x dim) is malloc'd. */
 TN_API int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n);
 
+/** Chooses batch designs spread along a front of nf points (x: nf x dim; f: nf x m objectives)
+ * and perturbs each variable with Gaussian noise of standard deviation sigma[i], clipped to
+ * the bounds; out is batch x dim. A front smaller than the batch is used several times over,
+ * each time with fresh noise. */
+TN_API int tn_study_select(const tn_space *s, int nf, const double *x, const double *f, int m,
+                           int batch, const double *sigma, gsl_rng *rng, double *out);
+
+/** The stopping rule: nonzero when each of the last patience changes |hv[i] - hv[i-1]| of the
+ * n hypervolumes is below tol. */
+TN_API int tn_study_should_stop(int n, const double *hv, double tol, int patience);
+
 /** Runs the whole study (design of experiments, then active learning, then verification) in
  * dir; resume continues a killed study. Writes the files of the output folder. */
 TN_API int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int resume);

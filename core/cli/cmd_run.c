@@ -1,0 +1,44 @@
+/* tentacle run: the whole study, with the built-in configuration (the paper's) by default. */
+#include <stdio.h>
+
+#include <tentacle/study.h>
+
+#include "commands.h"
+#include "common.h"
+
+int tn_cmd_run(int argc, char **argv) {
+    tn_cli cli;
+    int rc = tn_cli_parse(&cli, argc, argv, "tentacle run [-c FILE] [--set S.K=V]... [-o DIR] [--resume]", NULL);
+    if (rc) return rc;
+    if (cli.nrest) {
+        fprintf(stderr, "tentacle: run: unexpected argument '%s'\n", cli.rest[0]);
+        return 2;
+    }
+    tn_mpi_init(&argc, &argv);
+    if ((rc = tn_cli_open(&cli))) {
+        tn_mpi_finalize();
+        return rc;
+    }
+    if (tn_mpi_size() > 1) {
+        if (tn_mpi_rank() == 0)
+            fprintf(stderr, "tentacle: run: a study cannot run under mpirun yet; share the design of experiments with `mpirun tentacle doe`, then `tentacle run --resume` on one machine\n");
+        tn_cli_close(&cli);
+        tn_mpi_finalize();
+        return 2;
+    }
+    const char *dir = cli.output ? cli.output : tn_runtime_study(cli.rt)->output;
+    double t0 = tn_now();
+    rc = tn_study_run(cli.rt, cli.ctx, dir, cli.resume);
+    int status = 0;
+    if (rc == TN_ERR_INTERRUPTED) {
+        fprintf(stderr, "tentacle: run: %s; run the same command with --resume to continue\n", tn_errmsg(cli.ctx));
+        status = 1;
+    } else if (rc) {
+        status = tn_cli_fail(&cli, rc);
+    } else {
+        printf("run: the study is in %s (%.1f s); `tentacle report %s` prints its tables\n", dir, tn_now() - t0, dir);
+    }
+    tn_cli_close(&cli);
+    tn_mpi_finalize();
+    return status;
+}

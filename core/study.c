@@ -1,0 +1,241 @@
+/* The study: the design of experiments, then the active-learning loop of the paper's
+ * section 4 (fit, optimise on the surrogate, measure the hypervolume, simulate a perturbed
+ * batch of the front), until the hypervolume stops growing. Every random draw of iteration k
+ * comes from streams named for k, and iteration k fits only the samples of the iterations
+ * before it, so a study resumed after a kill ends with the same results. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <tentacle/pareto.h>
+
+#include "study_impl.h"
+
+int tn_study_objectives(void *user, int n, const double *x, double *f, double *grad) {
+    study *S = user;
+    int m = S->nobj, d = S->sp->dim;
+    int rc = tn_surr_predict(S->surr, S->ctx, n, x, f, NULL, grad);
+    if (rc) return rc;
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < m; j++) {
+            f[i * m + j] *= S->sign[j];
+            if (grad)
+                for (int k = 0; k < d; k++) grad[((size_t)i * m + j) * d + k] *= S->sign[j];
+        }
+    return 0;
+}
+
+static int write_history(study *S) {
+    size_t cap = 200 + (size_t)S->niter * 200, len = 0;
+    char *buf = malloc(cap);
+    if (!buf) return tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    len += (size_t)snprintf(buf, cap, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,epochs,wall_s\n");
+    for (int i = 0; i < S->niter; i++) {
+        const hist_row *h = &S->hist[i];
+        len += (size_t)snprintf(buf + len, cap - len, "%d,%d,%.10g,%.10g,%.10g,%.10g,%d,%.4f\n", h->iteration, h->samples,
+                                h->hv, h->delta, h->train_loss, h->val_loss, h->epochs, h->wall_s);
+    }
+    int rc = tn_write_file_atomic(S->ctx, S->dir, "history.csv", buf);
+    if (!rc) rc = tn_store_meta_set(S->st, S->ctx, "history", buf);
+    free(buf);
+    return rc;
+}
+
+/* Reads the history a killed study left in its store. */
+static int read_history(study *S) {
+    char *buf = malloc(1 << 20);
+    if (!buf) return TN_ERR_NOMEM;
+    if (tn_store_meta_get(S->st, "history", buf, 1 << 20) > 0) {
+        char *save = NULL;
+        char *line = strtok_r(buf, "\n", &save);  /* the header */
+        while ((line = strtok_r(NULL, "\n", &save))) {
+            if (S->niter == S->caphist) {
+                S->caphist = S->caphist ? 2 * S->caphist : 64;
+                S->hist = realloc(S->hist, (size_t)S->caphist * sizeof *S->hist);
+            }
+            hist_row *h = &S->hist[S->niter];
+            if (sscanf(line, "%d,%d,%lf,%lf,%lf,%lf,%d,%lf", &h->iteration, &h->samples, &h->hv, &h->delta,
+                       &h->train_loss, &h->val_loss, &h->epochs, &h->wall_s) == 8)
+                S->niter++;
+        }
+    }
+    free(buf);
+    return 0;
+}
+
+/* The successful samples of the iterations before k: x (n x dim) and the objectives' outputs. */
+static int training_set(study *S, int k, double **x, double **y, int *n) {
+    tn_samples all;
+    int rc = tn_store_read(S->st, S->ctx, &all);
+    if (rc) return rc;
+    *x = malloc((size_t)(all.n + 1) * S->sp->dim * sizeof(double));
+    *y = malloc((size_t)(all.n + 1) * S->nobj * sizeof(double));
+    int m = 0;
+    S->failed = 0;
+    for (int i = 0; i < all.n; i++) {
+        if (all.status[i] != 0) S->failed++;
+        if (all.iteration[i] >= k || all.status[i] != 0) continue;
+        int ok = 1;
+        for (int j = 0; j < S->nobj; j++) ok &= isfinite(all.y[(size_t)i * all.nout + S->obj[j]]);
+        if (!ok) continue;
+        memcpy(*x + (size_t)m * S->sp->dim, all.x + (size_t)i * all.dim, (size_t)S->sp->dim * sizeof(double));
+        for (int j = 0; j < S->nobj; j++) (*y)[(size_t)m * S->nobj + j] = all.y[(size_t)i * all.nout + S->obj[j]];
+        m++;
+    }
+    *n = m;
+    tn_samples_free(&all);
+    return 0;
+}
+
+static uint64_t stream_seed(tn_context *ctx, const char *name, int k) {
+    gsl_rng *r = tn_rng_new(ctx, name, (uint64_t)k);
+    uint64_t s = ((uint64_t)gsl_rng_get(r) << 32) ^ gsl_rng_get(r);
+    gsl_rng_free(r);
+    return s;
+}
+
+static void fmt_clock(double s, char *buf, size_t n) {
+    snprintf(buf, n, "%d:%02d", (int)s / 60, (int)s % 60);
+}
+
+/* One iteration: fit on the samples before k, optimise on the surrogate, the hypervolume. */
+static int fit_and_optimise(study *S, int k, hist_row *h) {
+    double t0 = tn_now();
+    double *x = NULL, *y = NULL;
+    int n = 0;
+    int rc = training_set(S, k, &x, &y, &n);
+    if (!rc && n < 2) rc = tn_error(S->ctx, TN_ERR_SOLVER, "iteration %d: only %d successful samples to fit", k, n);
+    tn_fit_report rep;
+    memset(&rep, 0, sizeof rep);
+    if (!rc) rc = tn_surr_fit(S->surr, S->ctx, n, x, y, S->nobj, S->objname, stream_seed(S->ctx, "surrogate", k), &rep);
+    free(x);
+    free(y);
+    if (rc) return tn_error_prefix(S->ctx, "iteration %d: fitting the surrogate", k);
+    tn_instance *opt;
+    if ((rc = tn_runtime_instance(S->rt, S->ctx, TN_KIND_OPTIMIZER, &opt))) return rc;
+    double ref[TN_MAX_OUTPUTS] = { 0 };
+    double g[TN_MAX_DIM * TN_MAX_OUTPUTS];
+    double f[TN_MAX_OUTPUTS];
+    int has_grad = tn_surr_predict(S->surr, S->ctx, 1, S->sp->lo, f, NULL, g) == 0;
+    tn_error_clear(S->ctx);
+    tn_problem p = { S->sp->dim, S->nobj, S->sp->lo, S->sp->hi, tn_study_objectives, S, has_grad, ref };
+    gsl_rng *rng = tn_rng_new(S->ctx, "optimizer", (uint64_t)k);
+    tn_opt_result_free(&S->front);
+    rc = ((const tn_optimizer_ops *)opt->ops)->minimize(opt->state, S->ctx, &p, rng, &S->front);
+    gsl_rng_free(rng);
+    tn_instance_free(opt);
+    if (rc) return tn_error_prefix(S->ctx, "iteration %d: optimising on the surrogate", k);
+    h->iteration = k;
+    h->samples = n;
+    h->hv = tn_pareto_hv(S->front.n, S->nobj, S->front.f, ref) * S->ao->hv_scale;
+    h->delta = S->niter ? fabs(h->hv - S->hist[S->niter - 1].hv) : NAN;
+    h->train_loss = rep.final_train_loss;
+    h->val_loss = rep.final_val_loss;
+    h->epochs = rep.epochs;
+    h->wall_s = tn_now() - t0;
+    return 0;
+}
+
+static int run_loop(study *S, int resume) {
+    const tn_active_opts *ao = S->ao;
+    int rc = 0;
+    if (resume && (rc = read_history(S))) return rc;
+    char stopped[16] = "";
+    tn_store_meta_get(S->st, "stopped", stopped, sizeof stopped);
+    /* A study killed after it stopped recomputes its last iteration (no simulation in it). */
+    if (stopped[0] == '1' && S->niter > 0) S->niter--;
+    if (resume && S->niter)
+        fprintf(stderr, "run: resuming after iteration %d\n", S->hist[S->niter - 1].iteration);
+    for (int k = S->niter + 1;; k++) {
+        hist_row h;
+        if ((rc = fit_and_optimise(S, k, &h))) return rc;
+        if (S->niter == S->caphist) {
+            S->caphist = S->caphist ? 2 * S->caphist : 64;
+            S->hist = realloc(S->hist, (size_t)S->caphist * sizeof *S->hist);
+        }
+        S->hist[S->niter++] = h;
+        double hv[1024];
+        int nh = S->niter < 1024 ? S->niter : 1024;
+        for (int i = 0; i < nh; i++) hv[i] = S->hist[S->niter - nh + i].hv;
+        int stop = 0;
+        if (tn_study_should_stop(nh, hv, ao->hv_tolerance, ao->patience)) {
+            snprintf(S->stop_reason, sizeof S->stop_reason,
+                     "the hypervolume changed by less than %g mW for %d consecutive iterations", ao->hv_tolerance, ao->patience);
+            stop = 1;
+        } else if (k >= ao->max_iterations) {
+            snprintf(S->stop_reason, sizeof S->stop_reason, "max_iterations (%d) reached", ao->max_iterations);
+            stop = 1;
+        }
+        double *batch = NULL;
+        tn_eval_stats es = { 0, 0, 0, 0, 0 };
+        if (!stop) {
+            batch = malloc((size_t)ao->batch * S->sp->dim * sizeof *batch);
+            gsl_rng *rng = tn_rng_new(S->ctx, "perturb", (uint64_t)k);
+            rc = tn_study_select(S->sp, S->front.n, S->front.x, S->front.f, S->nobj, ao->batch, ao->sigma.v, rng, batch);
+            gsl_rng_free(rng);
+            if (rc) rc = tn_error(S->ctx, rc, "iteration %d: choosing the batch from a front of %d points", k, S->front.n);
+            if (!rc) rc = tn_evaluate(S->ev, S->ctx, S->st, ao->batch, batch, k, NULL, NULL, &es);
+            free(batch);
+            if (rc) return rc;
+            S->hist[S->niter - 1].wall_s += es.wall_s;
+        }
+        char clock[32], d[32];
+        fmt_clock(tn_now() - S->t0, clock, sizeof clock);
+        if (isnan(h.delta)) snprintf(d, sizeof d, "%s", "-");
+        else snprintf(d, sizeof d, "%.4g", h.delta);
+        fprintf(stderr, "iter %3d | %5d samples | hv %.5g mW | dHV %s mW | train %.3g val %.3g | %4d epochs | front %3d | %5.1f s | %s\n",
+                k, h.samples, h.hv, d, h.train_loss, h.val_loss, h.epochs, S->front.n, S->hist[S->niter - 1].wall_s, clock);
+        if ((rc = write_history(S))) return rc;
+        if (stop) return tn_store_meta_set(S->st, S->ctx, "stopped", "1");
+        if (tn_interrupted()) return tn_error(S->ctx, TN_ERR_INTERRUPTED, "interrupted after iteration %d", k);
+    }
+}
+
+int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int resume) {
+    study S;
+    memset(&S, 0, sizeof S);
+    S.rt = rt;
+    S.ctx = ctx;
+    S.dir = dir;
+    S.sp = tn_runtime_space(rt);
+    S.ao = tn_runtime_active(rt);
+    S.t0 = tn_now();
+    int rc = tn_evaluator_new(rt, ctx, &S.ev);
+    if (!rc) {
+        S.outs = tn_evaluator_outputs(S.ev, &S.nout);
+        for (int i = 0; i < S.nout; i++)
+            if (S.outs[i].objective) {
+                S.obj[S.nobj] = i;
+                S.sign[S.nobj] = S.outs[i].objective > 0 ? -1.0 : 1.0;
+                S.objname[S.nobj++] = S.outs[i].name;
+            }
+        if (S.nobj < 1) rc = tn_error(ctx, TN_ERR_INVALID, "the model has no objective outputs");
+    }
+    if (!rc) rc = tn_outdir_open(rt, ctx, dir, resume, 1, S.outs, S.nout, &S.st);
+    if (!rc) rc = tn_surr_new(rt, ctx, NULL, &S.surr);
+    double *x = NULL;
+    int n = 0;
+    tn_eval_stats es = { 0, 0, 0, 0, 0 };
+    if (!rc) rc = tn_doe_points(rt, ctx, &x, &n);
+    if (!rc) rc = tn_evaluate(S.ev, ctx, S.st, n, x, 0, NULL, "doe", &es);
+    free(x);
+    if (!rc)
+        fprintf(stderr, "run: design of experiments: %ld designs (%ld simulated, %ld from the store, %ld failed) in %.1f s\n",
+                es.total, es.simulated, es.cached, es.failed, es.wall_s);
+    if (!rc) rc = run_loop(&S, resume);
+    if (!rc) rc = tn_study_finish(&S);
+    if (S.st && (!rc || rc == TN_ERR_INTERRUPTED)) {
+        char csv[2048];
+        snprintf(csv, sizeof csv, "%s/samples.csv", dir);
+        int erc = tn_store_export_csv(S.st, ctx, csv);
+        if (!rc) rc = erc;
+    }
+    tn_opt_result_free(&S.front);
+    tn_surr_free(S.surr);
+    free(S.hist);
+    tn_store_close(S.st);
+    tn_evaluator_free(S.ev);
+    return rc;
+}

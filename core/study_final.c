@@ -1,0 +1,257 @@
+/* The end of a study: simulate the final front (or a spread subset), polish its two ends with
+ * the nlopt optimizer on the surrogate and simulate them, then write pareto.csv, sweeps.csv,
+ * summary.json and the surrogate's model file. Best designs are simulated, not predicted. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include <tentacle/pareto.h>
+
+#include "study_impl.h"
+
+/* Grows a text buffer with printf. */
+typedef struct sbuf { char *s; size_t n, cap; } sbuf;
+static void sb_printf(sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void sb_printf(sbuf *b, const char *fmt, ...) {
+    va_list ap;
+    for (;;) {
+        va_start(ap, fmt);
+        int k = vsnprintf(b->s ? b->s + b->n : NULL, b->s ? b->cap - b->n : 0, fmt, ap);
+        va_end(ap);
+        if (k < 0) return;
+        if (b->s && b->n + (size_t)k < b->cap) {
+            b->n += (size_t)k;
+            return;
+        }
+        size_t cap = (b->cap + (size_t)k + 1) * 2;
+        char *s = realloc(b->s, cap);
+        if (!s) return;
+        b->s = s;
+        b->cap = cap;
+    }
+}
+
+/* Polishes objective j with nlopt on the surrogate; writes the design into x. */
+static int polish(study *S, int j, double *x) {
+    char obj[16];
+    snprintf(obj, sizeof obj, "%d", j);
+    const char *const kv[] = { "mode", "single", "objective", obj, NULL };
+    tn_instance *in;
+    int rc = tn_runtime_instance_named(S->rt, S->ctx, TN_KIND_OPTIMIZER, "nlopt", kv, &in);
+    if (rc) return rc;
+    double ref[TN_MAX_OUTPUTS] = { 0 }, f[TN_MAX_OUTPUTS], g[TN_MAX_DIM * TN_MAX_OUTPUTS];
+    int has_grad = tn_surr_predict(S->surr, S->ctx, 1, S->sp->lo, f, NULL, g) == 0;
+    tn_error_clear(S->ctx);
+    tn_problem p = { S->sp->dim, S->nobj, S->sp->lo, S->sp->hi, tn_study_objectives, S, has_grad, ref };
+    gsl_rng *rng = tn_rng_new(S->ctx, "polish", (uint64_t)j);
+    tn_opt_result r;
+    memset(&r, 0, sizeof r);
+    rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, S->ctx, &p, rng, &r);
+    gsl_rng_free(rng);
+    tn_instance_free(in);
+    if (!rc && r.n < 1) rc = tn_error(S->ctx, TN_ERR_SOLVER, "nlopt returned no point");
+    if (!rc) memcpy(x, r.x, (size_t)S->sp->dim * sizeof(double));
+    tn_opt_result_free(&r);
+    return rc;
+}
+
+static json_t *design_json(const study *S, const double *x) {
+    json_t *d = json_object();
+    for (int i = 0; i < S->sp->dim; i++) json_object_set_new(d, S->sp->name[i], json_real(x[i]));
+    return d;
+}
+
+static json_t *best_json(const study *S, const double *x, const tn_sim_result *r, const char *source) {
+    json_t *o = json_object();
+    json_object_set_new(o, "design", design_json(S, x));
+    for (int j = 0; j < S->nobj; j++) json_object_set_new(o, S->objname[j], json_real(r->outputs[S->obj[j]]));
+    json_object_set_new(o, "source", json_string(source));
+    return o;
+}
+
+int tn_study_finish(study *S) {
+    const int dim = S->sp->dim, m = S->nobj, nf = S->front.n;
+    const int tag = S->niter + 1;
+    if (nf < 1) return tn_error(S->ctx, TN_ERR_SOLVER, "the optimizer returned an empty front");
+    /* The front's predictions, in output units. */
+    double *pred = malloc((size_t)nf * m * sizeof *pred);
+    int rc = tn_surr_predict(S->surr, S->ctx, nf, S->front.x, pred, NULL, NULL);
+    /* Which front points to simulate: all, or a spread subset. */
+    int nv = S->ao->verify <= 0 || S->ao->verify > nf ? nf : S->ao->verify;
+    int *vidx = malloc((size_t)nf * sizeof *vidx);
+    if (!rc) nv = tn_pareto_spread(nf, m, S->front.f, nv, vidx);
+    int npol = S->ao->polish ? m : 0;
+    double *vx = malloc((size_t)(nv + npol + 1) * dim * sizeof *vx);
+    tn_sim_result *vr = calloc((size_t)(nv + npol + 1), sizeof *vr);
+    for (int i = 0; !rc && i < nv; i++) memcpy(vx + (size_t)i * dim, S->front.x + (size_t)vidx[i] * dim, (size_t)dim * sizeof(double));
+    int polished = 0;
+    for (int j = 0; !rc && j < npol; j++) {
+        if (polish(S, j, vx + (size_t)(nv + polished) * dim) == 0) polished++;
+        else {
+            fprintf(stderr, "run: polishing %s skipped: %s\n", S->objname[j], tn_errmsg(S->ctx));
+            tn_error_clear(S->ctx);
+        }
+    }
+    tn_eval_stats es = { 0, 0, 0, 0, 0 };
+    if (!rc) rc = tn_evaluate(S->ev, S->ctx, S->st, nv + polished, vx, tag, vr, NULL, &es);
+    if (!rc)
+        fprintf(stderr, "run: verified %d front designs and %d polished ends with the model (%ld failed) in %.1f s\n", nv,
+                polished, es.failed, es.wall_s);
+    /* pareto.csv: the front sorted by the first objective's output, descending for a maximised one. */
+    sbuf b = { NULL, 0, 0 };
+    int *order = malloc((size_t)nf * sizeof *order);
+    int *simrow = malloc((size_t)nf * sizeof *simrow);
+    for (int i = 0; i < nf; i++) {
+        order[i] = i;
+        simrow[i] = -1;
+    }
+    for (int i = 0; i < nv; i++) simrow[vidx[i]] = i;
+    for (int i = 1; i < nf; i++)
+        for (int k = i; k > 0 && S->front.f[(size_t)order[k] * m] < S->front.f[(size_t)order[k - 1] * m]; k--) {
+            int t = order[k];
+            order[k] = order[k - 1];
+            order[k - 1] = t;
+        }
+    for (int i = 0; i < dim; i++) sb_printf(&b, "%s,", S->sp->name[i]);
+    for (int j = 0; j < m; j++) sb_printf(&b, "%s_pred,", S->objname[j]);
+    for (int j = 0; j < m; j++) sb_printf(&b, "%s_sim,", S->objname[j]);
+    sb_printf(&b, "power_mW\n");
+    double stat_min[TN_MAX_OUTPUTS], stat_max[TN_MAX_OUTPUTS], stat_sum[TN_MAX_OUTPUTS];
+    int nstat = 0;
+    for (int j = 0; j < m; j++) {
+        stat_min[j] = INFINITY;
+        stat_max[j] = -INFINITY;
+        stat_sum[j] = 0;
+    }
+    for (int r = 0; r < nf && !rc; r++) {
+        int i = order[r];
+        for (int d = 0; d < dim; d++) sb_printf(&b, "%.10g,", S->front.x[(size_t)i * dim + d]);
+        for (int j = 0; j < m; j++) sb_printf(&b, "%.10g,", pred[(size_t)i * m + j]);
+        const tn_sim_result *sr = simrow[i] >= 0 ? &vr[simrow[i]] : NULL;
+        int ok = sr && sr->status == 0;
+        double power = 1;
+        for (int j = 0; j < m; j++) {
+            double v = ok ? sr->outputs[S->obj[j]] : NAN;
+            sb_printf(&b, "%.10g,", v);
+            power *= ok ? v : pred[(size_t)i * m + j];
+            if (ok) {
+                if (v < stat_min[j]) stat_min[j] = v;
+                if (v > stat_max[j]) stat_max[j] = v;
+                stat_sum[j] += v;
+            }
+        }
+        if (ok) nstat++;
+        sb_printf(&b, "%.10g\n", power * S->ao->hv_scale);
+    }
+    if (!rc) rc = tn_write_file_atomic(S->ctx, S->dir, "pareto.csv", b.s);
+    /* Best by objective, among the simulated designs (front and polished ends). */
+    json_t *root = json_object();
+    for (int j = 0; !rc && j < m; j++) {
+        int best = -1;
+        for (int i = 0; i < nv + polished; i++) {
+            if (vr[i].status) continue;
+            double v = -S->sign[j] * vr[i].outputs[S->obj[j]];
+            if (best < 0 || v > -S->sign[j] * vr[best].outputs[S->obj[j]]) best = i;
+        }
+        char key[128];
+        const char *nm = S->objname[j];
+        const char *us = strrchr(nm, '_');
+        snprintf(key, sizeof key, "best_%.*s", us ? (int)(us - nm) : (int)strlen(nm), nm);
+        json_object_set_new(root, key, best < 0 ? json_null()
+                                                : best_json(S, vx + (size_t)best * dim, &vr[best], best >= nv ? "polished" : "front"));
+    }
+    json_t *ps = json_object();
+    for (int j = 0; j < m; j++) {
+        json_t *o = json_object();
+        json_object_set_new(o, "min", nstat ? json_real(stat_min[j]) : json_null());
+        json_object_set_new(o, "max", nstat ? json_real(stat_max[j]) : json_null());
+        json_object_set_new(o, "mean", nstat ? json_real(stat_sum[j] / nstat) : json_null());
+        json_object_set_new(ps, S->objname[j], o);
+    }
+    json_object_set_new(root, "pareto_stats", ps);
+    json_object_set_new(root, "pareto_stats_source", json_string("simulated front designs"));
+    json_object_set_new(root, "front_size", json_integer(nf));
+    json_object_set_new(root, "verified", json_integer(nv));
+    json_object_set_new(root, "iterations", json_integer(S->niter));
+    tn_samples all;
+    long nsamples = 0, nfailed = 0;
+    if (!rc && tn_store_read(S->st, S->ctx, &all) == 0) {
+        nsamples = all.n;
+        for (int i = 0; i < all.n; i++) nfailed += all.status[i] != 0;
+        tn_samples_free(&all);
+    }
+    json_object_set_new(root, "samples", json_integer(nsamples));
+    json_object_set_new(root, "failed", json_integer(nfailed));
+    json_object_set_new(root, "hv_mW", json_real(S->niter ? S->hist[S->niter - 1].hv : NAN));
+    json_object_set_new(root, "stop_reason", json_string(S->stop_reason[0] ? S->stop_reason : "resumed after the stop"));
+    json_object_set_new(root, "surrogate", json_string(tn_surr_plugin_name(S->surr)));
+    json_object_set_new(root, "seed", json_integer(tn_runtime_study(S->rt)->seed));
+    json_object_set_new(root, "wall_s", json_real(tn_now() - S->t0));
+    char *js = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+    if (!rc) {
+        size_t l = strlen(js);
+        char *j2 = malloc(l + 2);
+        memcpy(j2, js, l);
+        j2[l] = '\n';
+        j2[l + 1] = 0;
+        rc = tn_write_file_atomic(S->ctx, S->dir, "summary.json", j2);
+        free(j2);
+    }
+    free(js);
+    /* sweeps.csv: each variable alone through each best design, predicted (figure 7). */
+    b.n = 0;
+    if (b.s) b.s[0] = 0;
+    sb_printf(&b, "optimum");
+    sb_printf(&b, ",variable,value");
+    for (int j = 0; j < m; j++) sb_printf(&b, ",%s", S->objname[j]);
+    sb_printf(&b, "\n");
+    int np = S->ao->sweep_points;
+    double *sx = malloc((size_t)np * dim * sizeof *sx), *sy = malloc((size_t)np * m * sizeof *sy);
+    const char *keys[TN_MAX_OUTPUTS];
+    for (int j = 0; j < m; j++) keys[j] = NULL;
+    void *it = json_object_iter(root);
+    int nb = 0;
+    for (; it && nb < m; it = json_object_iter_next(root, it))
+        if (strncmp(json_object_iter_key(it), "best_", 5) == 0) keys[nb++] = json_object_iter_key(it);
+    for (int j = 0; !rc && j < nb; j++) {
+        json_t *bj = json_object_get(root, keys[j]);
+        if (!json_is_object(bj)) continue;
+        json_t *dj = json_object_get(bj, "design");
+        double base[TN_MAX_DIM];
+        for (int d = 0; d < dim; d++) base[d] = json_real_value(json_object_get(dj, S->sp->name[d]));
+        for (int v = 0; v < dim && !rc; v++) {
+            for (int p = 0; p < np; p++) {
+                memcpy(sx + (size_t)p * dim, base, (size_t)dim * sizeof(double));
+                double u = (double)p / (np - 1);
+                sx[(size_t)p * dim + v] = S->sp->lo[v] * (1 - u) + S->sp->hi[v] * u;
+            }
+            rc = tn_surr_predict(S->surr, S->ctx, np, sx, sy, NULL, NULL);
+            for (int p = 0; !rc && p < np; p++) {
+                sb_printf(&b, "%s,%s,%.10g", keys[j] + 5, S->sp->name[v], sx[(size_t)p * dim + v]);
+                for (int k = 0; k < m; k++) sb_printf(&b, ",%.10g", sy[(size_t)p * m + k]);
+                sb_printf(&b, "\n");
+            }
+        }
+    }
+    if (!rc) rc = tn_write_file_atomic(S->ctx, S->dir, "sweeps.csv", b.s);
+    if (!rc) {
+        char path[2048];
+        snprintf(path, sizeof path, "%s/surrogate.model", S->dir);
+        rc = tn_surr_save(S->surr, S->ctx, path);
+    }
+    json_decref(root);
+    free(sx);
+    free(sy);
+    free(b.s);
+    free(order);
+    free(simrow);
+    free(pred);
+    free(vidx);
+    free(vx);
+    free(vr);
+    return rc;
+}

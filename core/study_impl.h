@@ -1,0 +1,46 @@
+/* The study's internals, shared by study.c (the loop) and study_final.c (the end). Internal. */
+#ifndef TENTACLE_STUDY_IMPL_H
+#define TENTACLE_STUDY_IMPL_H
+
+#include <tentacle/optimizer.h>
+#include <tentacle/study.h>
+#include <tentacle/surr.h>
+
+typedef struct hist_row {
+    int iteration;
+    int samples;
+    double hv, delta, train_loss, val_loss;
+    int epochs;
+    double wall_s;
+} hist_row;
+
+typedef struct study {
+    const tn_runtime *rt;
+    tn_context *ctx;
+    const char *dir;
+    const tn_space *sp;
+    const tn_active_opts *ao;
+    tn_evaluator *ev;
+    tn_store *st;
+    const tn_output_desc *outs;
+    int nout;
+    int nobj;                         /* the objectives: outputs with objective != 0 */
+    int obj[TN_MAX_OUTPUTS];
+    double sign[TN_MAX_OUTPUTS];      /* minimised value = sign * output */
+    const char *objname[TN_MAX_OUTPUTS];
+    hist_row *hist;
+    int niter, caphist;
+    tn_surr *surr;                    /* the last fit */
+    tn_opt_result front;              /* the last front (minimisation values) */
+    char stop_reason[256];
+    long failed;
+    double t0;
+} study;
+
+/* Predicts a batch of designs as the optimizer's minimisation objectives. */
+int tn_study_objectives(void *user, int n, const double *x, double *f, double *grad);
+
+/* The end of a study: verification, polish, pareto.csv, summary.json, sweeps.csv. */
+int tn_study_finish(study *S);
+
+#endif

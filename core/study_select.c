@@ -1,0 +1,37 @@
+/* The active-learning step's choices: which designs to simulate next, and when to stop. */
+#include <math.h>
+#include <stdlib.h>
+
+#include <gsl/gsl_randist.h>
+
+#include <tentacle/pareto.h>
+#include <tentacle/study.h>
+
+int tn_study_select(const tn_space *s, int nf, const double *x, const double *f, int m, int batch,
+                    const double *sigma, gsl_rng *rng, double *out) {
+    if (nf <= 0 || batch <= 0) return TN_ERR_INVALID;
+    int *idx = malloc((size_t)nf * sizeof *idx);
+    if (!idx) return TN_ERR_NOMEM;
+    int k = tn_pareto_spread(nf, m, f, batch < nf ? batch : nf, idx);
+    if (k <= 0) {
+        free(idx);
+        return k < 0 ? k : TN_ERR_INVALID;
+    }
+    for (int b = 0; b < batch; b++) {
+        const double *src = x + (size_t)idx[b % k] * s->dim;
+        for (int i = 0; i < s->dim; i++) {
+            double v = src[i] + (sigma[i] > 0 ? gsl_ran_gaussian(rng, sigma[i]) : 0.0);
+            out[(size_t)b * s->dim + i] = v < s->lo[i] ? s->lo[i] : (v > s->hi[i] ? s->hi[i] : v);
+        }
+    }
+    free(idx);
+    return 0;
+}
+
+int tn_study_should_stop(int n, const double *hv, double tol, int patience) {
+    if (patience <= 0) return 1;
+    if (n < patience + 1) return 0;
+    for (int i = n - patience; i < n; i++)
+        if (!(fabs(hv[i] - hv[i - 1]) < tol)) return 0;
+    return 1;
+}
