@@ -288,9 +288,13 @@ void tn_samples_free(tn_samples *s) {
     memset(s, 0, sizeof *s);
 }
 
-/* Rows in their deterministic order: by iteration, then by the design (bits), so that the
+/* Rows in their deterministic order: by iteration, then by the design variables, so that the
  * order does not depend on which thread or rank finished first. */
-static const char *order_sql = " FROM samples ORDER BY iteration, x";
+static void order_sql(const tn_store *st, char *buf, size_t size) {
+    size_t k = (size_t)snprintf(buf, size, " FROM samples ORDER BY iteration");
+    for (int i = 0; i < st->dim && k < size; i++) k += (size_t)snprintf(buf + k, size - k, ", \"%s\"", st->names[i]);
+    if (k < size) snprintf(buf + k, size - k, ", x");
+}
 
 int tn_store_read(tn_store *st, tn_context *ctx, tn_samples *out) {
     memset(out, 0, sizeof *out);
@@ -303,7 +307,7 @@ int tn_store_read(tn_store *st, tn_context *ctx, tn_samples *out) {
     k = (size_t)snprintf(sql, sizeof sql, "SELECT id, iteration, status, message");
     for (int i = 0; i < st->dim; i++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", st->names[i]);
     for (int i = 0; i < st->nout; i++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", st->outnames[i]);
-    snprintf(sql + k, sizeof sql - k, "%s", order_sql);
+    order_sql(st, sql + k, sizeof sql - k);
     if (sqlite3_prepare_v2(st->db, sql, -1, &s, NULL) != SQLITE_OK) return db_error(ctx, st, "cannot read");
     out->dim = st->dim;
     out->nout = st->nout;
@@ -376,7 +380,7 @@ int tn_store_export_csv(tn_store *st, tn_context *ctx, const char *path) {
     size_t k = (size_t)snprintf(sql, sizeof sql, "SELECT iteration, status, message, steps, rhs_evals, wall_s");
     for (int i = 0; i < st->dim; i++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", st->names[i]);
     for (int i = 0; i < st->nout; i++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", st->outnames[i]);
-    snprintf(sql + k, sizeof sql - k, "%s", order_sql);
+    order_sql(st, sql + k, sizeof sql - k);
     sqlite3_stmt *s;
     if (sqlite3_prepare_v2(st->db, sql, -1, &s, NULL) != SQLITE_OK) {
         fclose(f);

@@ -28,13 +28,16 @@ target_compile_definitions(tn_testutil PUBLIC
   TN_TEST_BIN="${CMAKE_BINARY_DIR}/bin/tentacle"
   TN_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+if(TN_HAVE_MPI)
+  target_compile_definitions(tn_testutil PUBLIC TN_TEST_MPI=1)
+endif()
 
 file(GLOB TN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 list(SORT TN_TEST_SOURCES)
 foreach(src ${TN_TEST_SOURCES})
   get_filename_component(n ${src} NAME_WE)
   add_executable(${n} ${src})
-  target_link_libraries(${n} PRIVATE tn_testutil m)
+  target_link_libraries(${n} PRIVATE tn_testutil PkgConfig::SQLITE PkgConfig::JANSSON m)
   add_dependencies(${n} tentacle_cli ${TN_FIXTURE_TARGETS})
   string(REPLACE "test_" "" case ${n})
   add_test(NAME ${case} COMMAND ${n})

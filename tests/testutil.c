@@ -36,11 +36,15 @@ int tt_write_file(const char *path, const char *text) {
 
 int tt_run(const char *cmd, char **out, char **err) {
     static int seq = 0;
-    char o[512], e[512], full[8192];
+    char o[512], e[512];
+    size_t fl = strlen(cmd) + 1200;
+    char *full = malloc(fl);
+    if (!full) return -1;
     snprintf(o, sizeof o, "%s/run_%d_%d.out", TN_TEST_TMP, (int)getpid(), seq);
     snprintf(e, sizeof e, "%s/run_%d_%d.err", TN_TEST_TMP, (int)getpid(), seq++);
-    snprintf(full, sizeof full, "( %s ) >'%s' 2>'%s' </dev/null", cmd, o, e);
+    snprintf(full, fl, "( %s ) >'%s' 2>'%s' </dev/null", cmd, o, e);
     int rc = system(full);
+    free(full);
     if (out) *out = tt_read_file(o);
     if (err) *err = tt_read_file(e);
     unlink(o);

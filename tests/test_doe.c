@@ -1,0 +1,170 @@
+/* The design of experiments through the command: the same table whatever the threads (and
+ * MPI ranks), a folder of another configuration refused and left untouched, and a run killed
+ * with SIGKILL part way then resumed ending with the same table as an uninterrupted run. */
+#define _POSIX_C_SOURCE 200809L
+#include <signal.h>
+#include <time.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "testutil.h"
+
+#define SMALL "--set sampler.levels=3 --set model.t_end=5 --set study.progress=false"
+
+/* samples.csv without its wall_s column (the second last), which is a timing. */
+static char *table(const char *dir) {
+    char path[2048];
+    snprintf(path, sizeof path, "%s/samples.csv", dir);
+    char *t = tt_read_file(path);
+    ck_assert_msg(t != NULL, "no %s", path);
+    char *out = malloc(strlen(t) + 1), *o = out;
+    for (char *line = t; *line;) {
+        char *end = strchr(line, '\n');
+        size_t len = end ? (size_t)(end - line) : strlen(line);
+        char *last = NULL, *prev = NULL;
+        for (char *p = line; p < line + len; p++)
+            if (*p == ',') { prev = last; last = p; }
+        if (prev) {
+            memcpy(o, line, (size_t)(prev - line));
+            o += prev - line;
+            memcpy(o, last, (size_t)(line + len - last));
+            o += line + len - last;
+        }
+        *o++ = '\n';
+        line += len + (end ? 1 : 0);
+    }
+    *o = 0;
+    free(t);
+    return out;
+}
+
+static int count_lines(const char *t) {
+    int n = 0;
+    for (; *t; t++) n += *t == '\n';
+    return n;
+}
+
+static void doe(const char *dir, const char *extra, int want_rc) {
+    char cmd[4096], *err = NULL;
+    snprintf(cmd, sizeof cmd, "%s doe " SMALL " %s -o %s", TN_TEST_BIN, extra, dir);
+    int rc = tt_run(cmd, NULL, &err);
+    ck_assert_msg(rc == want_rc, "%s: exit %d: %s", cmd, rc, err ? err : "");
+    free(err);
+}
+
+START_TEST(threads_do_not_change_results) {
+    char a[1024], b[1024];
+    snprintf(a, sizeof a, "%s", tt_tmpdir("doe_t1"));
+    snprintf(b, sizeof b, "%s", tt_tmpdir("doe_t2"));
+    doe(a, "--set study.threads=1", 0);
+    doe(b, "--set study.threads=2", 0);
+    char *ta = table(a), *tb = table(b);
+    ck_assert_int_eq(count_lines(ta), 82);
+    ck_assert_str_eq(ta, tb);
+    free(ta);
+    free(tb);
+}
+END_TEST
+
+START_TEST(refuses_other_configuration) {
+    char a[1024], cmd[4096];
+    snprintf(a, sizeof a, "%s", tt_tmpdir("doe_other"));
+    doe(a, "", 0);
+    char *before = table(a), *err = NULL, *out = NULL;
+    snprintf(cmd, sizeof cmd, "%s doe " SMALL " --set integrator.rtol=1e-6 -o %s", TN_TEST_BIN, a);
+    ck_assert_int_eq(tt_run(cmd, &out, &err), 2);
+    ck_assert_msg(strstr(err, "/study.ini holds another configuration ([integrator] 'rtol = 0.0001' in the folder, 'rtol = 1e-06' now)") != NULL, "%s", err);
+    char *after = table(a);
+    ck_assert_str_eq(before, after);
+    free(before);
+    free(after);
+    free(err);
+    free(out);
+    /* The same configuration again: nothing simulated, nothing lost. */
+    snprintf(cmd, sizeof cmd, "%s doe " SMALL " -o %s", TN_TEST_BIN, a);
+    ck_assert_int_eq(tt_run(cmd, &out, &err), 0);
+    ck_assert_msg(strstr(out, "(0 simulated, 81 already in the store, 0 failed)") != NULL, "%s", out);
+    free(err);
+    free(out);
+}
+END_TEST
+
+START_TEST(kill_and_resume) {
+    const char *big = "--set sampler.levels=5 --set model.t_end=20 --set study.threads=2";
+    char ref[1024], dir[1024], cmd[4096];
+    snprintf(ref, sizeof ref, "%s", tt_tmpdir("doe_ref"));
+    snprintf(dir, sizeof dir, "%s", tt_tmpdir("doe_kill"));
+    doe(ref, big, 0);
+    /* Start the same design, kill it with SIGKILL part way, twice, then resume it. */
+    for (int round = 0; round < 2; round++) {
+        pid_t pid = fork();
+        if (pid == 0) {
+            snprintf(cmd, sizeof cmd, "exec %s doe " SMALL " %s -o %s %s >/dev/null 2>&1", TN_TEST_BIN, big, dir,
+                     round ? "--resume" : "");
+            execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+            _exit(127);
+        }
+        struct timespec ts = { 0, round ? 400000000L : 800000000L };
+        nanosleep(&ts, NULL);
+        kill(pid, SIGKILL);
+        int st;
+        waitpid(pid, &st, 0);
+        ck_assert(WIFSIGNALED(st));
+    }
+    char *err = NULL, *out = NULL;
+    snprintf(cmd, sizeof cmd, "%s doe " SMALL " %s -o %s --resume", TN_TEST_BIN, big, dir);
+    ck_assert_int_eq(tt_run(cmd, &out, &err), 0);
+    long simulated = -1, cached = -1;
+    const char *p = strstr(out, "designs (");
+    ck_assert_ptr_nonnull(p);
+    sscanf(p, "designs (%ld simulated, %ld already", &simulated, &cached);
+    ck_assert_msg(cached > 0 && simulated > 0 && simulated + cached == 625, "the kill fell part way: %s", out);
+    char *tr = table(ref), *tk = table(dir);
+    ck_assert_int_eq(count_lines(tk), 626);
+    ck_assert_str_eq(tr, tk);
+    free(tr);
+    free(tk);
+    free(out);
+    free(err);
+}
+END_TEST
+
+#ifdef TN_TEST_MPI
+START_TEST(mpi_two_ranks) {
+    char a[1024], b[1024], cmd[4096];
+    snprintf(a, sizeof a, "%s", tt_tmpdir("doe_mpi"));
+    snprintf(b, sizeof b, "%s", tt_tmpdir("doe_mpi_threads"));
+    doe(b, "--set study.threads=2", 0);
+    char *err = NULL, *out = NULL;
+    snprintf(cmd, sizeof cmd, "mpirun --allow-run-as-root --oversubscribe -n 2 %s doe " SMALL " -o %s", TN_TEST_BIN, a);
+    int rc = tt_run(cmd, &out, &err);
+    ck_assert_msg(rc == 0, "mpirun: %d: %s", rc, err);
+    ck_assert_msg(strstr(out, "thread x 2 ranks") != NULL, "%s", out);
+    char *ta = table(a), *tb = table(b);
+    ck_assert_str_eq(ta, tb);
+    free(ta);
+    free(tb);
+    free(out);
+    free(err);
+}
+END_TEST
+#endif
+
+static Suite *suite(void) {
+    Suite *s = suite_create("doe");
+    TCase *tc = tcase_create("doe");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, threads_do_not_change_results);
+    tcase_add_test(tc, refuses_other_configuration);
+    tcase_add_test(tc, kill_and_resume);
+#ifdef TN_TEST_MPI
+    tcase_add_test(tc, mpi_two_ranks);
+#endif
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+TT_MAIN(suite)

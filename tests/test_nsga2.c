@@ -1,0 +1,190 @@
+/* The nsga2 optimizer: ZDT1 to 99% of the true hypervolume within 200 x 250, the same seed
+ * giving the same front bit for bit, one eval call per generation, refusals and failures. */
+#include <string.h>
+
+#include <tentacle/instance.h>
+#include <tentacle/optimizer.h>
+#include <tentacle/pareto.h>
+#include <tentacle/registry.h>
+#include <tentacle/testproblems.h>
+
+#include "testutil.h"
+
+static tn_context *ctx;
+static tn_registry *reg;
+
+static void setup(void) {
+    ctx = tn_context_new(42);
+    reg = tn_registry_new();
+    ck_assert_int_ge(tn_registry_scan(reg, ctx, TN_TEST_PLUGIN_DIR), 1);
+}
+
+static void teardown(void) {
+    tn_registry_free(reg);
+    tn_context_free(ctx);
+}
+
+static tn_instance *make(const char *const *kv) {
+    const tn_plugin_desc *d = tn_registry_find(reg, TN_KIND_OPTIMIZER, "nsga2");
+    ck_assert_msg(d != NULL, "nsga2 not found in %s", TN_TEST_PLUGIN_DIR);
+    tn_instance *in = NULL;
+    int rc = tn_instance_create(ctx, d, kv, &in);
+    ck_assert_msg(rc == 0, "%s", tn_errmsg(ctx));
+    return in;
+}
+
+static int run(tn_instance *in, const tn_problem *p, uint64_t seed, tn_opt_result *res) {
+    gsl_rng *r = tn_rng_new(ctx, "optimizer", seed);
+    int rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, ctx, p, r, res);
+    gsl_rng_free(r);
+    return rc;
+}
+
+START_TEST(zdt1_reaches_99_percent) {
+    tn_instance *in = make(NULL); /* the defaults: 200 x 250 */
+    tn_testproblem tp;
+    tn_testproblem_init(&tp, "zdt1", 0);
+    tn_opt_result res;
+    ck_assert_msg(run(in, &tp.problem, 1, &res) == 0, "%s", tn_errmsg(ctx));
+    double hv = tn_pareto_hv(res.n, 2, res.f, tp.ref), truth = tn_testproblem_true_hv(&tp, NULL);
+    ck_assert_msg(hv >= 0.99 * truth, "hv %.6f is %.4f of the true %.6f", hv, hv / truth, truth);
+    ck_assert_int_eq(res.ngen, 251);
+    ck_assert_int_eq(res.evals[0], 200);
+    ck_assert_int_eq(res.evals[250], 200 + 250 * 200);
+    ck_assert_int_eq(tp.evals, 50200);
+    tt_assert_close(res.hv[250], hv, 1e-12); /* the final set is the last rank-0 set */
+    ck_assert(res.hv[250] > res.hv[0]);
+    /* the result: distinct, mutually non-dominated, sorted on f1, inside the box */
+    ck_assert_int_gt(res.n, 150);
+    ck_assert_int_le(res.n, 200);
+    ck_assert_int_eq(res.dim, 30);
+    for (int i = 0; i < res.n; i++) {
+        for (int j = 0; j < 30; j++) ck_assert(res.x[i * 30 + j] >= 0 && res.x[i * 30 + j] <= 1);
+        if (i > 0) ck_assert(res.f[2 * i] > res.f[2 * i - 2] && res.f[2 * i + 1] < res.f[2 * i - 1]);
+        double f[2];
+        tn_testproblem_eval(&tp, 1, res.x + i * 30, f, NULL);
+        ck_assert(f[0] == res.f[2 * i] && f[1] == res.f[2 * i + 1]);
+    }
+    tn_opt_result_free(&res);
+    ck_assert(res.x == NULL && res.n == 0);
+    tn_instance_free(in);
+}
+END_TEST
+
+START_TEST(same_seed_same_front) {
+    const char *kv[] = { "population", "100", "generations", "60", NULL };
+    tn_instance *in = make(kv);
+    tn_testproblem tp;
+    tn_testproblem_init(&tp, "zdt3", 0);
+    tn_opt_result a, b, c;
+    ck_assert_int_eq(run(in, &tp.problem, 7, &a), 0);
+    ck_assert_int_eq(run(in, &tp.problem, 7, &b), 0);
+    ck_assert_int_eq(run(in, &tp.problem, 8, &c), 0);
+    ck_assert_int_eq(a.n, b.n);
+    ck_assert(memcmp(a.x, b.x, (size_t)a.n * 30 * sizeof(double)) == 0);
+    ck_assert(memcmp(a.f, b.f, (size_t)a.n * 2 * sizeof(double)) == 0);
+    ck_assert(memcmp(a.hv, b.hv, (size_t)a.ngen * sizeof(double)) == 0);
+    ck_assert(a.n != c.n || memcmp(a.f, c.f, (size_t)a.n * 2 * sizeof(double)) != 0);
+    tn_opt_result_free(&a);
+    tn_opt_result_free(&b);
+    tn_opt_result_free(&c);
+    tn_instance_free(in);
+}
+END_TEST
+
+START_TEST(refuses_population_not_multiple_of_4) {
+    const tn_plugin_desc *d = tn_registry_find(reg, TN_KIND_OPTIMIZER, "nsga2");
+    const char *kv[] = { "population", "202", NULL };
+    tn_instance *in = NULL;
+    ck_assert_int_eq(tn_instance_create(ctx, d, kv, &in), TN_ERR_INVALID);
+    ck_assert_ptr_null(in);
+    ck_assert_msg(strstr(tn_errmsg(ctx), "population = 202 is not a multiple of 4") != NULL, "%s",
+                  tn_errmsg(ctx));
+    ck_assert_msg(strstr(tn_errmsg(ctx), "use 200 or 204") != NULL, "%s", tn_errmsg(ctx));
+    const char *kv2[] = { "population", "2", NULL };
+    ck_assert_int_ne(tn_instance_create(ctx, d, kv2, &in), 0);
+}
+END_TEST
+
+/* A problem that counts the calls and fails when asked. */
+typedef struct counting {
+    tn_testproblem tp;
+    int calls, fail_at, bad_n;
+    int npop;
+} counting;
+
+static int counting_eval(void *user, int n, const double *x, double *f, double *grad) {
+    counting *c = user;
+    if (n != c->npop) c->bad_n++;
+    if (++c->calls == c->fail_at) return TN_ERR_SOLVER;
+    return tn_testproblem_eval(&c->tp, n, x, f, grad);
+}
+
+START_TEST(one_batch_per_generation) {
+    const char *kv[] = { "population", "40", "generations", "12", "mutation", "0.25", NULL };
+    tn_instance *in = make(kv);
+    counting c = { .npop = 40 };
+    tn_testproblem_init(&c.tp, "dtlz2", 0);
+    tn_problem p = c.tp.problem;
+    p.eval = counting_eval;
+    p.user = &c;
+    tn_opt_result res;
+    ck_assert_int_eq(run(in, &p, 3, &res), 0);
+    ck_assert_int_eq(c.calls, 13);
+    ck_assert_int_eq(c.bad_n, 0);
+    ck_assert_int_eq(res.nobj, 3);
+    ck_assert_int_eq(res.evals[12], 13 * 40);
+    for (int i = 0; i < res.n; i++)
+        for (int k = 0; k < res.n; k++) ck_assert(!tn_pareto_dominates(3, res.f + 3 * k, res.f + 3 * i));
+    tn_opt_result_free(&res);
+    /* without a reference point the history is NaN */
+    p.ref = NULL;
+    c.calls = 0;
+    ck_assert_int_eq(run(in, &p, 3, &res), 0);
+    ck_assert(isnan(res.hv[0]) && isnan(res.hv[12]));
+    tn_opt_result_free(&res);
+    /* a failing evaluation stops the search and says where */
+    c.calls = 0;
+    c.fail_at = 4;
+    ck_assert_int_eq(run(in, &p, 3, &res), TN_ERR_SOLVER);
+    ck_assert_msg(strstr(tn_errmsg(ctx), "generation 3") != NULL, "%s", tn_errmsg(ctx));
+    ck_assert(res.x == NULL && res.n == 0);
+    tn_instance_free(in);
+}
+END_TEST
+
+START_TEST(three_objectives) {
+    const char *kv[] = { "population", "100", "generations", "100", NULL };
+    tn_instance *in = make(kv);
+    tn_testproblem tp;
+    tn_testproblem_init(&tp, "dtlz2", 0);
+    tn_opt_result res;
+    ck_assert_int_eq(run(in, &tp.problem, 5, &res), 0);
+    double hv = tn_pareto_hv(res.n, 3, res.f, tp.ref), truth = tn_testproblem_true_hv(&tp, NULL);
+    ck_assert_msg(hv > 0.8 * truth, "DTLZ2 hv %.4f of the true", hv / truth);
+    /* near the unit sphere on average */
+    double mean = 0.0;
+    for (int i = 0; i < res.n; i++) {
+        const double *f = res.f + 3 * i;
+        mean += sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) / res.n;
+    }
+    ck_assert_msg(mean >= 1.0 && mean < 1.05, "mean radius %g", mean);
+    tn_opt_result_free(&res);
+    tn_instance_free(in);
+}
+END_TEST
+
+static Suite *nsga2_suite(void) {
+    Suite *s = suite_create("nsga2");
+    TCase *c = tcase_create("nsga2");
+    tcase_add_checked_fixture(c, setup, teardown);
+    tcase_add_test(c, zdt1_reaches_99_percent);
+    tcase_add_test(c, same_seed_same_front);
+    tcase_add_test(c, refuses_population_not_multiple_of_4);
+    tcase_add_test(c, one_batch_per_generation);
+    tcase_add_test(c, three_objectives);
+    suite_add_tcase(s, c);
+    return s;
+}
+
+TT_MAIN(nsga2_suite)
