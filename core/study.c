@@ -27,19 +27,28 @@ int tn_study_objectives(void *user, int n, const double *x, double *f, double *g
     return 0;
 }
 
-static int write_history(study *S) {
-    size_t cap = 200 + (size_t)S->niter * 200, len = 0;
+/* The history as CSV, with doubles to prec significant digits. */
+static char *history_text(const study *S, int prec) {
+    size_t cap = 200 + (size_t)S->niter * 300, len = 0;
     char *buf = malloc(cap);
-    if (!buf) return tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    if (!buf) return NULL;
     len += (size_t)snprintf(buf, cap, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,epochs,wall_s\n");
     for (int i = 0; i < S->niter; i++) {
         const hist_row *h = &S->hist[i];
-        len += (size_t)snprintf(buf + len, cap - len, "%d,%d,%.10g,%.10g,%.10g,%.10g,%d,%.4f\n", h->iteration, h->samples,
-                                h->hv, h->delta, h->train_loss, h->val_loss, h->epochs, h->wall_s);
+        len += (size_t)snprintf(buf + len, cap - len, "%d,%d,%.*g,%.*g,%.*g,%.*g,%d,%.4f\n", h->iteration, h->samples,
+                                prec, h->hv, prec, h->delta, prec, h->train_loss, prec, h->val_loss, h->epochs, h->wall_s);
     }
-    int rc = tn_write_file_atomic(S->ctx, S->dir, "history.csv", buf);
-    if (!rc) rc = tn_store_meta_set(S->st, S->ctx, "history", buf);
-    free(buf);
+    return buf;
+}
+
+/* history.csv for people, and the same at full precision in the store for --resume. */
+static int write_history(study *S) {
+    char *text = history_text(S, 10), *exact = history_text(S, 17);
+    int rc = (!text || !exact) ? tn_error(S->ctx, TN_ERR_NOMEM, "out of memory") : 0;
+    if (!rc) rc = tn_write_file_atomic(S->ctx, S->dir, "history.csv", text);
+    if (!rc) rc = tn_store_meta_set(S->st, S->ctx, "history", exact);
+    free(text);
+    free(exact);
     return rc;
 }
 
