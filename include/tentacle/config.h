@@ -41,7 +41,8 @@ TN_API int tn_config_set(tn_config *cfg, tn_context *ctx, const char *assignment
 /** The number of entries. */
 TN_API int tn_config_count(const tn_config *cfg);
 
-/** The i-th entry, in the order read (overrides replace the value in place). */
+/** The i-th entry, in the order read (overrides replace the value in place). The pointer is
+ * valid until the configuration next changes. */
 TN_API const tn_config_entry *tn_config_at(const tn_config *cfg, int i);
 
 /** The entry for section.key, or NULL. */

@@ -1,0 +1,284 @@
+/* One simulation: a model, a waveform and an integrator instantiated from the runtime, run on
+ * design points (sim.h). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tentacle/integrator.h"
+#include "tentacle/sim.h"
+
+struct tn_sim {
+    const tn_runtime *rt;
+    tn_context *ctx;
+    tn_instance *model, *wave, *integ;
+    const tn_model_ops *mops;
+    const tn_waveform_ops *wops;
+    const tn_integrator_ops *iops;
+    int nmodel, dim;
+    double timeout, deadline;
+    unsigned long nrhs;
+    int stop;        /* TN_ERR_TIMEOUT or TN_ERR_INTERRUPTED once requested */
+    double *y;
+    int ycap;
+    /* observation schedule of the current solve */
+    const double *tobs;
+    int nobs;
+    /* time series: merged times, the model's observation index (or -1) and a row flag */
+    double *tm;
+    int *tm_obs;
+    char *tm_row;
+    int tm_cap;
+    FILE *csv;
+    double row[64];
+    int ncols;
+    int series_err;
+};
+
+static int sim_rhs(void *user, double t, const double *y, double *ydot) {
+    tn_sim *s = user;
+    if ((++s->nrhs & 63u) == 0) {
+        if (s->timeout > 0 && tn_now() > s->deadline) {
+            s->stop = TN_ERR_TIMEOUT;
+            return TN_ERR_TIMEOUT;
+        }
+        if (tn_interrupted()) {
+            s->stop = TN_ERR_INTERRUPTED;
+            return TN_ERR_INTERRUPTED;
+        }
+    }
+    return s->mops->rhs(s->model->state, t, y, ydot);
+}
+
+static int sim_jac(void *user, double t, const double *y, const double *f, double *J, int ld) {
+    tn_sim *s = user;
+    return s->mops->jac(s->model->state, t, y, f, J, ld);
+}
+
+static int sim_observe(void *user, int k, double t, const double *y) {
+    tn_sim *s = user;
+    return s->mops->observe(s->model->state, k, t, y);
+}
+
+static int write_row(tn_sim *s, double t, const double *y) {
+    int r = s->mops->series(s->model->state, t, y, s->row);
+    if (r) return r;
+    fprintf(s->csv, "%.9g", t);
+    for (int i = 0; i < s->ncols; i++) fprintf(s->csv, ",%.9g", s->row[i]);
+    fputc('\n', s->csv);
+    return 0;
+}
+
+static int series_observe(void *user, int k, double t, const double *y) {
+    tn_sim *s = user;
+    int r = 0;
+    if (s->tm_obs[k] >= 0) r = s->mops->observe(s->model->state, s->tm_obs[k], t, y);
+    if (!r && s->tm_row[k]) r = write_row(s, t, y);
+    return r;
+}
+
+int tn_sim_new_with(const tn_runtime *rt, tn_context *ctx, const char *integrator,
+                    const char *const *kv, tn_sim **out) {
+    *out = NULL;
+    tn_sim *s = calloc(1, sizeof *s);
+    if (!s) return tn_error(ctx, TN_ERR_NOMEM, "no memory for a simulator");
+    s->rt = rt;
+    s->ctx = ctx;
+    int r = tn_runtime_instance(rt, ctx, TN_KIND_MODEL, &s->model);
+    if (!r) r = tn_runtime_instance(rt, ctx, TN_KIND_WAVEFORM, &s->wave);
+    if (!r) {
+        if (integrator || kv)
+            r = tn_runtime_instance_named(rt, ctx, TN_KIND_INTEGRATOR,
+                                          integrator ? integrator
+                                                     : tn_runtime_plugin(rt, TN_KIND_INTEGRATOR)->name,
+                                          kv, &s->integ);
+        else
+            r = tn_runtime_instance(rt, ctx, TN_KIND_INTEGRATOR, &s->integ);
+    }
+    if (r) {
+        tn_sim_free(s);
+        return r;
+    }
+    s->mops = s->model->ops;
+    s->wops = s->wave->ops;
+    s->iops = s->integ->ops;
+    const tn_space *sp = tn_runtime_space(rt);
+    s->nmodel = sp->nmodel;
+    s->dim = sp->dim;
+    const tn_study_opts *st = tn_runtime_study(rt);
+    s->timeout = st ? st->sim_timeout : 0;
+    if (s->mops->n_outputs < 1 || s->mops->n_outputs > TN_MAX_OUTPUTS) {
+        r = tn_error(ctx, TN_ERR_PLUGIN, "model %s declares %d outputs, expected 1 to %d",
+                     s->model->desc->name, s->mops->n_outputs, TN_MAX_OUTPUTS);
+        tn_sim_free(s);
+        return r;
+    }
+    *out = s;
+    return 0;
+}
+
+int tn_sim_new(const tn_runtime *rt, tn_context *ctx, tn_sim **out) {
+    return tn_sim_new_with(rt, ctx, NULL, NULL, out);
+}
+
+void tn_sim_free(tn_sim *s) {
+    if (!s) return;
+    tn_instance_free(s->integ);
+    tn_instance_free(s->model);
+    tn_instance_free(s->wave);
+    free(s->y);
+    free(s->tm);
+    free(s->tm_obs);
+    free(s->tm_row);
+    free(s);
+}
+
+const tn_output_desc *tn_sim_outputs(const tn_sim *s, int *n) {
+    if (n) *n = s->mops->n_outputs;
+    return s->mops->outputs;
+}
+
+static int fail(tn_sim *s, tn_sim_result *res, int status) {
+    res->status = status;
+    snprintf(res->message, sizeof res->message, "%s", tn_errmsg(s->ctx));
+    for (int i = 0; i < res->n_outputs; i++) res->outputs[i] = NAN;
+    return status;
+}
+
+/* Builds the merged schedule of the model's observations and npoints uniform rows. */
+static int build_schedule(tn_sim *s, const tn_ode_shape *sh, int npoints) {
+    int cap = sh->nobs + npoints;
+    if (cap > s->tm_cap) {
+        double *tm = realloc(s->tm, (size_t)cap * sizeof *tm);
+        if (tm) s->tm = tm;
+        int *to = realloc(s->tm_obs, (size_t)cap * sizeof *to);
+        if (to) s->tm_obs = to;
+        char *tr = realloc(s->tm_row, (size_t)cap);
+        if (tr) s->tm_row = tr;
+        if (!tm || !to || !tr) return tn_error(s->ctx, TN_ERR_NOMEM, "no memory for %d output times", cap);
+        s->tm_cap = cap;
+    }
+    double span = sh->t1 - sh->t0, eps = 1e-12 * fabs(span);
+    int i = 0, k = 1, m = 0; /* row 0 (t0) is written before the solve */
+    while (i < sh->nobs || k < npoints) {
+        double tr = k < npoints ? sh->t0 + span * k / (npoints - 1) : INFINITY;
+        double to = i < sh->nobs ? sh->tobs[i] : INFINITY;
+        if (fabs(tr - to) <= eps) {
+            s->tm[m] = to; s->tm_obs[m] = i++; s->tm_row[m] = 1; k++;
+        } else if (to < tr) {
+            s->tm[m] = to; s->tm_obs[m] = i++; s->tm_row[m] = 0;
+        } else {
+            s->tm[m] = tr; s->tm_obs[m] = -1; s->tm_row[m] = 1; k++;
+        }
+        m++;
+    }
+    return m;
+}
+
+static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_result *res) {
+    memset(res, 0, sizeof *res);
+    res->n_outputs = s->mops->n_outputs;
+    double t_start = tn_now();
+    s->deadline = t_start + s->timeout;
+    s->nrhs = 0;
+    s->stop = 0;
+    tn_error_clear(s->ctx);
+    int r = s->wops->setup(s->wave->state, s->ctx, design + s->nmodel);
+    if (r) {
+        tn_error_prefix(s->ctx, "waveform %s", s->wave->desc->name);
+        return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
+    }
+    tn_waveform_ref wref = { s->wops, s->wave->state };
+    tn_ode_shape sh;
+    memset(&sh, 0, sizeof sh);
+    sh.jac_mu = sh.jac_ml = -1;
+    r = s->mops->setup(s->model->state, s->ctx, design, wref, &sh);
+    if (r) return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
+    if (sh.neq < 1 || sh.nobs < 1 || !sh.tobs || !(sh.t1 > sh.t0)) {
+        tn_error(s->ctx, TN_ERR_PLUGIN, "model %s: setup gave neq = %d, nobs = %d, span [%g, %g]",
+                 s->model->desc->name, sh.neq, sh.nobs, sh.t0, sh.t1);
+        return fail(s, res, TN_ERR_PLUGIN);
+    }
+    if (sh.neq > s->ycap) {
+        double *y = realloc(s->y, (size_t)sh.neq * sizeof *y);
+        if (!y) {
+            tn_error(s->ctx, TN_ERR_NOMEM, "no memory for %d equations", sh.neq);
+            return fail(s, res, TN_ERR_NOMEM);
+        }
+        s->y = y;
+        s->ycap = sh.neq;
+    }
+    r = s->mops->initial(s->model->state, s->y);
+    if (r) {
+        tn_error(s->ctx, r < 0 ? r : TN_ERR_INVALID, "model %s: initial state failed", s->model->desc->name);
+        return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
+    }
+    tn_ode ode = { sh.neq, s, sim_rhs, s->mops->jac ? sim_jac : NULL, sh.jac_mu, sh.jac_ml };
+    tn_integ_stats st;
+    memset(&st, 0, sizeof st);
+    if (csv) {
+        if (!s->mops->series || !s->mops->series_columns) {
+            tn_error(s->ctx, TN_ERR_UNSUPPORTED, "model %s has no time series", s->model->desc->name);
+            return fail(s, res, TN_ERR_UNSUPPORTED);
+        }
+        if (npoints <= 0) npoints = (int)lround(1000.0 * (sh.t1 - sh.t0));
+        if (npoints < 2) npoints = 2;
+        s->csv = csv;
+        s->ncols = 0;
+        fputs("t", csv);
+        for (const char *const *c = s->mops->series_columns; *c && s->ncols < 64; c++, s->ncols++)
+            fprintf(csv, ",%s", *c);
+        fputc('\n', csv);
+        r = write_row(s, sh.t0, s->y);
+        int m = r ? r : build_schedule(s, &sh, npoints);
+        if (m < 0) return fail(s, res, m);
+        r = s->iops->solve(s->integ->state, s->ctx, &ode, sh.t0, s->y, m, s->tm, series_observe, s,
+                           &st);
+    } else {
+        r = s->iops->solve(s->integ->state, s->ctx, &ode, sh.t0, s->y, sh.nobs, sh.tobs, sim_observe,
+                           s, &st);
+    }
+    res->steps = st.steps;
+    res->rhs_evals = st.rhs_evals;
+    res->jac_evals = st.jac_evals;
+    res->t_reached = st.t_reached;
+    if (r) {
+        if (s->stop == TN_ERR_TIMEOUT) {
+            r = tn_error(s->ctx, TN_ERR_TIMEOUT,
+                         "simulation exceeded the wall-time limit sim_timeout = %g s at t = %g s",
+                         s->timeout, st.t_reached);
+        } else if (s->stop == TN_ERR_INTERRUPTED) {
+            r = tn_error(s->ctx, TN_ERR_INTERRUPTED, "simulation interrupted at t = %g s", st.t_reached);
+        } else if (r > 0) {
+            r = tn_error(s->ctx, TN_ERR_SOLVER, "the observer stopped the integration at t = %g s",
+                         st.t_reached);
+        }
+        res->wall_s = tn_now() - t_start;
+        return fail(s, res, r);
+    }
+    r = s->mops->finish(s->model->state, s->ctx, res->outputs);
+    res->wall_s = tn_now() - t_start;
+    if (r) return fail(s, res, r < 0 ? r : TN_ERR);
+    for (int i = 0; i < res->n_outputs; i++) {
+        if (!isfinite(res->outputs[i])) {
+            tn_error(s->ctx, TN_ERR_NONFINITE, "output %s is %g (not finite)",
+                     s->mops->outputs[i].name, res->outputs[i]);
+            return fail(s, res, TN_ERR_NONFINITE);
+        }
+    }
+    res->t_reached = sh.t1;
+    return 0;
+}
+
+int tn_sim_run(tn_sim *s, const double *design, tn_sim_result *res) {
+    return run(s, design, 0, NULL, res);
+}
+
+int tn_sim_series(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_result *res) {
+    if (!csv) {
+        memset(res, 0, sizeof *res);
+        tn_error(s->ctx, TN_ERR_INVALID, "no file for the time series");
+        return fail(s, res, TN_ERR_INVALID);
+    }
+    return run(s, design, npoints, csv, res);
+}

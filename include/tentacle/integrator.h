@@ -1,0 +1,48 @@
+/* tentacle: the integrator kind. An integrator integrates an ODE from t0 to t1, stops at the
+ * requested times and returns its statistics. */
+#ifndef TENTACLE_INTEGRATOR_H
+#define TENTACLE_INTEGRATOR_H
+
+#include "tentacle/plugin.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** The ODE as an integrator sees it. rhs and jac follow tn_model_ops. */
+typedef struct tn_ode {
+    int neq;
+    void *user;
+    int (*rhs)(void *user, double t, const double *y, double *ydot);
+    int (*jac)(void *user, double t, const double *y, const double *f, double *J, int ld); /* or NULL */
+    int jac_mu, jac_ml; /* -1 if dense */
+} tn_ode;
+
+/** Called at each requested output time; a nonzero return stops the integration with it. */
+typedef int (*tn_ode_observer)(void *user, int k, double t, const double *y);
+
+typedef struct tn_integ_stats {
+    long steps;
+    long rhs_evals;
+    long jac_evals;
+    long lin_setups;
+    long err_fails;
+    long nonlin_fails;
+    double last_step;
+    double t_reached;  /* where it stopped, for failures */
+} tn_integ_stats;
+
+typedef struct tn_integrator_ops {
+    size_t struct_size; /* sizeof(tn_integrator_ops) */
+    /** Integrates from t0 with y (overwritten with the final state) through nout increasing
+     * output times, calling observe at each. On failure returns a negative status with the
+     * solver's message and the time reached in ctx, and fills stats as far as it got. */
+    int (*solve)(void *self, tn_context *ctx, const tn_ode *ode, double t0, double *y,
+                 int nout, const double *tout, tn_ode_observer observe, void *obs_user,
+                 tn_integ_stats *stats);
+} tn_integrator_ops;
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,60 @@
+/* tentacle: the model kind. A model turns a design point and a waveform into an ODE: its size,
+ * initial state and right-hand side, an optional Jacobian, and the outputs at the end. */
+#ifndef TENTACLE_MODEL_H
+#define TENTACLE_MODEL_H
+
+#include "tentacle/plugin.h"
+#include "tentacle/waveform.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** An output of a simulation. objective: +1 to maximise, -1 to minimise, 0 reported only. */
+typedef struct tn_output_desc {
+    const char *name;  /* "thrust_mN" */
+    const char *unit;  /* "mN" */
+    int objective;
+} tn_output_desc;
+
+#define TN_MAX_OUTPUTS 8
+
+/** What setup tells the integrator: the size, the span, the times at which the model wants to
+ * observe the state (strictly increasing, within (t0, t1]), and the Jacobian's band. */
+typedef struct tn_ode_shape {
+    int neq;
+    double t0, t1;
+    int nobs;            /* number of observation times */
+    const double *tobs;  /* owned by the model, valid until the next setup */
+    int jac_mu, jac_ml;  /* the Jacobian's upper and lower bandwidths; -1 if dense */
+} tn_ode_shape;
+
+typedef struct tn_model_ops {
+    size_t struct_size; /* sizeof(tn_model_ops) */
+    const tn_output_desc *outputs; /* n_outputs entries */
+    int n_outputs;
+    /** Prepares for one design: vars holds the model's design variables in the order of its
+     * descriptor's design table. Fills shape. */
+    int (*setup)(void *self, tn_context *ctx, const double *vars, tn_waveform_ref wave,
+                 tn_ode_shape *shape);
+    /** The initial state at shape.t0. */
+    int (*initial)(void *self, double *y0);
+    /** dy/dt. 0, TN_RETRY (positive: recoverable, the integrator retries a smaller step) or a
+     * negative status. Hot path: no allocation, no error formatting on success. */
+    int (*rhs)(void *self, double t, const double *y, double *ydot);
+    /** Optional (NULL): the Jacobian df/dy, written by the model into a column-major dense
+     * matrix J with leading dimension ld (ld >= neq); zero it first is the caller's job. */
+    int (*jac)(void *self, double t, const double *y, const double *f, double *J, int ld);
+    /** Called at each observation time with the state. */
+    int (*observe)(void *self, int k, double t, const double *y);
+    /** The outputs (n_outputs values) after the last observation. */
+    int (*finish)(void *self, tn_context *ctx, double *outputs);
+    /** Optional: the columns of a time-series row (ends with NULL) and a row at (t, y). */
+    const char *const *series_columns;
+    int (*series)(void *self, double t, const double *y, double *row);
+} tn_model_ops;
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,288 @@
+/* CVODE integrators: cvode-bdf (variable-order BDF, for stiff problems: the default) and
+ * cvode-adams (Adams-Moulton). Both solve their implicit equations by Newton's method with a
+ * dense or banded direct solver; the Jacobian is a difference quotient (dense or banded) or
+ * the model's analytic one. One SUNContext and one CVODE memory per instance, re-initialised
+ * (CVodeReInit) from one solve to the next of the same size and kind. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_band.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <tentacle/integrator.h>
+
+enum { JAC_DQ_DENSE = 0, JAC_DQ_BAND = 1, JAC_ANALYTIC = 2, JAC_ANALYTIC_BAND = 3, JAC_AUTO = 4 };
+static const char *const jac_choices[] = { "dq-dense", "dq-band", "analytic", "analytic-band",
+                                           "auto", NULL };
+
+/* auto: the model's analytic Jacobian when it has one, else the dense difference quotient. */
+static int jac_kind(int option, const tn_ode *ode) {
+    if (option != JAC_AUTO) return option;
+    if (!ode->jac) return JAC_DQ_DENSE;
+    return ode->jac_mu >= 0 && ode->jac_ml >= 0 ? JAC_ANALYTIC_BAND : JAC_ANALYTIC;
+}
+
+typedef struct cv {
+    /* options */
+    double rtol, atol, max_step;
+    int max_steps, jacobian, max_order;
+    /* set by the descriptor's init */
+    int lmm;
+    const char *name;
+    /* SUNDIALS objects, kept across solves */
+    SUNContext sun;
+    void *mem;
+    N_Vector y;
+    SUNMatrix A;
+    SUNLinearSolver LS;
+    int neq, jac_kind, mu, ml;
+    double *scratch; /* analytic-band: the model's dense Jacobian, neq x neq */
+    /* the current solve */
+    const tn_ode *ode;
+    int rhs_status;
+    char msg[512];
+} cv;
+
+static const tn_option cv_opts[] = {
+    TN_OPT_DOUBLE_(cv, rtol, "rtol", "1e-4", 1e-14, 1, NULL, "relative tolerance"),
+    TN_OPT_DOUBLE_(cv, atol, "atol", "1e-6", 1e-300, 1e10, NULL, "absolute tolerance"),
+    TN_OPT_DOUBLE_(cv, max_step, "max_step", "0", 0, INFINITY, "s", "largest step; 0: no limit"),
+    TN_OPT_INT_(cv, max_steps, "max_steps", "1000000", 1, 2000000000,
+                "budget of steps for one whole solve"),
+    TN_OPT_ENUM_(cv, jacobian, "jacobian", "auto", jac_choices,
+                 "Newton matrix: difference quotient (dense or banded), the model's analytic "
+                 "Jacobian (dense, or restricted to the model's band), or auto: analytic-band, "
+                 "else analytic, else dq-dense, as the model allows"),
+    TN_OPT_INT_(cv, max_order, "max_order", "0", 0, 12,
+                "largest method order; 0: CVODE's (5 for BDF, 12 for Adams)"),
+    TN_OPT_END };
+
+static void cv_release(cv *s) {
+    if (s->mem) CVodeFree(&s->mem);
+    if (s->LS) SUNLinSolFree(s->LS);
+    if (s->A) SUNMatDestroy(s->A);
+    if (s->y) N_VDestroy(s->y);
+    free(s->scratch);
+    s->scratch = NULL;
+    s->mem = NULL;
+    s->LS = NULL;
+    s->A = NULL;
+    s->y = NULL;
+    s->neq = 0;
+}
+
+static int init_common(cv *s, tn_context *ctx, int lmm, const char *name) {
+    s->lmm = lmm;
+    s->name = name;
+    if (SUNContext_Create(NULL, &s->sun) != 0)
+        return tn_error(ctx, TN_ERR_NOMEM, "%s: SUNContext_Create failed", name);
+    return 0;
+}
+static int bdf_init(void *self, tn_context *ctx) { return init_common(self, ctx, CV_BDF, "cvode-bdf"); }
+static int adams_init(void *self, tn_context *ctx) { return init_common(self, ctx, CV_ADAMS, "cvode-adams"); }
+
+static void cv_fini(void *self) {
+    cv *s = self;
+    cv_release(s);
+    if (s->sun) SUNContext_Free(&s->sun);
+}
+
+static int cv_rhs(realtype t, N_Vector y, N_Vector ydot, void *user) {
+    cv *s = user;
+    int r = s->ode->rhs(s->ode->user, t, NV_DATA_S(y), NV_DATA_S(ydot));
+    if (r == 0) return 0;
+    if (r > 0) return 1;
+    s->rhs_status = r;
+    return -1;
+}
+
+static int cv_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
+                  N_Vector t2, N_Vector t3) {
+    cv *s = user;
+    (void)t1; (void)t2; (void)t3;
+    SUNMatZero(J);
+    int r = s->ode->jac(s->ode->user, t, NV_DATA_S(y), NV_DATA_S(fy), SUNDenseMatrix_Data(J),
+                        (int)SUNDenseMatrix_Rows(J));
+    if (r == 0) return 0;
+    if (r > 0) return 1;
+    s->rhs_status = r;
+    return -1;
+}
+
+/* analytic-band: the model writes its dense Jacobian; the band is copied out of it. */
+static int cv_jac_band(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
+                   N_Vector t2, N_Vector t3) {
+    cv *s = user;
+    (void)t1; (void)t2; (void)t3;
+    int n = s->neq;
+    memset(s->scratch, 0, (size_t)n * (size_t)n * sizeof(double));
+    int r = s->ode->jac(s->ode->user, t, NV_DATA_S(y), NV_DATA_S(fy), s->scratch, n);
+    if (r) {
+        if (r > 0) return 1;
+        s->rhs_status = r;
+        return -1;
+    }
+    SUNMatZero(J);
+    for (int j = 0; j < n; j++) {
+        int lo = j - s->mu < 0 ? 0 : j - s->mu, hi = j + s->ml > n - 1 ? n - 1 : j + s->ml;
+        realtype *col = SUNBandMatrix_Column(J, j);
+        for (int i = lo; i <= hi; i++) SM_COLUMN_ELEMENT_B(col, i, j) = s->scratch[(size_t)j * n + i];
+    }
+    return 0;
+}
+
+static void cv_errh(int code, const char *module, const char *function, char *msg, void *user) {
+    cv *s = user;
+    (void)code; (void)module;
+    snprintf(s->msg, sizeof s->msg, "%s: %s", function, msg);
+}
+
+/* Creates the CVODE memory for this ODE's size and Jacobian kind. */
+static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const double *y0) {
+    int kind = jac_kind(s->jacobian, ode);
+    int mu = ode->jac_mu, ml = ode->jac_ml;
+    if ((kind == JAC_ANALYTIC || kind == JAC_ANALYTIC_BAND) && !ode->jac)
+        return tn_error(ctx, TN_ERR_UNSUPPORTED,
+                        "%s: jacobian = analytic, but the model has no Jacobian; "
+                        "use jacobian = dq-dense or dq-band", s->name);
+    if (kind == JAC_ANALYTIC_BAND && (mu < 0 || ml < 0))
+        return tn_error(ctx, TN_ERR_UNSUPPORTED,
+                        "%s: jacobian = analytic-band, but the model declares no band; "
+                        "use jacobian = analytic", s->name);
+    if ((kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) && (mu < 0 || ml < 0))
+        mu = ml = ode->neq - 1;
+    cv_release(s);
+    s->y = N_VNew_Serial(ode->neq, s->sun);
+    if (!s->y) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for %d equations", s->name, ode->neq);
+    memcpy(NV_DATA_S(s->y), y0, (size_t)ode->neq * sizeof(double));
+    s->mem = CVodeCreate(s->lmm, s->sun);
+    if (!s->mem) return tn_error(ctx, TN_ERR_NOMEM, "%s: CVodeCreate failed", s->name);
+    CVodeSetErrHandlerFn(s->mem, cv_errh, s);
+    int f = CVodeInit(s->mem, cv_rhs, t0, s->y);
+    if (!f) f = CVodeSStolerances(s->mem, s->rtol, s->atol);
+    if (!f) f = CVodeSetUserData(s->mem, s);
+    if (kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) {
+        s->A = SUNBandMatrix(ode->neq, mu, ml, s->sun);
+        s->LS = s->A ? SUNLinSol_Band(s->y, s->A, s->sun) : NULL;
+    } else {
+        s->A = SUNDenseMatrix(ode->neq, ode->neq, s->sun);
+        s->LS = s->A ? SUNLinSol_Dense(s->y, s->A, s->sun) : NULL;
+    }
+    if (!s->LS) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the linear solver", s->name);
+    if (!f) f = CVodeSetLinearSolver(s->mem, s->LS, s->A);
+    if (!f && kind == JAC_ANALYTIC) f = CVodeSetJacFn(s->mem, cv_jac);
+        if (!f && kind == JAC_ANALYTIC_BAND) {
+            s->scratch = malloc((size_t)ode->neq * (size_t)ode->neq * sizeof(double));
+            if (!s->scratch) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the Jacobian", s->name);
+            f = CVodeSetJacFn(s->mem, cv_jac_band);
+        }
+    if (!f && s->max_step > 0) f = CVodeSetMaxStep(s->mem, s->max_step);
+    if (!f && s->max_order > 0) f = CVodeSetMaxOrd(s->mem, s->max_order);
+    if (f) {
+        char *nm = CVodeGetReturnFlagName(f);
+        int r = tn_error(ctx, TN_ERR_SOLVER, "%s: setting up CVODE failed with %s: %s", s->name,
+                         nm ? nm : "?", s->msg);
+        free(nm);
+        cv_release(s);
+        return r;
+    }
+    s->neq = ode->neq;
+    s->jac_kind = kind;
+    s->mu = mu;
+    s->ml = ml;
+    return 0;
+}
+
+static void cv_stats(cv *s, tn_integ_stats *st) {
+    long v = 0, w = 0;
+    realtype h = 0, t = 0;
+    CVodeGetNumSteps(s->mem, &v); st->steps = v;
+    CVodeGetNumRhsEvals(s->mem, &v); CVodeGetNumLinRhsEvals(s->mem, &w); st->rhs_evals = v + w;
+    CVodeGetNumJacEvals(s->mem, &v); st->jac_evals = v;
+    CVodeGetNumLinSolvSetups(s->mem, &v); st->lin_setups = v;
+    CVodeGetNumErrTestFails(s->mem, &v); st->err_fails = v;
+    CVodeGetNumNonlinSolvConvFails(s->mem, &v); st->nonlin_fails = v;
+    CVodeGetLastStep(s->mem, &h); st->last_step = h;
+    CVodeGetCurrentTime(s->mem, &t); st->t_reached = t;
+}
+
+static int cv_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, double *y,
+                    int nout, const double *tout, tn_ode_observer observe, void *obs_user,
+                    tn_integ_stats *stats) {
+    cv *s = self;
+    memset(stats, 0, sizeof *stats);
+    stats->t_reached = t0;
+    s->ode = ode;
+    s->rhs_status = 0;
+    s->msg[0] = 0;
+    int mu = ode->jac_mu, ml = ode->jac_ml, kind = jac_kind(s->jacobian, ode);
+    if ((kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) && (mu < 0 || ml < 0))
+        mu = ml = ode->neq - 1;
+    int r;
+    if (s->mem && s->neq == ode->neq && s->jac_kind == kind &&
+        ((kind != JAC_DQ_BAND && kind != JAC_ANALYTIC_BAND) || (s->mu == mu && s->ml == ml))) {
+        memcpy(NV_DATA_S(s->y), y, (size_t)ode->neq * sizeof(double));
+        r = CVodeReInit(s->mem, t0, s->y);
+        if (r) return tn_error(ctx, TN_ERR_SOLVER, "%s: CVodeReInit failed: %s", s->name, s->msg);
+    } else if ((r = cv_create(s, ctx, ode, t0, y)) != 0) {
+        return r;
+    }
+    double t = t0;
+    for (int k = 0; k < nout; k++) {
+        long done = 0;
+        CVodeGetNumSteps(s->mem, &done);
+        CVodeSetMaxNumSteps(s->mem, s->max_steps - done > 0 ? s->max_steps - done : 1);
+        int f = CVode(s->mem, tout[k], s->y, &t, CV_NORMAL);
+        if (f < 0) {
+            cv_stats(s, stats);
+            stats->t_reached = t;
+            char *nm = CVodeGetReturnFlagName(f);
+            int st = f == CV_TOO_MUCH_WORK ? TN_ERR_BUDGET
+                   : (f == CV_RHSFUNC_FAIL || f == CV_LSETUP_FAIL) && s->rhs_status < 0 ? s->rhs_status
+                   : TN_ERR_SOLVER;
+            if (f == CV_TOO_MUCH_WORK)
+                r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: the budget of max_steps = %d "
+                             "steps is spent", s->name, nm ? nm : "?", t, s->max_steps);
+            else
+                r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: %s", s->name,
+                             nm ? nm : "?", t, s->msg[0] ? s->msg : "no message");
+            free(nm);
+            return r;
+        }
+        if (observe) {
+            int o = observe(obs_user, k, t, NV_DATA_S(s->y));
+            if (o) {
+                cv_stats(s, stats);
+                memcpy(y, NV_DATA_S(s->y), (size_t)ode->neq * sizeof(double));
+                return o;
+            }
+        }
+    }
+    cv_stats(s, stats);
+    stats->t_reached = t;
+    memcpy(y, NV_DATA_S(s->y), (size_t)ode->neq * sizeof(double));
+    return 0;
+}
+
+static const tn_integrator_ops cv_ops = { sizeof(tn_integrator_ops), cv_solve };
+
+static const tn_plugin_desc bdf_desc = {
+    TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_INTEGRATOR, .name = "cvode-bdf", .version = "1.0.0",
+    .summary = "CVODE variable-order BDF with Newton and a direct solver (stiff; the default)",
+    .options = cv_opts, .state_size = sizeof(cv), .init = bdf_init, .fini = cv_fini,
+    .ops = &cv_ops, .design = NULL };
+
+static const tn_plugin_desc adams_desc = {
+    TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_INTEGRATOR, .name = "cvode-adams", .version = "1.0.0",
+    .summary = "CVODE variable-order Adams-Moulton with Newton and a direct solver",
+    .options = cv_opts, .state_size = sizeof(cv), .init = adams_init, .fini = cv_fini,
+    .ops = &cv_ops, .design = NULL };
+
+TN_PLUGIN_DEFINE(&bdf_desc, &adams_desc)

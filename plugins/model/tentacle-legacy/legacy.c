@@ -1,0 +1,204 @@
+/* The `tentacle-legacy` model plugin: MODEL.md's reproduction of the public Python code. The
+ * ODE has no hydrodynamic moment and no swimmer; thrust and velocity are post-processed on a
+ * uniform grid of `samples` points (60,000 per minute by default) observed from the solver. */
+#include <math.h>
+#include <stdlib.h>
+
+#include <tentacle/model.h>
+
+#include "legacy_eqs.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+typedef struct legacy {
+    leg_params p;
+    double t_end, average_from;
+    int samples;
+    leg_eqs e;
+    tn_waveform_ref wave;
+    double *tobs;
+    int tobs_cap;
+    double dt, v, sum_T, sum_v, last_T;
+    long count;
+    int seen_end;
+} legacy;
+
+#define P(F) p.F
+static const tn_option legacy_opts[] = {
+    TN_OPT_DOUBLE_(legacy, P(rho_water), "rho_water", "1000", 1, 1e5, "kg/m^3", "water density"),
+    TN_OPT_DOUBLE_(legacy, P(rho_silicone), "rho_silicone", "1070", 1, 1e5, "kg/m^3", "silicone density"),
+    TN_OPT_DOUBLE_(legacy, P(e_stiff), "e_stiff", "4.25e4", 1e-3, 1e15, "Pa", "Young's modulus of the stiff silicone"),
+    TN_OPT_DOUBLE_(legacy, P(e_soft), "e_soft", "8.0e3", 1e-3, 1e15, "Pa", "Young's modulus of the soft silicone"),
+    TN_OPT_DOUBLE_(legacy, P(b_stiff), "b_stiff", "0.10", 0, 1e12, "N m s/rad", "damping factor of the stiff silicone"),
+    TN_OPT_DOUBLE_(legacy, P(b_soft), "b_soft", "0.05", 0, 1e12, "N m s/rad", "damping factor of the soft silicone"),
+    TN_OPT_DOUBLE_(legacy, P(cd), "cd", "2.0", 0, 100, NULL, "normal drag coefficient"),
+    TN_OPT_DOUBLE_(legacy, P(d_base), "d_base", "0.020", 1e-5, 10, "m", "diameter at the base"),
+    TN_OPT_DOUBLE_(legacy, P(d_tip), "d_tip", "0.005", 1e-5, 10, "m", "diameter at the tip"),
+    TN_OPT_DOUBLE_(legacy, P(segment), "segment", "0.025", 1e-4, 10, "m", "target segment length"),
+    TN_OPT_DOUBLE_(legacy, t_end, "t_end", "60", 1e-6, 1e6, "s", "simulated time"),
+    TN_OPT_DOUBLE_(legacy, average_from, "average_from", "0", 0, 1e6, "s",
+                   "samples before this time are left out of the means"),
+    TN_OPT_INT_(legacy, samples, "samples", "60000", 2, 100000000,
+                "points of the uniform post-processing grid over [0, t_end]"),
+    TN_OPT_END };
+
+static const tn_design_var legacy_design[] = {
+    { "l", "m", 0.10, 0.60, "tentacle length" },
+    { "c", "-", 0.0, 1.0, "composition ratio: stiff fraction of the length from the base" },
+    { NULL, NULL, 0, 0, NULL } };
+
+static const tn_output_desc legacy_outputs[] = {
+    { "thrust_mN", "mN", +1 }, { "velocity_cms", "cm/s", +1 }, { "power_mW", "mW", 0 } };
+
+static const char *const series_cols[] = { "theta_base", "theta_tip", "tip_x", "tip_y",
+                                           "thrust", "velocity", NULL };
+
+static int legacy_init(void *self, tn_context *ctx) {
+    legacy *m = self;
+    if (m->average_from >= m->t_end)
+        return tn_error(ctx, TN_ERR_INVALID,
+                        "average_from = %g s must be before t_end = %g s", m->average_from, m->t_end);
+    return 0;
+}
+
+static void legacy_fini(void *self) {
+    legacy *m = self;
+    leg_free(&m->e);
+    free(m->tobs);
+    m->tobs = NULL;
+}
+
+static int legacy_setup(void *self, tn_context *ctx, const double *vars, tn_waveform_ref wave,
+                        tn_ode_shape *shape) {
+    legacy *m = self;
+    double l = vars[0], c = vars[1];
+    if (!(l > 0) || !isfinite(l))
+        return tn_error(ctx, TN_ERR_INVALID, "tentacle-legacy: length l = %g m, expected > 0", l);
+    if (!(c >= 0 && c <= 1))
+        return tn_error(ctx, TN_ERR_INVALID, "tentacle-legacy: composition c = %g, expected in [0, 1]", c);
+    if (leg_build(&m->e, &m->p, l, c))
+        return tn_error(ctx, TN_ERR_NOMEM, "tentacle-legacy: no memory");
+    int N = m->samples;
+    if (N - 1 > m->tobs_cap) {
+        double *t = realloc(m->tobs, (size_t)(N - 1) * sizeof(double));
+        if (!t) return tn_error(ctx, TN_ERR_NOMEM, "tentacle-legacy: no memory for %d samples", N);
+        m->tobs = t;
+        m->tobs_cap = N - 1;
+    }
+    for (int k = 1; k < N; k++) m->tobs[k - 1] = m->t_end * k / (N - 1);
+    m->dt = m->tobs[0];
+    m->wave = wave;
+    shape->neq = 2 * m->e.n;
+    shape->t0 = 0;
+    shape->t1 = m->t_end;
+    shape->nobs = N - 1;
+    shape->tobs = m->tobs;
+    shape->jac_mu = 2; /* exact: the Jacobian is this band */
+    shape->jac_ml = 3;
+    return 0;
+}
+
+static void sample(legacy *m, int k, double t, const double *y) {
+    double T = leg_thrust(&m->e, y);
+    if (k > 0) m->v = leg_velocity_step(&m->e, m->v, T, m->dt);
+    m->last_T = T;
+    if (t >= m->average_from) {
+        m->sum_T += T;
+        m->sum_v += m->v;
+        m->count++;
+    }
+}
+
+static int legacy_initial(void *self, double *y0) {
+    legacy *m = self;
+    for (int i = 0; i < 2 * m->e.n; i++) y0[i] = 0;
+    m->v = m->sum_T = m->sum_v = 0;
+    m->count = 0;
+    m->seen_end = 0;
+    sample(m, 0, 0.0, y0);
+    return 0;
+}
+
+static int legacy_rhs(void *self, double t, const double *y, double *ydot) {
+    legacy *m = self;
+    double b[3];
+    m->wave.ops->eval(m->wave.self, t, b);
+    leg_rhs(&m->e, b[0], b[1], y, ydot);
+    return 0;
+}
+
+static int legacy_jac(void *self, double t, const double *y, const double *f, double *J, int ld) {
+    legacy *m = self;
+    (void)t; (void)f;
+    leg_jac(&m->e, y, J, ld);
+    return 0;
+}
+
+static int legacy_observe(void *self, int k, double t, const double *y) {
+    legacy *m = self;
+    sample(m, k + 1, t, y);
+    if (k == m->samples - 2) m->seen_end = 1;
+    return 0;
+}
+
+static int legacy_finish(void *self, tn_context *ctx, double *out) {
+    legacy *m = self;
+    if (!m->seen_end || m->count == 0)
+        return tn_error(ctx, TN_ERR, "tentacle-legacy: the grid was not observed to t_end = %g s",
+                        m->t_end);
+    out[0] = 1e3 * m->sum_T / m->count;
+    out[1] = 1e2 * m->sum_v / m->count;
+    out[2] = out[0] * out[1] / 100.0;
+    return 0;
+}
+
+/* The velocity column is the post-processing's at the latest grid point observed. */
+static int legacy_series(void *self, double t, const double *y, double *row) {
+    legacy *m = self;
+    int n = m->e.n;
+    double b[3], x = 0, yy = 0, L = m->e.L;
+    m->wave.ops->eval(m->wave.self, t, b);
+    for (int i = 0; i < n; i++) {
+        x -= L * cos(y[2 * i]);
+        yy += L * sin(y[2 * i]);
+    }
+    row[0] = b[0] * 180.0 / M_PI;
+    row[1] = y[2 * (n - 1)] * 180.0 / M_PI;
+    row[2] = x;
+    row[3] = yy;
+    row[4] = leg_thrust(&m->e, y) * 1e3;
+    row[5] = m->v * 1e2;
+    return 0;
+}
+
+static const tn_model_ops legacy_ops = {
+    .struct_size = sizeof(tn_model_ops),
+    .outputs = legacy_outputs,
+    .n_outputs = 3,
+    .setup = legacy_setup,
+    .initial = legacy_initial,
+    .rhs = legacy_rhs,
+    .jac = legacy_jac,
+    .observe = legacy_observe,
+    .finish = legacy_finish,
+    .series_columns = series_cols,
+    .series = legacy_series,
+};
+
+static const tn_plugin_desc legacy_desc = {
+    TN_PLUGIN_DESC_HEAD,
+    .kind = TN_KIND_MODEL,
+    .name = "tentacle-legacy",
+    .version = "1.0.0",
+    .summary = "the public Python code's numerics, quirk for quirk (MODEL.md); for comparison only",
+    .options = legacy_opts,
+    .state_size = sizeof(legacy),
+    .init = legacy_init,
+    .fini = legacy_fini,
+    .ops = &legacy_ops,
+    .design = legacy_design,
+};
+
+TN_PLUGIN_DEFINE(&legacy_desc)

@@ -1,0 +1,211 @@
+/* The `tentacle` model plugin (MODEL.md): options, design variables, the ODE's shape, the
+ * observations of the quadratures and the outputs. The equations are in tentacle_eqs.c. */
+#include <math.h>
+#include <stdlib.h>
+
+#include <tentacle/model.h>
+
+#include "tentacle_eqs.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+typedef struct model {
+    tent_params p;
+    double t_end, average_from;
+    tent_eqs e;
+    tn_waveform_ref wave;
+    int nobs;
+    double tobs[2];
+    double qa[2], qe[2]; /* (Q_T, Q_v) at t_a and at t_end */
+    int seen_end;
+    double *scratch;     /* neq, for the series' thrust */
+    int scratch_n;
+} model;
+
+static const char *const thrust_choices[] = { "all", "drag", "added_mass", NULL };
+
+#define P(F) p.F
+static const tn_option model_opts[] = {
+    TN_OPT_DOUBLE_(model, P(rho_water), "rho_water", "1000", 1, 1e5, "kg/m^3", "water density"),
+    TN_OPT_DOUBLE_(model, P(rho_silicone), "rho_silicone", "1070", 1, 1e5, "kg/m^3", "silicone density"),
+    TN_OPT_DOUBLE_(model, P(e_stiff), "e_stiff", "4.25e4", 1e-3, 1e15, "Pa", "Young's modulus of the stiff silicone (Dragon Skin)"),
+    TN_OPT_DOUBLE_(model, P(e_soft), "e_soft", "8.0e3", 1e-3, 1e15, "Pa", "Young's modulus of the soft silicone (Ecoflex)"),
+    TN_OPT_DOUBLE_(model, P(b_stiff), "b_stiff", "0.10", 0, 1e12, "N m s/rad", "damping factor of the stiff silicone"),
+    TN_OPT_DOUBLE_(model, P(b_soft), "b_soft", "0.05", 0, 1e12, "N m s/rad", "damping factor of the soft silicone"),
+    TN_OPT_DOUBLE_(model, P(cd), "cd", "2.0", 0, 100, NULL, "normal drag coefficient"),
+    TN_OPT_DOUBLE_(model, P(ca), "ca", "1.0", 0, 100, NULL, "added-mass coefficient (cylinder, normal motion)"),
+    TN_OPT_DOUBLE_(model, P(d_base), "d_base", "0.020", 1e-5, 10, "m", "diameter at the base"),
+    TN_OPT_DOUBLE_(model, P(d_tip), "d_tip", "0.005", 1e-5, 10, "m", "diameter at the tip"),
+    TN_OPT_DOUBLE_(model, P(segment), "segment", "0.025", 1e-4, 10, "m", "target segment length"),
+    TN_OPT_DOUBLE_(model, P(body_mass), "body_mass", "0.5", 0, 1e6, "kg", "swimmer body mass, besides the tentacle"),
+    TN_OPT_DOUBLE_(model, P(body_cda), "body_cda", "0.01", 0, 1e3, "m^2", "swimmer body drag coefficient times frontal area"),
+    TN_OPT_DOUBLE_(model, t_end, "t_end", "60", 1e-6, 1e6, "s", "simulated time"),
+    TN_OPT_DOUBLE_(model, average_from, "average_from", "0", 0, 1e6, "s", "start of the averaging window"),
+    TN_OPT_ENUM_(model, P(thrust_terms), "thrust_terms", "all", thrust_choices,
+                 "forces counted in the thrust: all, or drag / added_mass alone (for checks)"),
+    TN_OPT_END };
+
+static const tn_design_var model_design[] = {
+    { "l", "m", 0.10, 0.60, "tentacle length" },
+    { "c", "-", 0.0, 1.0, "composition ratio: stiff fraction of the length from the base" },
+    { NULL, NULL, 0, 0, NULL } };
+
+static const tn_output_desc model_outputs[] = {
+    { "thrust_mN", "mN", +1 }, { "velocity_cms", "cm/s", +1 }, { "power_mW", "mW", 0 } };
+
+static const char *const series_cols[] = { "theta_base", "theta_tip", "tip_x", "tip_y",
+                                           "thrust", "velocity", NULL };
+
+static int model_init(void *self, tn_context *ctx) {
+    model *m = self;
+    if (m->average_from >= m->t_end)
+        return tn_error(ctx, TN_ERR_INVALID,
+                        "average_from = %g s must be before t_end = %g s", m->average_from, m->t_end);
+    return 0;
+}
+
+static void model_fini(void *self) {
+    model *m = self;
+    tent_free(&m->e);
+    free(m->scratch);
+    m->scratch = NULL;
+}
+
+static int model_setup(void *self, tn_context *ctx, const double *vars, tn_waveform_ref wave,
+                       tn_ode_shape *shape) {
+    model *m = self;
+    double l = vars[0], c = vars[1];
+    if (!(l > 0) || !isfinite(l))
+        return tn_error(ctx, TN_ERR_INVALID, "tentacle: length l = %g m, expected > 0", l);
+    if (!(c >= 0 && c <= 1))
+        return tn_error(ctx, TN_ERR_INVALID, "tentacle: composition c = %g, expected in [0, 1]", c);
+    if (tent_build(&m->e, &m->p, l, c))
+        return tn_error(ctx, TN_ERR_NOMEM, "tentacle: no memory for %d segments",
+                        tent_segments(l, m->p.segment));
+    int n = m->e.n, neq = 2 * n + 3;
+    if (neq > m->scratch_n) {
+        double *s = realloc(m->scratch, (size_t)neq * sizeof(double));
+        if (!s) return tn_error(ctx, TN_ERR_NOMEM, "tentacle: no memory");
+        m->scratch = s;
+        m->scratch_n = neq;
+    }
+    m->wave = wave;
+    m->nobs = 0;
+    if (m->average_from > 0) m->tobs[m->nobs++] = m->average_from;
+    m->tobs[m->nobs++] = m->t_end;
+    m->qa[0] = m->qa[1] = m->qe[0] = m->qe[1] = 0;
+    m->seen_end = 0;
+    shape->neq = neq;
+    shape->t0 = 0;
+    shape->t1 = m->t_end;
+    shape->nobs = m->nobs;
+    shape->tobs = m->tobs;
+    /* the band of the springs and dampers; the hydrodynamic couplings to earlier segments and
+     * the thrust's dependence on the tentacle (rows v and Q_T) lie outside it */
+    shape->jac_mu = 2;
+    shape->jac_ml = 3;
+    return 0;
+}
+
+static int model_initial(void *self, double *y0) {
+    model *m = self;
+    double b[3];
+    m->wave.ops->eval(m->wave.self, 0.0, b);
+    int n = m->e.n;
+    for (int i = 0; i < n; i++) {
+        y0[2 * i] = b[0];
+        y0[2 * i + 1] = 0;
+    }
+    y0[2 * n] = y0[2 * n + 1] = y0[2 * n + 2] = 0;
+    return 0;
+}
+
+static int model_rhs(void *self, double t, const double *y, double *ydot) {
+    model *m = self;
+    double b[3];
+    m->wave.ops->eval(m->wave.self, t, b);
+    tent_rhs(&m->e, b, y, ydot);
+    return 0;
+}
+
+static int model_jac(void *self, double t, const double *y, const double *f, double *J, int ld) {
+    model *m = self;
+    double b[3];
+    (void)f;
+    m->wave.ops->eval(m->wave.self, t, b);
+    tent_jac(&m->e, b, y, J, ld);
+    return 0;
+}
+
+static int model_observe(void *self, int k, double t, const double *y) {
+    model *m = self;
+    int n = m->e.n;
+    (void)t;
+    double *q = (k == m->nobs - 1) ? m->qe : m->qa;
+    q[0] = y[2 * n + 1];
+    q[1] = y[2 * n + 2];
+    if (k == m->nobs - 1) m->seen_end = 1;
+    return 0;
+}
+
+static int model_finish(void *self, tn_context *ctx, double *out) {
+    model *m = self;
+    if (!m->seen_end)
+        return tn_error(ctx, TN_ERR, "tentacle: the state at t_end = %g s was not observed", m->t_end);
+    double span = m->t_end - (m->nobs == 2 ? m->average_from : 0.0);
+    out[0] = 1e3 * (m->qe[0] - m->qa[0]) / span;
+    out[1] = 1e2 * (m->qe[1] - m->qa[1]) / span;
+    out[2] = out[0] * out[1] / 100.0;
+    return 0;
+}
+
+static int model_series(void *self, double t, const double *y, double *row) {
+    model *m = self;
+    int n = m->e.n;
+    double b[3], x = 0, yy = 0, L = m->e.L;
+    m->wave.ops->eval(m->wave.self, t, b);
+    for (int i = 0; i < n; i++) {
+        x -= L * cos(y[2 * i]);
+        yy += L * sin(y[2 * i]);
+    }
+    double T = tent_rhs(&m->e, b, y, m->scratch);
+    row[0] = b[0] * 180.0 / M_PI;
+    row[1] = y[2 * (n - 1)] * 180.0 / M_PI;
+    row[2] = x;
+    row[3] = yy;
+    row[4] = T * 1e3;
+    row[5] = y[2 * n] * 1e2;
+    return 0;
+}
+
+static const tn_model_ops model_ops = {
+    .struct_size = sizeof(tn_model_ops),
+    .outputs = model_outputs,
+    .n_outputs = 3,
+    .setup = model_setup,
+    .initial = model_initial,
+    .rhs = model_rhs,
+    .jac = model_jac,
+    .observe = model_observe,
+    .finish = model_finish,
+    .series_columns = series_cols,
+    .series = model_series,
+};
+
+static const tn_plugin_desc model_desc = {
+    TN_PLUGIN_DESC_HEAD,
+    .kind = TN_KIND_MODEL,
+    .name = "tentacle",
+    .version = "1.0.0",
+    .summary = "soft passive tentacle swimmer, lumped strip theory (MODEL.md), the default",
+    .options = model_opts,
+    .state_size = sizeof(model),
+    .init = model_init,
+    .fini = model_fini,
+    .ops = &model_ops,
+    .design = model_design,
+};
+
+TN_PLUGIN_DEFINE(&model_desc)

@@ -1,0 +1,182 @@
+/* The `tentacle` equations (MODEL.md): geometry, an O(n) right-hand side with prefix sums,
+ * the added-mass impulse and the Jacobian. */
+#include "tentacle_eqs.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+int tent_segments(double l, double segment) {
+    long n = lround(l / segment);
+    return n < 1 ? 1 : (int)n;
+}
+
+static int grow(double **p, int n) {
+    double *q = realloc(*p, (size_t)n * sizeof(double));
+    if (!q) return -1;
+    *p = q;
+    return 0;
+}
+
+int tent_build(tent_eqs *e, const tent_params *p, double l, double c) {
+    int n = tent_segments(l, p->segment);
+    e->p = *p;
+    if (n > e->cap) {
+        double **arr[] = { &e->m, &e->I, &e->a, &e->ma, &e->cm, &e->k, &e->b,
+                           &e->cs, &e->sn, &e->U, &e->W, &e->alpha };
+        for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++)
+            if (grow(arr[i], n + 1)) return -1;
+        e->cap = n;
+    }
+    e->n = n;
+    e->l = l;
+    e->c = c;
+    double L = l / n;
+    e->L = L;
+    e->mtot = 0;
+    for (int i = 0; i < n; i++) {
+        double d0 = p->d_base + (p->d_tip - p->d_base) * (i * L) / l;
+        double d1 = p->d_base + (p->d_tip - p->d_base) * ((i + 1) * L) / l;
+        double dm = 0.5 * (d0 + d1);
+        double m = p->rho_silicone * (M_PI * L / 12.0) * (d0 * d0 + d0 * d1 + d1 * d1);
+        double J = M_PI * dm * dm * dm * dm / 64.0;
+        int stiff = (i + 0.5) * L < c * l;
+        double E = stiff ? p->e_stiff : p->e_soft;
+        e->m[i] = m;
+        e->I[i] = m * L * L / 12.0;
+        e->k[i] = 3.0 * E * J / (4.0 * L);
+        e->b[i] = stiff ? p->b_stiff : p->b_soft;
+        e->a[i] = dm * L;
+        e->ma[i] = p->ca * p->rho_water * (M_PI * dm * dm / 4.0) * L;
+        e->cm[i] = p->rho_water * p->cd * e->a[i] * L * L / 12.0;
+        e->mtot += m;
+    }
+    e->k[n] = e->b[n] = 0.0;
+    e->mtot += p->body_mass;
+    return 0;
+}
+
+void tent_free(tent_eqs *e) {
+    free(e->m); free(e->I); free(e->a); free(e->ma); free(e->cm); free(e->k); free(e->b);
+    free(e->cs); free(e->sn); free(e->U); free(e->W); free(e->alpha);
+    e->m = e->I = e->a = e->ma = e->cm = e->k = e->b = NULL;
+    e->cs = e->sn = e->U = e->W = e->alpha = NULL;
+    e->cap = e->n = 0;
+}
+
+/* The interleaved state: theta_i = y[2i], omega_i = y[2i + 1]. */
+#define TH(i) y[2 * (i)]
+#define OM(i) y[2 * (i) + 1]
+
+/* sin/cos of the angles, then U and W by prefix sums of omega cos, omega sin. */
+static void normal_velocity(tent_eqs *e, const double *y) {
+    int n = e->n;
+    double L = e->L, Sc = 0, Ss = 0;
+    for (int i = 0; i < n; i++) {
+        double c = cos(TH(i)), s = sin(TH(i)), w = OM(i);
+        e->cs[i] = c;
+        e->sn[i] = s;
+        e->U[i] = L * (c * Sc + s * Ss) + 0.5 * L * w;
+        e->W[i] = L * (s * Sc - c * Ss);
+        Sc += w * c;
+        Ss += w * s;
+    }
+}
+
+double tent_rhs(tent_eqs *e, const double base[3], const double *y, double *ydot) {
+    const int n = e->n;
+    const double L = e->L, rho = e->p.rho_water, cd = e->p.cd;
+    double v = y[2 * n];
+    normal_velocity(e, y);
+    /* angular accelerations: springs and dampers on both sides, hydrodynamic moment */
+    double thp = base[0], omp = base[1];
+    for (int i = 0; i < n; i++) {
+        double M = e->k[i] * (TH(i) - thp) + e->b[i] * (OM(i) - omp)
+                 + e->cm[i] * OM(i) * fabs(e->U[i]);
+        if (i + 1 < n)
+            M += e->k[i + 1] * (TH(i) - TH(i + 1)) + e->b[i + 1] * (OM(i) - OM(i + 1));
+        e->alpha[i] = -M / e->I[i];
+        thp = TH(i);
+        omp = OM(i);
+    }
+    /* normal accelerations by prefix sums, then the forces of the water */
+    double Ac = 0, As = 0, Oc = 0, Os = 0, T = 0, drag_area = 0;
+    const int terms = e->p.thrust_terms;
+    for (int i = 0; i < n; i++) {
+        double c = e->cs[i], s = e->sn[i], U = e->U[i], w = OM(i);
+        double P = L * (c * Ac + s * As) + L * (s * Oc - c * Os) + 0.5 * L * e->alpha[i];
+        double D = -0.5 * rho * cd * e->a[i] * U * fabs(U);
+        double G = -e->ma[i] * ((P - w * e->W[i]) * s + U * w * c);
+        if (terms != TENT_THRUST_ADDED_MASS) T += D * s;
+        if (terms != TENT_THRUST_DRAG) T += G;
+        drag_area += e->a[i] * fabs(s);
+        Ac += e->alpha[i] * c;
+        As += e->alpha[i] * s;
+        Oc += w * w * c;
+        Os += w * w * s;
+        ydot[2 * i] = w;
+        ydot[2 * i + 1] = e->alpha[i];
+    }
+    ydot[2 * n] = (T - 0.5 * rho * v * fabs(v) * (e->p.body_cda + cd * drag_area)) / e->mtot;
+    ydot[2 * n + 1] = T;
+    ydot[2 * n + 2] = v;
+    return T;
+}
+
+double tent_impulse(tent_eqs *e, const double base[3], const double *y) {
+    (void)base;
+    normal_velocity(e, y);
+    double g = 0;
+    for (int i = 0; i < e->n; i++) g += e->ma[i] * e->U[i] * e->sn[i];
+    return g;
+}
+
+static double sgn(double x) { return (x > 0) - (x < 0); }
+
+void tent_jac(tent_eqs *e, const double base[3], const double *y, double *J, int ld) {
+    (void)base;
+    const int n = e->n;
+    const double L = e->L, rho = e->p.rho_water;
+    double v = y[2 * n];
+#define JX(r, c) J[(size_t)(c) * (size_t)ld + (size_t)(r)]
+    normal_velocity(e, y);
+    for (int i = 0; i < n; i++) {
+        int r = 2 * i + 1;
+        double iI = -1.0 / e->I[i];
+        JX(2 * i, 2 * i + 1) = 1.0;
+        double kk = e->k[i] + (i + 1 < n ? e->k[i + 1] : 0.0);
+        double bb = e->b[i] + (i + 1 < n ? e->b[i + 1] : 0.0);
+        /* hydrodynamic moment cm_i omega_i |U_i| */
+        double g = e->cm[i] * OM(i) * sgn(e->U[i]);
+        JX(r, 2 * i) += iI * (kk - g * e->W[i]);
+        JX(r, 2 * i + 1) += iI * (bb + e->cm[i] * fabs(e->U[i]) + g * 0.5 * L);
+        if (i > 0) {
+            JX(r, 2 * i - 2) += iI * (-e->k[i]);
+            JX(r, 2 * i - 1) += iI * (-e->b[i]);
+        }
+        if (i + 1 < n) {
+            JX(r, 2 * i + 2) += iI * (-e->k[i + 1]);
+            JX(r, 2 * i + 3) += iI * (-e->b[i + 1]);
+        }
+        if (g != 0.0) {
+            for (int j = 0; j < i; j++) {
+                double sij = e->sn[i] * e->cs[j] - e->cs[i] * e->sn[j];
+                double cij = e->cs[i] * e->cs[j] + e->sn[i] * e->sn[j];
+                JX(r, 2 * j) += iI * g * L * OM(j) * sij;
+                JX(r, 2 * j + 1) += iI * g * L * cij;
+            }
+        }
+    }
+    /* swimmer: drag on the body and on the tentacle's projected area */
+    double q = 0.5 * rho * v * fabs(v), area = e->p.body_cda;
+    for (int i = 0; i < n; i++) {
+        area += e->p.cd * e->a[i] * fabs(e->sn[i]);
+        JX(2 * n, 2 * i) = -q * e->p.cd * e->a[i] * sgn(e->sn[i]) * e->cs[i] / e->mtot;
+    }
+    JX(2 * n, 2 * n) = -rho * fabs(v) * area / e->mtot;
+    JX(2 * n + 2, 2 * n) = 1.0;
+#undef JX
+}

@@ -1,0 +1,206 @@
+/* The built-in waveforms. Each gives the base angle theta_0(t) [rad], its rate and its
+ * acceleration analytically. All swing between about 0 and A (A given in degrees), as the
+ * paper's sawtooth does, so that they compare on the same amplitude:
+ *
+ *   sawtooth  A/2 + (A/pi) sum_{k=1..K} (-1)^(k-1) sin(k x) / k          (MODEL.md, K = 4)
+ *   sine      A/2 + (A/2) sin x
+ *   triangle  A/2 + (A/2) (8/pi^2) sum_{j=0..K-1} (-1)^j sin(m x) / m^2, m = 2j + 1
+ *             (truncated Fourier series of the triangle wave, K = harmonics)
+ *   square    A/2 + (A/2) tanh(s sin x) / tanh(s)                          (s = steepness)
+ *   fourier   A (a0 + sum_k a_k cos(k x) + b_k sin(k x))                   (coefficient lists)
+ *   ramp      rises 0 -> A over the fraction duty of the period, falls back over the rest,
+ *             each leg a quintic smoothstep (C2: rate and acceleration are continuous)
+ *
+ * with x = 2 pi f t. */
+#include <math.h>
+#include <stddef.h>
+
+#include <tentacle/plugin.h>
+#include <tentacle/waveform.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+typedef struct wave {
+    /* options */
+    int harmonics;
+    double steepness;
+    double a0;
+    tn_dlist a, b;
+    /* design */
+    double f, A, w, duty;
+    double norm; /* square: 1 / tanh(s) */
+} wave;
+
+static const double DEG = M_PI / 180.0;
+
+static int wave_setup(void *self, tn_context *ctx, const double *vars) {
+    wave *s = self;
+    (void)ctx;
+    s->f = vars[0];
+    s->A = vars[1] * DEG;
+    s->w = 2.0 * M_PI * s->f;
+    s->norm = s->steepness > 0 ? 1.0 / tanh(s->steepness) : 1.0;
+    return 0;
+}
+
+static int ramp_setup(void *self, tn_context *ctx, const double *vars) {
+    wave *s = self;
+    wave_setup(self, ctx, vars);
+    s->duty = vars[2];
+    if (!(s->duty > 0.0 && s->duty < 1.0))
+        return tn_error(ctx, TN_ERR_INVALID, "ramp: duty = %g, expected a number in (0, 1)", s->duty);
+    return 0;
+}
+
+/* sawtooth: theta = A/2 + (A/pi) sum (-1)^(k-1) sin(k x)/k */
+static void saw_eval(const void *self, double t, double out[3]) {
+    const wave *s = self;
+    double x = s->w * t, th = 0, om = 0, al = 0;
+    for (int k = 1; k <= s->harmonics; k++) {
+        double sn = sin(k * x), cs = cos(k * x), sg = (k & 1) ? 1.0 : -1.0;
+        th += sg * sn / k;
+        om += sg * cs;
+        al -= sg * k * sn;
+    }
+    out[0] = s->A * 0.5 + s->A / M_PI * th;
+    out[1] = s->A / M_PI * s->w * om;           /* = 2 A f sum (-1)^k cos */
+    out[2] = s->A / M_PI * s->w * s->w * al;
+}
+
+static void sine_eval(const void *self, double t, double out[3]) {
+    const wave *s = self;
+    double x = s->w * t, h = 0.5 * s->A;
+    out[0] = h + h * sin(x);
+    out[1] = h * s->w * cos(x);
+    out[2] = -h * s->w * s->w * sin(x);
+}
+
+static void tri_eval(const void *self, double t, double out[3]) {
+    const wave *s = self;
+    double x = s->w * t, th = 0, om = 0, al = 0;
+    for (int j = 0; j < s->harmonics; j++) {
+        double m = 2.0 * j + 1.0, sg = (j & 1) ? -1.0 : 1.0;
+        double sn = sin(m * x), cs = cos(m * x);
+        th += sg * sn / (m * m);
+        om += sg * cs / m;
+        al -= sg * sn;
+    }
+    double c = 0.5 * s->A * 8.0 / (M_PI * M_PI);
+    out[0] = 0.5 * s->A + c * th;
+    out[1] = c * s->w * om;
+    out[2] = c * s->w * s->w * al;
+}
+
+static void square_eval(const void *self, double t, double out[3]) {
+    const wave *s = self;
+    double x = s->w * t, k = s->steepness;
+    double u = k * sin(x), du = k * s->w * cos(x), ddu = -k * s->w * s->w * sin(x);
+    double th = tanh(u), sech2 = 1.0 - th * th, h = 0.5 * s->A * s->norm;
+    out[0] = 0.5 * s->A + h * th;
+    out[1] = h * sech2 * du;
+    out[2] = h * (sech2 * ddu - 2.0 * th * sech2 * du * du);
+}
+
+static void fourier_eval(const void *self, double t, double out[3]) {
+    const wave *s = self;
+    double x = s->w * t, th = s->a0, om = 0, al = 0;
+    int n = s->a.n > s->b.n ? s->a.n : s->b.n;
+    for (int k = 1; k <= n; k++) {
+        double ak = k <= s->a.n ? s->a.v[k - 1] : 0.0, bk = k <= s->b.n ? s->b.v[k - 1] : 0.0;
+        double sn = sin(k * x), cs = cos(k * x);
+        th += ak * cs + bk * sn;
+        om += k * (-ak * sn + bk * cs);
+        al -= (double)k * k * (ak * cs + bk * sn);
+    }
+    out[0] = s->A * th;
+    out[1] = s->A * s->w * om;
+    out[2] = s->A * s->w * s->w * al;
+}
+
+/* quintic smoothstep and its derivatives on [0, 1] */
+static void smoothstep(double u, double *S, double *dS, double *ddS) {
+    double u2 = u * u;
+    *S = u2 * u * (10.0 - 15.0 * u + 6.0 * u2);
+    *dS = 30.0 * u2 * (1.0 - u) * (1.0 - u);
+    *ddS = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u);
+}
+
+static void ramp_eval(const void *self, double t, double out[3]) {
+    const wave *s = self;
+    double tau = s->f * t;
+    tau -= floor(tau);
+    double S, dS, ddS;
+    if (tau < s->duty) {
+        double r = s->f / s->duty;
+        smoothstep(tau / s->duty, &S, &dS, &ddS);
+        out[0] = s->A * S;
+        out[1] = s->A * dS * r;
+        out[2] = s->A * ddS * r * r;
+    } else {
+        double r = s->f / (1.0 - s->duty);
+        smoothstep((tau - s->duty) / (1.0 - s->duty), &S, &dS, &ddS);
+        out[0] = s->A * (1.0 - S);
+        out[1] = -s->A * dS * r;
+        out[2] = -s->A * ddS * r * r;
+    }
+}
+
+#define OPS(NAME, SETUP, EVAL) \
+    static const tn_waveform_ops NAME = { sizeof(tn_waveform_ops), SETUP, EVAL };
+OPS(saw_ops, wave_setup, saw_eval)
+OPS(sine_ops, wave_setup, sine_eval)
+OPS(tri_ops, wave_setup, tri_eval)
+OPS(square_ops, wave_setup, square_eval)
+OPS(fourier_ops, wave_setup, fourier_eval)
+OPS(ramp_ops, ramp_setup, ramp_eval)
+
+#define FA_VARS \
+    { "f", "Hz", 0.01, 3.0, "actuation frequency" }, \
+    { "A", "deg", 5.0, 135.0, "actuation amplitude: the base swings between about 0 and A" }
+
+static const tn_design_var fa_design[] = { FA_VARS, { NULL, NULL, 0, 0, NULL } };
+static const tn_design_var ramp_design[] = {
+    FA_VARS, { "duty", "-", 0.1, 0.9, "fraction of the period spent rising" },
+    { NULL, NULL, 0, 0, NULL } };
+
+static const tn_option saw_opts[] = {
+    TN_OPT_INT_(wave, harmonics, "harmonics", "4", 1, 256,
+                "terms of the truncated Fourier series (the paper: 4)"),
+    TN_OPT_END };
+static const tn_option tri_opts[] = {
+    TN_OPT_INT_(wave, harmonics, "harmonics", "4", 1, 256,
+                "odd harmonics of the truncated triangle series"),
+    TN_OPT_END };
+static const tn_option square_opts[] = {
+    TN_OPT_DOUBLE_(wave, steepness, "steepness", "5", 0.01, 1000, NULL,
+                   "s in tanh(s sin x)/tanh(s): large s approaches a square wave"),
+    TN_OPT_END };
+static const tn_option fourier_opts[] = {
+    TN_OPT_DOUBLE_(wave, a0, "a0", "0.5", -10, 10, NULL, "constant term, in units of A"),
+    TN_OPT_DLIST_(wave, a, "a", "0", -10, 10, 1, TN_LIST_MAX, NULL,
+                  "cosine coefficients a_1.. in units of A"),
+    TN_OPT_DLIST_(wave, b, "b", "0.5", -10, 10, 1, TN_LIST_MAX, NULL,
+                  "sine coefficients b_1.. in units of A"),
+    TN_OPT_END };
+
+#define DESC(VAR, NAME, SUMMARY, OPTS, OPSV, DESIGN)                                        \
+    static const tn_plugin_desc VAR = {                                                     \
+        TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_WAVEFORM, .name = NAME, .version = "1.0.0",    \
+        .summary = SUMMARY, .options = OPTS, .state_size = sizeof(wave), .init = NULL,      \
+        .fini = NULL, .ops = &OPSV, .design = DESIGN };
+
+DESC(saw_desc, "sawtooth", "the paper's truncated Fourier sawtooth: slow rise, fast return",
+     saw_opts, saw_ops, fa_design)
+DESC(sine_desc, "sine", "a sine between 0 and A (symmetric in time)", NULL, sine_ops, fa_design)
+DESC(tri_desc, "triangle", "a triangle wave between 0 and A, truncated odd-harmonic series",
+     tri_opts, tri_ops, fa_design)
+DESC(square_desc, "square", "a smoothed square wave between 0 and A, tanh(s sin x)",
+     square_opts, square_ops, fa_design)
+DESC(fourier_desc, "fourier", "A (a0 + sum a_k cos kx + b_k sin kx) from coefficient lists",
+     fourier_opts, fourier_ops, fa_design)
+DESC(ramp_desc, "ramp", "smooth asymmetric ramp: rises over duty of the period, falls over the rest",
+     NULL, ramp_ops, ramp_design)
+
+TN_PLUGIN_DEFINE(&saw_desc, &sine_desc, &tri_desc, &square_desc, &fourier_desc, &ramp_desc)

@@ -1,0 +1,303 @@
+/* The `tentacle` model: MODEL.md's checks (A -> 0, the rigid symmetric limit, the n = 1 damped
+ * rotor, halving the tolerances, the added-mass impulse), its Jacobian against differences,
+ * and `tentacle simulate` on the command line. The equations are compiled in. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <tentacle/instance.h>
+#include <tentacle/integrator.h>
+#include <tentacle/registry.h>
+#include <tentacle/waveform.h>
+
+#include "../plugins/model/tentacle/tentacle_eqs.c"
+#include "testutil.h"
+
+static tn_registry *reg;
+static tn_context *ctx;
+
+static void setup(void) {
+    ctx = tn_context_new(1);
+    reg = tn_registry_new();
+    ck_assert_int_gt(tn_registry_scan(reg, ctx, TN_TEST_PLUGIN_DIR), 0);
+}
+static void teardown(void) {
+    tn_registry_free(reg);
+    tn_context_free(ctx);
+}
+
+static const tent_params DEFAULTS = { 1000, 1070, 4.25e4, 8.0e3, 0.10, 0.05, 2.0, 1.0,
+                                      0.020, 0.005, 0.025, 0.5, 0.01, TENT_THRUST_ALL };
+
+typedef struct drv {
+    tent_eqs e;
+    tn_instance *wave;
+    tn_waveform_ref w;
+} drv;
+
+static int drv_rhs(void *u, double t, const double *y, double *ydot) {
+    drv *d = u;
+    double b[3];
+    d->w.ops->eval(d->w.self, t, b);
+    tent_rhs(&d->e, b, y, ydot);
+    return 0;
+}
+static int drv_jac(void *u, double t, const double *y, const double *f, double *J, int ld) {
+    drv *d = u;
+    double b[3];
+    (void)f;
+    d->w.ops->eval(d->w.self, t, b);
+    tent_jac(&d->e, b, y, J, ld);
+    return 0;
+}
+
+/* Integrates the design to t_end; y (2n + 3) holds the final state. */
+static void simulate(const tent_params *p, double l, double c, const char *wname, double f, double A,
+                     double t_end, double rtol, double *y) {
+    drv d;
+    memset(&d, 0, sizeof d);
+    ck_assert_int_eq(tent_build(&d.e, p, l, c), 0);
+    const tn_plugin_desc *wd = tn_registry_find(reg, TN_KIND_WAVEFORM, wname);
+    ck_assert_int_eq(tn_instance_create(ctx, wd, NULL, &d.wave), 0);
+    d.w.ops = d.wave->ops;
+    d.w.self = d.wave->state;
+    double v[2] = { f, A };
+    ck_assert_int_eq(d.w.ops->setup(d.wave->state, ctx, v), 0);
+    int n = d.e.n;
+    double b[3];
+    d.w.ops->eval(d.w.self, 0, b);
+    memset(y, 0, (size_t)(2 * n + 3) * sizeof *y);
+    for (int i = 0; i < n; i++) y[2 * i] = b[0];
+    char rt[32], at[32];
+    snprintf(rt, sizeof rt, "%g", rtol);
+    snprintf(at, sizeof at, "%g", rtol / 100);
+    const char *kv[] = { "rtol", rt, "atol", at, NULL };
+    tn_instance *in = NULL;
+    ck_assert_int_eq(tn_instance_create(ctx, tn_registry_find(reg, TN_KIND_INTEGRATOR, "cvode-bdf"), kv, &in), 0);
+    const tn_integrator_ops *ops = in->ops;
+    tn_ode ode = { 2 * n + 3, &d, drv_rhs, drv_jac, 2, 3 };
+    tn_integ_stats st;
+    int r = ops->solve(in->state, ctx, &ode, 0.0, y, 1, &t_end, NULL, NULL, &st);
+    ck_assert_msg(r == 0, "%s", tn_errmsg(ctx));
+    tn_instance_free(in);
+    tn_instance_free(d.wave);
+    tent_free(&d.e);
+}
+
+START_TEST(geometry) {
+    tent_eqs e;
+    memset(&e, 0, sizeof e);
+    ck_assert_int_eq(tent_segments(0.0625, 0.025), 3); /* 2.5 rounds away from zero */
+    ck_assert_int_eq(tent_segments(0.01, 0.025), 1);
+    ck_assert_int_eq(tent_build(&e, &DEFAULTS, 0.1, 0.5), 0);
+    ck_assert_int_eq(e.n, 4);
+    /* segment 1: frustum from 20 to 16.25 mm over 25 mm */
+    double d0 = 0.020, d1 = 0.01625, L = 0.025;
+    tt_assert_rel(e.m[0], 1070 * M_PI * L / 12 * (d0 * d0 + d0 * d1 + d1 * d1), 1e-12);
+    tt_assert_rel(e.I[0], e.m[0] * L * L / 12, 1e-12);
+    double dm = 0.5 * (d0 + d1), J = M_PI * pow(dm, 4) / 64;
+    tt_assert_rel(e.k[0], 3 * 4.25e4 * J / (4 * L), 1e-12);
+    /* c = 0.5 of 0.1 m: the centres at 12.5 and 37.5 mm are stiff, 62.5 and 87.5 soft */
+    tt_assert_rel(e.b[1], 0.10, 1e-12);
+    tt_assert_rel(e.b[2], 0.05, 1e-12);
+    tt_assert_close(e.k[4], 0.0, 0);
+    tt_assert_rel(e.ma[0], 1000 * M_PI * dm * dm / 4 * L, 1e-12);
+    tent_free(&e);
+}
+END_TEST
+
+START_TEST(jacobian_against_differences) {
+    tent_eqs e;
+    memset(&e, 0, sizeof e);
+    tent_build(&e, &DEFAULTS, 0.2, 0.3);
+    int n = e.n, N = 2 * n + 3;
+    double y[64], f0[64], f1[64], f2[64], J[64 * 64], b[3] = { 0.3, 1.5, -2.0 };
+    for (int i = 0; i < n; i++) {
+        y[2 * i] = 0.3 + 0.1 * sin(i + 1.0);
+        y[2 * i + 1] = 1.0 + 0.5 * cos(2.0 * i);
+    }
+    y[2 * n] = 0.05;
+    y[2 * n + 1] = y[2 * n + 2] = 0.0;
+    memset(J, 0, sizeof J);
+    tent_jac(&e, b, y, J, N);
+    tent_rhs(&e, b, y, f0);
+    /* every row but v's and Q_T's (the thrust's dependence is left out on purpose) matches
+     * central differences; of v's row, the drag's derivative in v */
+    for (int j = 0; j < N; j++) {
+        double h = 1e-5 * fmax(1.0, fabs(y[j])), s = y[j];
+        y[j] = s + h; tent_rhs(&e, b, y, f1);
+        y[j] = s - h; tent_rhs(&e, b, y, f2);
+        y[j] = s;
+        for (int i = 0; i < N; i++) {
+            if (i == 2 * n + 1 || (i == 2 * n && j != 2 * n)) continue;
+            double fd = (f1[i] - f2[i]) / (2 * h), an = J[j * N + i];
+            ck_assert_msg(fabs(fd - an) <= 1e-4 * fmax(1.0, fabs(fd)),
+                          "J[%d][%d] = %g, differences %g", i, j, an, fd);
+        }
+    }
+    tent_free(&e);
+}
+END_TEST
+
+START_TEST(zero_amplitude) {
+    tent_params p = DEFAULTS;
+    double y[64];
+    simulate(&p, 0.3, 0.5, "sine", 1.0, 1e-9, 5.0, 1e-6, y);
+    int n = tent_segments(0.3, 0.025);
+    tt_assert_close(y[2 * n + 1], 0.0, 1e-15); /* Q_T */
+    tt_assert_close(y[2 * n], 0.0, 1e-15);     /* v */
+    /* and the same design with A = 60 does move */
+    simulate(&p, 0.3, 0.5, "sine", 1.0, 60, 5.0, 1e-6, y);
+    ck_assert(fabs(y[2 * n + 1]) > 1e-4);
+}
+END_TEST
+
+START_TEST(rigid_symmetric) {
+    /* c = 1 with a very stiff, very damped material: the tentacle turns as a rigid rod; a sine
+     * is symmetric in time, so the mean thrust over whole periods vanishes; the sawtooth's not */
+    tent_params p = DEFAULTS;
+    p.e_stiff = 1e9;
+    p.b_stiff = 10;
+    double y[64];
+    int n = tent_segments(0.3, 0.025);
+    simulate(&p, 0.3, 1.0, "sawtooth", 1.0, 60, 10.0, 1e-7, y);
+    double saw = y[2 * n + 1] / 10.0;
+    simulate(&p, 0.3, 1.0, "sine", 1.0, 60, 10.0, 1e-7, y);
+    double sine = y[2 * n + 1] / 10.0;
+    ck_assert_msg(fabs(saw) > 1e-3, "sawtooth mean thrust %g N", saw);
+    ck_assert_msg(fabs(sine) < 1e-2 * fabs(saw), "sine mean thrust %g N vs sawtooth %g N", sine, saw);
+}
+END_TEST
+
+START_TEST(damped_rotor) {
+    /* n = 1, no water: I theta'' + b theta' + k theta = k theta0 + b omega0 with the sine
+     * theta0 = A/2 (1 + sin wt); the solution: the particular one plus two exponentials */
+    tent_params p = DEFAULTS;
+    p.cd = 0;
+    p.ca = 0;
+    p.b_stiff = 1e-5; /* lightly damped, so that the transient shows */
+    double l = 0.025, f = 2.0, A = 40, t_end = 0.1;
+    tent_eqs e;
+    memset(&e, 0, sizeof e);
+    tent_build(&e, &p, l, 1.0);
+    ck_assert_int_eq(e.n, 1);
+    double I = e.I[0], k = e.k[0], b = e.b[0], w = 2 * M_PI * f, a = 0.5 * A * M_PI / 180;
+    tent_free(&e);
+    /* particular: a + a Im(H e^{iwt}), H = (k + i b w) / (k - I w^2 + i b w) */
+    double hr, hi;
+    {
+        double nr = k, ni = b * w, dr = k - I * w * w, di = b * w, dd = dr * dr + di * di;
+        hr = (nr * dr + ni * di) / dd;
+        hi = (ni * dr - nr * di) / dd;
+    }
+    /* theta_p = a + a (hr sin wt + hi cos wt) */
+    double thp0 = a + a * hi, omp0 = a * hr * w;
+    /* homogeneous: roots of I s^2 + b s + k (complex here: underdamped) */
+    double sr = -b / (2 * I), si = sqrt(4 * I * k - b * b) / (2 * I);
+    double c1 = a - thp0;                  /* theta(0) = a */
+    double c2 = (0.0 - omp0 - sr * c1) / si; /* omega(0) = 0 */
+    double th = a + a * (hr * sin(w * t_end) + hi * cos(w * t_end))
+              + exp(sr * t_end) * (c1 * cos(si * t_end) + c2 * sin(si * t_end));
+    double y[8];
+    simulate(&p, l, 1.0, "sine", f, A, t_end, 1e-9, y);
+    tt_assert_close(y[0], th, 1e-6);
+    tt_assert_close(y[3], 0.0, 1e-15); /* no water, no thrust */
+}
+END_TEST
+
+START_TEST(halving_tolerances) {
+    tent_params p = DEFAULTS;
+    double y1[64], y2[64];
+    int n = tent_segments(0.4, 0.025);
+    simulate(&p, 0.4, 0.4, "sawtooth", 0.5, 60, 10.0, 1e-6, y1);
+    simulate(&p, 0.4, 0.4, "sawtooth", 0.5, 60, 10.0, 5e-7, y2);
+    tt_assert_rel(y2[2 * n + 1], y1[2 * n + 1], 1e-3); /* mean thrust */
+    tt_assert_rel(y2[2 * n + 2], y1[2 * n + 2], 1e-3); /* mean velocity */
+}
+END_TEST
+
+START_TEST(added_mass_impulse) {
+    /* the added-mass thrust integrates to minus the change of the forward impulse */
+    tent_params p = DEFAULTS;
+    p.thrust_terms = TENT_THRUST_ADDED_MASS;
+    double y[64];
+    /* the quadrature of the stiff added-mass force converges slowly with the tolerance
+     * (relative error 1e-1, 5e-4, 6e-5 at rtol 1e-6, 1e-8, 1e-10): check at 1e-10 */
+    simulate(&p, 0.35, 0.6, "sawtooth", 1.3, 90, 2.3, 1e-10, y);
+    tent_eqs e;
+    memset(&e, 0, sizeof e);
+    tent_build(&e, &p, 0.35, 0.6);
+    double b[3] = { 0, 0, 0 };
+    double g_end = tent_impulse(&e, b, y); /* the impulse at t = 0 is 0 (omega = 0) */
+    int n = e.n;
+    ck_assert(fabs(g_end) > 1e-4);
+    tt_assert_rel(y[2 * n + 1], -g_end, 3e-4);
+    tent_free(&e);
+}
+END_TEST
+
+static char *run_cli(const char *args, int *rc, char **err) {
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "%s simulate %s", TN_TEST_BIN, args);
+    char *out = NULL;
+    *rc = tt_run(cmd, &out, err);
+    return out;
+}
+
+START_TEST(cli_simulate) {
+    int rc;
+    char *err = NULL, *out = run_cli("--set model.t_end=2 l=0.4 c=0.4 f=0.5 A=60 --json", &rc, &err);
+    ck_assert_msg(rc == 0, "rc %d: %s", rc, err ? err : "");
+    ck_assert_ptr_nonnull(strstr(out, "\"thrust_mN\""));
+    ck_assert_ptr_nonnull(strstr(out, "\"status\": \"ok\""));
+    ck_assert_ptr_nonnull(strstr(out, "\"jac_evals\""));
+    free(out); free(err); err = NULL;
+    out = run_cli("l=0.4 c=0.4 f=0.5", &rc, &err);
+    ck_assert_int_eq(rc, 2);
+    ck_assert_msg(err && strstr(err, "missing design variable A"), "%s", err ? err : "");
+    free(out); free(err); err = NULL;
+    out = run_cli("l=0.7 c=0.4 f=0.5 A=60", &rc, &err);
+    ck_assert_int_eq(rc, 2);
+    ck_assert_msg(err && strstr(err, "l = 0.7") && strstr(err, "[0.1, 0.6]"), "%s", err ? err : "");
+    free(out); free(err); err = NULL;
+    out = run_cli("--set integrator.max_steps=10 l=0.4 c=0.4 f=0.5 A=60", &rc, &err);
+    ck_assert_int_eq(rc, 1);
+    ck_assert_msg(err && strstr(err, "CV_TOO_MUCH_WORK"), "%s", err ? err : "");
+    free(out); free(err); err = NULL;
+    const char *dir = tt_tmpdir("simulate_series");
+    char args[1024];
+    snprintf(args, sizeof args, "--set model.t_end=1 l=0.2 c=0.5 f=1 A=30 --timeseries %s/ts.csv", dir);
+    out = run_cli(args, &rc, &err);
+    ck_assert_msg(rc == 0, "%s", err ? err : "");
+    char path[1100];
+    snprintf(path, sizeof path, "%s/ts.csv", dir);
+    char *csv = tt_read_file(path);
+    ck_assert_ptr_nonnull(csv);
+    ck_assert_msg(strncmp(csv, "t,theta_base,theta_tip,tip_x,tip_y,thrust,velocity\n", 50) == 0, "%.80s", csv);
+    int lines = 0;
+    for (char *c = csv; *c; c++) lines += *c == '\n';
+    ck_assert_int_eq(lines, 1 + 1000); /* header and 1000 rows for one second */
+    free(csv); free(out); free(err);
+}
+END_TEST
+
+static Suite *suite(void) {
+    Suite *s = suite_create("model_tentacle");
+    TCase *tc = tcase_create("checks");
+    tcase_add_checked_fixture(tc, setup, teardown);
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, geometry);
+    tcase_add_test(tc, jacobian_against_differences);
+    tcase_add_test(tc, zero_amplitude);
+    tcase_add_test(tc, rigid_symmetric);
+    tcase_add_test(tc, damped_rotor);
+    tcase_add_test(tc, halving_tolerances);
+    tcase_add_test(tc, added_mass_impulse);
+    tcase_add_test(tc, cli_simulate);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+TT_MAIN(suite)
