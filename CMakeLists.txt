@@ -56,3 +56,15 @@ if(TN_TESTS)
 endif()
 
 install(DIRECTORY include/tentacle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The SDK: pkg-config (tentacle.pc) and CMake (find_package(tentacle)) for plugins built out of
+# the tree against the installed headers.
+include(CMakePackageConfigHelpers)
+configure_file(cmake/tentacle.pc.in ${CMAKE_BINARY_DIR}/tentacle.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/tentacle.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(EXPORT tentacleTargets NAMESPACE tentacle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)
+configure_package_config_file(cmake/tentacleConfig.cmake.in ${CMAKE_BINARY_DIR}/tentacleConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/tentacleConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/tentacleConfig.cmake ${CMAKE_BINARY_DIR}/tentacleConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)

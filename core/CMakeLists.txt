@@ -6,9 +6,10 @@ target_include_directories(tentacle PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(tentacle SYSTEM PUBLIC $<BUILD_INTERFACE:${GSL_INCLUDE_DIRS}>)
 target_link_libraries(tentacle
-  PUBLIC tn_gsl m
-  PRIVATE PkgConfig::INIH PkgConfig::SQLITE PkgConfig::JANSSON PkgConfig::NLOPT
+  PUBLIC m
+  PRIVATE tn_gsl PkgConfig::INIH PkgConfig::SQLITE PkgConfig::JANSSON PkgConfig::NLOPT
           PkgConfig::LAPACKE Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(tentacle PRIVATE
   TN_VERSION="${PROJECT_VERSION}"
@@ -30,11 +31,12 @@ file(GLOB TN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
 list(SORT TN_CLI_SOURCES)
 add_executable(tentacle_cli ${TN_CLI_SOURCES})
 set_target_properties(tentacle_cli PROPERTIES OUTPUT_NAME tentacle
-  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin
-  INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(tentacle_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tentacle_cli PRIVATE tentacle PkgConfig::JANSSON m)
+target_link_libraries(tentacle_cli PRIVATE tentacle tn_gsl PkgConfig::JANSSON m)
 
-install(TARGETS tentacle tentacle_cli
+install(TARGETS tentacle EXPORT tentacleTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set_target_properties(tentacle_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS tentacle_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

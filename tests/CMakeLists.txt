@@ -15,12 +15,13 @@ foreach(src ${TN_FIXTURES})
   set_target_properties(fixture_${n} PROPERTIES PREFIX "" OUTPUT_NAME ${n}
     LIBRARY_OUTPUT_DIRECTORY ${TN_FIXTURE_DIR})
   target_link_libraries(fixture_${n} PRIVATE tentacle)
+  target_include_directories(fixture_${n} SYSTEM PRIVATE ${GSL_INCLUDE_DIRS})
   list(APPEND TN_FIXTURE_TARGETS fixture_${n})
 endforeach()
 
 add_library(tn_testutil STATIC ${CMAKE_CURRENT_SOURCE_DIR}/testutil.c)
 target_include_directories(tn_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tn_testutil PUBLIC tentacle PkgConfig::CHECK)
+target_link_libraries(tn_testutil PUBLIC tentacle tn_gsl PkgConfig::CHECK)
 target_compile_definitions(tn_testutil PUBLIC
   TN_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   TN_TEST_FIXTURE_DIR="${TN_FIXTURE_DIR}"

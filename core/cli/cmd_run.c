@@ -1,6 +1,7 @@
 /* tentacle run: the whole study, with the built-in configuration (the paper's) by default. */
 #include <stdio.h>
 
+#include <tentacle/report.h>
 #include <tentacle/study.h>
 
 #include "commands.h"
@@ -36,6 +37,8 @@ int tn_cmd_run(int argc, char **argv) {
     } else if (rc) {
         status = tn_cli_fail(&cli, rc);
     } else {
+        int prc = tn_plot_folder(cli.ctx, dir);
+        if (prc) fprintf(stderr, "tentacle: run: no figures: %s\n", tn_errmsg(cli.ctx));
         printf("run: the study is in %s (%.1f s); `tentacle report %s` prints its tables\n", dir, tn_now() - t0, dir);
     }
     tn_cli_close(&cli);
