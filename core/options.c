@@ -207,6 +207,8 @@ static int fmt_double(double v, char *buf, size_t size) {
     return 0;
 }
 
+int tn_format_double(char *buf, size_t size, double v) { return fmt_double(v, buf, size); }
+
 int tn_option_format(const tn_option *o, const void *state, char *buf, size_t size) {
     const char *field = (const char *)state + o->offset;
     switch (o->type) {

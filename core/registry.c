@@ -246,6 +246,22 @@ int tn_registry_load_search_path(tn_registry *reg, tn_context *ctx, const char *
             free(rb);
         }
     }
+    /* The install folder: beside the libtentacle that is running (so that an installed tree
+     * can be moved), else where it was configured to go. */
+    Dl_info info;
+    char here[PATH_MAX] = "";
+    if (dladdr((void *)tn_registry_new, &info) && info.dli_fname) {
+        char *lib = realpath(info.dli_fname, NULL);
+        if (lib) {
+            char *slash = strrchr(lib, '/');
+            if (slash) {
+                *slash = 0;
+                snprintf(here, sizeof here, "%s/tentacle/plugins", lib);
+            }
+            free(lib);
+        }
+    }
+    if (here[0] && is_dir(here)) tn_registry_scan(reg, ctx, here);
     if (is_dir(TN_INSTALL_PLUGIN_DIR)) tn_registry_scan(reg, ctx, TN_INSTALL_PLUGIN_DIR);
     return 0;
 }

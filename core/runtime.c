@@ -139,7 +139,10 @@ static int build_space(tn_runtime *rt, tn_context *ctx) {
             int i = s->dim++;
             s->name[i] = v->name;
             s->unit[i] = v->unit ? v->unit : "";
-            snprintf(rt->design.def[i], sizeof rt->design.def[i], "%.17g %.17g", v->lo, v->hi);
+            char lo[40], hi[40];
+            tn_format_double(lo, sizeof lo, v->lo);
+            tn_format_double(hi, sizeof hi, v->hi);
+            snprintf(rt->design.def[i], sizeof rt->design.def[i], "%s %s", lo, hi);
             tn_option *opt = &rt->design_table[i];
             memset(opt, 0, sizeof *opt);
             opt->name = v->name;

@@ -94,7 +94,7 @@ static char *file_without(const char *dir, const char *name, int col_from_end) {
     for (char *line = t; *line;) {
         char *end = strchr(line, '\n');
         size_t len = end ? (size_t)(end - line) : strlen(line);
-        char *commas[64];
+        char *commas[64] = { NULL };
         int nc = 0;
         for (char *p = line; p < line + len && nc < 64; p++)
             if (*p == ',') commas[nc++] = p;

@@ -91,6 +91,9 @@ TN_API int tn_options_defaults(tn_context *ctx, const tn_option *table, void *st
  * parses back to the same value (doubles with 17 significant digits when needed). */
 TN_API int tn_option_format(const tn_option *opt, const void *state, char *buf, size_t size);
 
+/** Formats a double in the fewest significant digits (15 to 17) that read back to it exactly. */
+TN_API int tn_format_double(char *buf, size_t size, double v);
+
 /** Describes the option's type and range in words: "a number in [0, 1]", "one of tanh, relu". */
 TN_API void tn_option_expected(const tn_option *opt, char *buf, size_t size);
 

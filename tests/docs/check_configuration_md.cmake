@@ -1,0 +1,12 @@
+cmake_minimum_required(VERSION 3.20)
+set(ENV{TENTACLE_PLUGIN_PATH} "")
+execute_process(COMMAND ${BIN} plugins --markdown RESULT_VARIABLE rc OUTPUT_VARIABLE now ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "tentacle plugins --markdown failed (${rc}): ${err}")
+endif()
+file(READ ${DOC} doc)
+if(NOT doc STREQUAL now)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/configuration.md.now "${now}")
+  message(FATAL_ERROR "docs/configuration.md differs from `tentacle plugins --markdown`; run scripts/gen-docs "
+          "(the current text is in ${CMAKE_CURRENT_BINARY_DIR}/configuration.md.now)")
+endif()
