@@ -55,7 +55,7 @@ int tt_run(const char *cmd, char **out, char **err) {
 
 const char *tt_tmpdir(const char *tag) {
     static char path[1024];
-    char cmd[1200];
+    char cmd[2 * sizeof path + 64];
     snprintf(path, sizeof path, "%s/%s_%d", TN_TEST_TMP, tag, (int)getpid());
     snprintf(cmd, sizeof cmd, "rm -rf '%s' && mkdir -p '%s'", path, path);
     if (system(cmd) != 0) return NULL;

@@ -1,0 +1,470 @@
+/* gp: a Gaussian-process surrogate, one process per output: a squared-exponential or Matern
+ * 5/2 kernel with anisotropic length scales, a constant mean and a fitted nugget, the
+ * hyperparameters by maximum likelihood (NLopt LD_LBFGS on the analytic gradient, in logs,
+ * from a default start and `restarts` random ones). Predicts means, variances (of the latent
+ * function) and input gradients of the mean. With more than max_points samples it fits on a
+ * seeded random subset of max_points. Fit and load run OpenBLAS on one thread, so that the
+ * result does not depend on the number of threads. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cblas.h>
+#include <nlopt.h>
+
+#include <tentacle/surrogate.h>
+
+#include "gp_lik.h"
+
+#define GP_MAX_DIM 32
+#define GP_PAYLOAD_VERSION 1
+#define GP_CHUNK 256
+
+static const char *const gp_kernel_names[] = { "sqexp", "matern52", NULL };
+
+typedef struct gp_out {
+    double theta[GP_MAX_DIM + 2];
+    double mean;
+    double *alpha;  /* m */
+    double *L;      /* m x m Cholesky factor, for variances */
+} gp_out;
+
+typedef struct gp {
+    /* options */
+    int kernel;
+    int restarts, max_evals, max_points;
+    double noise_min, noise_max, length_min, length_max;
+    /* the fitted processes */
+    int fkernel, m, d, nout;
+    double *x;      /* m x d training points (unit cube) */
+    gp_out *out;    /* nout */
+} gp;
+
+static const tn_option gp_options[] = {
+    TN_OPT_ENUM_(gp, kernel, "kernel", "matern52", gp_kernel_names, "covariance kernel"),
+    TN_OPT_INT_(gp, restarts, "restarts", "2", 0, 1000,
+                "random starts of the likelihood maximisation besides the default one"),
+    TN_OPT_INT_(gp, max_evals, "max_evals", "200", 1, 1000000,
+                "likelihood evaluations at most per start"),
+    TN_OPT_INT_(gp, max_points, "max_points", "1000", 2, 100000,
+                "samples at most; more are subsampled (seeded)"),
+    TN_OPT_DOUBLE_(gp, noise_min, "noise_min", "1e-8", 1e-14, 10, NULL,
+                   "smallest nugget (variance, standardised outputs)"),
+    TN_OPT_DOUBLE_(gp, noise_max, "noise_max", "0.1", 1e-14, 10, NULL,
+                   "largest nugget; equal to noise_min: a fixed nugget"),
+    TN_OPT_DOUBLE_(gp, length_min, "length_min", "0.01", 1e-6, 1e6, NULL,
+                   "smallest length scale (inputs scaled to [0, 1])"),
+    TN_OPT_DOUBLE_(gp, length_max, "length_max", "100", 1e-6, 1e6, NULL, "largest length scale"),
+    TN_OPT_END
+};
+
+static void gp_clear(gp *g)
+{
+    if (g->out)
+        for (int o = 0; o < g->nout; o++) {
+            free(g->out[o].alpha);
+            free(g->out[o].L);
+        }
+    free(g->out);
+    free(g->x);
+    g->out = NULL;
+    g->x = NULL;
+    g->m = g->d = g->nout = 0;
+}
+
+static void gp_fini(void *state) { gp_clear(state); }
+
+static int gp_init(void *state, tn_context *ctx)
+{
+    gp *g = state;
+    if (g->noise_min > g->noise_max)
+        return tn_error(ctx, TN_ERR_INVALID, "gp: noise_min %g is above noise_max %g",
+                        g->noise_min, g->noise_max);
+    if (g->length_min > g->length_max)
+        return tn_error(ctx, TN_ERR_INVALID, "gp: length_min %g is above length_max %g",
+                        g->length_min, g->length_max);
+    return 0;
+}
+
+/* Allocates the fitted model of m points, d inputs and nout outputs. */
+static int gp_alloc(gp *g, int m, int d, int nout)
+{
+    gp_clear(g);
+    g->x = malloc(sizeof(double) * (size_t)m * (size_t)d);
+    g->out = calloc((size_t)nout, sizeof(gp_out));
+    if (!g->x || !g->out)
+        return -1;
+    g->m = m;
+    g->d = d;
+    g->nout = nout;
+    for (int o = 0; o < nout; o++) {
+        g->out[o].alpha = malloc(sizeof(double) * (size_t)m);
+        g->out[o].L = malloc(sizeof(double) * (size_t)m * (size_t)m);
+        if (!g->out[o].alpha || !g->out[o].L)
+            return -1;
+    }
+    return 0;
+}
+
+/* --- the likelihood maximisation --- */
+
+typedef struct gp_obj {
+    int kernel, n, d, np;    /* np: the optimised parameters (d + 2, or d + 1: fixed nugget) */
+    const double *x, *y;
+    double log_noise;        /* the fixed nugget's log, when np == d + 1 */
+    gp_ws *ws;
+    nlopt_opt opt;
+    int evals;
+    double best;
+    double best_theta[GP_MAX_DIM + 2];
+} gp_obj;
+
+static double objective(unsigned np, const double *z, double *grad, void *data)
+{
+    gp_obj *o = data;
+    double theta[GP_MAX_DIM + 2], g[GP_MAX_DIM + 2];
+    memcpy(theta, z, sizeof(double) * np);
+    if ((int)np == o->d + 1)
+        theta[o->d + 1] = o->log_noise;
+    o->evals++;
+    if (tn_interrupted())
+        nlopt_force_stop(o->opt);
+    double ll = gp_loglik(o->kernel, o->n, o->d, o->x, o->y, theta, grad ? g : NULL, NULL, o->ws);
+    if (!isfinite(ll)) {
+        if (grad)
+            memset(grad, 0, sizeof(double) * np);
+        return -1e300;
+    }
+    if (grad)
+        memcpy(grad, g, sizeof(double) * np);
+    if (ll > o->best) {
+        o->best = ll;
+        memcpy(o->best_theta, theta, sizeof theta);
+    }
+    return ll;
+}
+
+/* Fits one output: the best hyperparameters of the starts into theta (d + 2). */
+static int fit_output(gp *g, tn_context *ctx, int n, int d, const double *x, const double *y,
+                      gsl_rng *rng, gp_ws *ws, double *theta, int *evals, double *ll)
+{
+    const int fixed = g->noise_min == g->noise_max;
+    const int np = fixed ? d + 1 : d + 2;
+    double lb[GP_MAX_DIM + 2], ub[GP_MAX_DIM + 2], z[GP_MAX_DIM + 2];
+    for (int k = 0; k < d; k++) {
+        lb[k] = log(g->length_min);
+        ub[k] = log(g->length_max);
+    }
+    lb[d] = log(1e-3);
+    ub[d] = log(1e3);
+    lb[d + 1] = log(g->noise_min);
+    ub[d + 1] = log(g->noise_max);
+    gp_obj o;
+    memset(&o, 0, sizeof o);
+    o.kernel = g->kernel;
+    o.n = n;
+    o.d = d;
+    o.np = np;
+    o.x = x;
+    o.y = y;
+    o.log_noise = log(g->noise_min);
+    o.ws = ws;
+    o.best = -INFINITY;
+    nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, (unsigned)np);
+    if (!opt)
+        return tn_error(ctx, TN_ERR_NOMEM, "gp: cannot create the NLopt optimizer");
+    o.opt = opt;
+    nlopt_set_max_objective(opt, objective, &o);
+    nlopt_set_lower_bounds(opt, lb);
+    nlopt_set_upper_bounds(opt, ub);
+    nlopt_set_ftol_rel(opt, 1e-9);
+    nlopt_set_xtol_rel(opt, 1e-6);
+    nlopt_set_maxeval(opt, g->max_evals);
+    for (int s = 0; s <= g->restarts; s++) {
+        for (int k = 0; k < d; k++) {
+            double lo = log(0.05), hi = log(2.0);
+            z[k] = s == 0 ? log(0.3) : lo + (hi - lo) * gsl_rng_uniform(rng);
+        }
+        z[d] = s == 0 ? 0.0 : log(0.3) + (log(3.0) - log(0.3)) * gsl_rng_uniform(rng);
+        if (!fixed) {
+            double lo = log(1e-8), hi = log(1e-2);
+            z[d + 1] = s == 0 ? log(1e-4) : lo + (hi - lo) * gsl_rng_uniform(rng);
+        }
+        for (int k = 0; k < np; k++)
+            z[k] = z[k] < lb[k] ? lb[k] : z[k] > ub[k] ? ub[k] : z[k];
+        double f = 0;
+        nlopt_result r = nlopt_optimize(opt, z, &f);
+        if (tn_interrupted()) {
+            nlopt_destroy(opt);
+            return tn_error(ctx, TN_ERR_INTERRUPTED, "gp: fit interrupted");
+        }
+        tn_log(ctx, TN_LOG_DEBUG, "gp: start %d: log-likelihood %.10g (nlopt %d)", s, f, (int)r);
+    }
+    nlopt_destroy(opt);
+    *evals += o.evals;
+    if (!isfinite(o.best))
+        return tn_error(ctx, TN_ERR_SOLVER, "gp: the covariance is not positive definite at "
+                        "any hyperparameters tried; raise noise_min (%g)", g->noise_min);
+    memcpy(theta, o.best_theta, sizeof(double) * (size_t)(d + 2));
+    *ll = o.best;
+    return 0;
+}
+
+/* --- fit, predict, save, load --- */
+
+static void shuffle(int *v, int n, gsl_rng *rng)
+{
+    for (int i = n - 1; i > 0; i--) {
+        int j = (int)gsl_rng_uniform_int(rng, (unsigned long)i + 1);
+        int t = v[i];
+        v[i] = v[j];
+        v[j] = t;
+    }
+}
+
+static int cmp_int(const void *a, const void *b)
+{
+    int x = *(const int *)a, y = *(const int *)b;
+    return (x > y) - (x < y);
+}
+
+static int fit_run(gp *g, tn_context *ctx, int n, int din, int dout, const double *x,
+                   const double *y, gsl_rng *rng, tn_fit_report *report, int *idx, double *yo)
+{
+    /* The seeded subset (in sample order) when there are more than max_points samples. */
+    int m = n;
+    for (int i = 0; i < n; i++)
+        idx[i] = i;
+    if (n > g->max_points) {
+        shuffle(idx, n, rng);
+        m = g->max_points;
+        qsort(idx, (size_t)m, sizeof(int), cmp_int);
+        tn_log(ctx, TN_LOG_INFO, "gp: fitting on a random subset of %d of the %d samples", m, n);
+    }
+    if (gp_alloc(g, m, din, dout))
+        return tn_error(ctx, TN_ERR_NOMEM, "gp: no memory for %d points", m);
+    g->fkernel = g->kernel;
+    for (int i = 0; i < m; i++)
+        memcpy(g->x + (long)i * din, x + (long)idx[i] * din, sizeof(double) * (size_t)din);
+    gp_ws ws;
+    if (gp_ws_alloc(&ws, m))
+        return tn_error(ctx, TN_ERR_NOMEM, "gp: no memory for a %d x %d covariance", m, m);
+    int evals = 0;
+    double lltot = 0, mse = 0;
+    int rc = 0;
+    for (int o = 0; o < dout && !rc; o++) {
+        gp_out *out = &g->out[o];
+        for (int i = 0; i < m; i++)
+            yo[i] = y[(long)idx[i] * dout + o];
+        double ll = 0;
+        rc = fit_output(g, ctx, m, din, g->x, yo, rng, &ws, out->theta, &evals, &ll);
+        if (rc)
+            break;
+        if (gp_factor(g->fkernel, m, din, g->x, yo, out->theta, out->L, out->alpha, &out->mean)) {
+            rc = tn_error(ctx, TN_ERR_SOLVER, "gp: the covariance of output %d is not positive "
+                          "definite at its fitted hyperparameters", o);
+            break;
+        }
+        double sn2 = exp(out->theta[din + 1]);
+        for (int i = 0; i < m; i++) { /* the training residual is sn2 alpha */
+            double r = sn2 * out->alpha[i];
+            mse += r * r;
+        }
+        lltot += ll;
+    }
+    gp_ws_free(&ws);
+    if (rc)
+        return rc;
+    report->epochs = evals;
+    report->best_epoch = evals;
+    report->train_loss = NULL;
+    report->val_loss = NULL;
+    report->final_train_loss = mse / ((double)m * dout);
+    report->final_val_loss = NAN;
+    report->log_likelihood = lltot;
+    return 0;
+}
+
+static int gp_fit(void *self, tn_context *ctx, int n, int din, int dout, const double *x,
+                  const double *y, gsl_rng *rng, tn_fit_report *report)
+{
+    gp *g = self;
+    if (din > GP_MAX_DIM)
+        return tn_error(ctx, TN_ERR_INVALID, "gp: %d inputs, at most %d", din, GP_MAX_DIM);
+    int *idx = malloc(sizeof(int) * (size_t)n);
+    double *yo = malloc(sizeof(double) * (size_t)n);
+    if (!idx || !yo) {
+        free(idx);
+        free(yo);
+        return tn_error(ctx, TN_ERR_NOMEM, "gp: no memory for %d samples", n);
+    }
+    int threads = openblas_get_num_threads();
+    openblas_set_num_threads(1);
+    int rc = fit_run(g, ctx, n, din, dout, x, y, rng, report, idx, yo);
+    openblas_set_num_threads(threads);
+    free(idx);
+    free(yo);
+    if (rc)
+        gp_clear(g);
+    return rc;
+}
+
+static int gp_predict(const void *self, tn_context *ctx, int n, const double *x, double *mean,
+                      double *var, double *grad)
+{
+    const gp *g = self;
+    if (!g->out)
+        return tn_error(ctx, TN_ERR_INVALID, "gp: predict before fit");
+    const int m = g->m, d = g->d, nout = g->nout;
+    double *Ks = malloc(sizeof(double) * (size_t)GP_CHUNK * (size_t)m);
+    double *G = grad ? malloc(sizeof(double) * (size_t)GP_CHUNK * (size_t)m) : NULL;
+    if (!Ks || (grad && !G)) {
+        free(Ks);
+        free(G);
+        return tn_error(ctx, TN_ERR_NOMEM, "gp: no memory to predict");
+    }
+    for (int start = 0; start < n; start += GP_CHUNK) {
+        int B = n - start < GP_CHUNK ? n - start : GP_CHUNK;
+        for (int o = 0; o < nout; o++) {
+            const gp_out *out = &g->out[o];
+            double inv_l2[GP_MAX_DIM];
+            for (int k = 0; k < d; k++)
+                inv_l2[k] = exp(-2.0 * out->theta[k]);
+            const double sf2 = exp(out->theta[d]);
+            for (int i = 0; i < B; i++) {
+                const double *u = x + ((long)start + i) * d;
+                double *row = Ks + (long)i * m, *grow = G ? G + (long)i * m : NULL;
+                double s = 0;
+                for (int j = 0; j < m; j++) {
+                    double gj;
+                    row[j] = gp_kernel(g->fkernel, d, u, g->x + (long)j * d, inv_l2, sf2, &gj);
+                    s += row[j] * out->alpha[j];
+                    if (grow)
+                        grow[j] = gj * out->alpha[j];
+                }
+                mean[((long)start + i) * nout + o] = out->mean + s;
+                if (grad) {
+                    double *gr = grad + (((long)start + i) * nout + o) * d;
+                    for (int k = 0; k < d; k++) {
+                        double acc = 0;
+                        for (int j = 0; j < m; j++)
+                            acc -= grow[j] * (u[k] - g->x[(long)j * d + k]);
+                        gr[k] = acc * inv_l2[k];
+                    }
+                }
+            }
+            if (var) {
+                /* rows of Ks L^-T are L^-1 k: the variance is sf2 - |L^-1 k|^2 */
+                cblas_dtrsm(CblasRowMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, B, m,
+                            1.0, out->L, m, Ks, m);
+                for (int i = 0; i < B; i++) {
+                    const double *row = Ks + (long)i * m;
+                    double q = 0;
+                    for (int j = 0; j < m; j++)
+                        q += row[j] * row[j];
+                    double v = sf2 - q;
+                    var[((long)start + i) * nout + o] = v > 0 ? v : 0;
+                }
+            }
+        }
+    }
+    free(Ks);
+    free(G);
+    return 0;
+}
+
+static int gp_save(const void *self, tn_context *ctx, FILE *f)
+{
+    const gp *g = self;
+    if (!g->out)
+        return tn_error(ctx, TN_ERR_INVALID, "gp: save before fit");
+    fprintf(f, "gp %d\nkernel %s\npoints %d\ndim %d\nnout %d\n", GP_PAYLOAD_VERSION,
+            gp_kernel_names[g->fkernel], g->m, g->d, g->nout);
+    int rc = tn_surr_write_doubles(f, "x", g->m * g->d, g->x);
+    for (int o = 0; !rc && o < g->nout; o++) {
+        rc = tn_surr_write_doubles(f, "theta", g->d + 2, g->out[o].theta);
+        if (!rc)
+            rc = tn_surr_write_doubles(f, "mean", 1, &g->out[o].mean);
+        if (!rc)
+            rc = tn_surr_write_doubles(f, "alpha", g->m, g->out[o].alpha);
+    }
+    return rc ? tn_error(ctx, TN_ERR_IO, "gp: write error") : 0;
+}
+
+static int load_run(gp *g, tn_context *ctx, FILE *f)
+{
+    int version = 0, m = 0, d = 0, nout = 0;
+    char word[64];
+    int rc = tn_surr_read_int(f, ctx, "gp", &version);
+    if (rc)
+        return rc;
+    if (version != GP_PAYLOAD_VERSION)
+        return tn_error(ctx, TN_ERR_VERSION, "gp payload version %d, this plugin reads %d",
+                        version, GP_PAYLOAD_VERSION);
+    if ((rc = tn_surr_read_word(f, ctx, "kernel", word, sizeof word)))
+        return rc;
+    int kernel = -1;
+    for (int i = 0; gp_kernel_names[i]; i++)
+        if (strcmp(word, gp_kernel_names[i]) == 0)
+            kernel = i;
+    if (kernel < 0)
+        return tn_error(ctx, TN_ERR_IO, "gp: unknown kernel '%s'", word);
+    if ((rc = tn_surr_read_int(f, ctx, "points", &m)) || (rc = tn_surr_read_int(f, ctx, "dim", &d)) ||
+        (rc = tn_surr_read_int(f, ctx, "nout", &nout)))
+        return rc;
+    if (m < 1 || m > 1000000 || d < 1 || d > GP_MAX_DIM || nout < 1 || nout > 1000)
+        return tn_error(ctx, TN_ERR_IO, "gp: %d points, %d inputs, %d outputs: out of range", m,
+                        d, nout);
+    if (gp_alloc(g, m, d, nout))
+        return tn_error(ctx, TN_ERR_NOMEM, "gp: no memory for %d points", m);
+    g->fkernel = kernel;
+    if ((rc = tn_surr_read_doubles(f, ctx, "x", m * d, g->x)))
+        return rc;
+    for (int o = 0; o < nout; o++) {
+        gp_out *out = &g->out[o];
+        if ((rc = tn_surr_read_doubles(f, ctx, "theta", d + 2, out->theta)) ||
+            (rc = tn_surr_read_doubles(f, ctx, "mean", 1, &out->mean)) ||
+            (rc = tn_surr_read_doubles(f, ctx, "alpha", m, out->alpha)))
+            return rc;
+        if (gp_cholesky(kernel, m, d, g->x, out->theta, out->L))
+            return tn_error(ctx, TN_ERR_IO, "gp: the covariance of output %d is not positive "
+                            "definite", o);
+    }
+    return 0;
+}
+
+static int gp_load(void *self, tn_context *ctx, FILE *f)
+{
+    gp *g = self;
+    int threads = openblas_get_num_threads();
+    openblas_set_num_threads(1);
+    int rc = load_run(g, ctx, f);
+    openblas_set_num_threads(threads);
+    if (rc)
+        gp_clear(g);
+    return rc;
+}
+
+static const tn_surrogate_ops gp_ops = {
+    .struct_size = sizeof(tn_surrogate_ops),
+    .fit = gp_fit,
+    .predict = gp_predict,
+    .save = gp_save,
+    .load = gp_load,
+};
+
+static const tn_plugin_desc gp_desc = {
+    TN_PLUGIN_DESC_HEAD,
+    .kind = TN_KIND_SURROGATE,
+    .name = "gp",
+    .version = "1.0.0",
+    .summary = "Gaussian process per output (sqexp or Matern 5/2, ML hyperparameters); means, "
+               "variances, gradients",
+    .options = gp_options,
+    .state_size = sizeof(gp),
+    .init = gp_init,
+    .fini = gp_fini,
+    .ops = &gp_ops,
+};
+
+TN_PLUGIN_DEFINE(&gp_desc)

@@ -1,0 +1,322 @@
+/* mlp: a multi-layer perceptron surrogate, the paper's recipe: two hidden layers, MSE loss,
+ * Adam (learning rate 1e-3), early stopping on a seeded 10% validation split with the best
+ * weights restored. The products run through CBLAS (OpenBLAS); fit runs OpenBLAS on one
+ * thread, so that the result depends only on the data, the options and the seed. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cblas.h>
+
+#include "mlp.h"
+
+typedef struct mlp {
+    /* options */
+    tn_dlist hidden;
+    int activation;
+    double learning_rate, beta1, beta2, epsilon;
+    int batch_size;
+    double validation;
+    int patience, max_epochs;
+    /* the fitted network and the last fit's losses */
+    mlp_net net;
+    double *train_loss, *val_loss;
+} mlp;
+
+static const tn_option mlp_options[] = {
+    TN_OPT_DLIST_(mlp, hidden, "hidden", "64 64", 1, 4096, 1, MLP_MAX_HIDDEN, NULL,
+                  "units of each hidden layer"),
+    TN_OPT_ENUM_(mlp, activation, "activation", "tanh", mlp_activation_names,
+                 "activation of the hidden layers"),
+    TN_OPT_DOUBLE_(mlp, learning_rate, "learning_rate", "1e-3", 1e-8, 1, NULL,
+                   "Adam's step size"),
+    TN_OPT_DOUBLE_(mlp, beta1, "beta1", "0.9", 0, 0.999999, NULL, "Adam's first-moment decay"),
+    TN_OPT_DOUBLE_(mlp, beta2, "beta2", "0.999", 0, 0.99999999, NULL,
+                   "Adam's second-moment decay"),
+    TN_OPT_DOUBLE_(mlp, epsilon, "epsilon", "1e-8", 1e-300, 1, NULL, "Adam's denominator guard"),
+    TN_OPT_INT_(mlp, batch_size, "batch_size", "64", 1, 1000000, "samples per Adam step"),
+    TN_OPT_DOUBLE_(mlp, validation, "validation", "0.1", 0, 0.5, NULL,
+                   "fraction held out (seeded) for early stopping; 0: no early stopping"),
+    TN_OPT_INT_(mlp, patience, "patience", "50", 1, 1000000,
+                "epochs without a better validation loss before stopping"),
+    TN_OPT_INT_(mlp, max_epochs, "max_epochs", "2000", 1, 10000000, "epochs at most"),
+    TN_OPT_END
+};
+
+static void mlp_fini(void *state)
+{
+    mlp *m = state;
+    mlp_net_free(&m->net);
+    free(m->train_loss);
+    free(m->val_loss);
+    m->train_loss = m->val_loss = NULL;
+}
+
+/* Fisher-Yates shuffle from the rng. */
+static void shuffle(int *v, int n, gsl_rng *rng)
+{
+    for (int i = n - 1; i > 0; i--) {
+        int j = (int)gsl_rng_uniform_int(rng, (unsigned long)i + 1);
+        int t = v[i];
+        v[i] = v[j];
+        v[j] = t;
+    }
+}
+
+/* Gathers rows idx[0..B) of x (din wide) and y (dout wide). */
+static void gather(int B, const int *idx, int din, int dout, const double *x, const double *y,
+                   double *bx, double *by)
+{
+    for (int i = 0; i < B; i++) {
+        memcpy(bx + (long)i * din, x + (long)idx[i] * din, sizeof(double) * (size_t)din);
+        memcpy(by + (long)i * dout, y + (long)idx[i] * dout, sizeof(double) * (size_t)dout);
+    }
+}
+
+/* Mean squared error of the network over rows idx of the data, in chunks of w->cap. */
+static double eval_mse(const mlp_net *net, mlp_work *w, int n, const int *idx, const double *x,
+                       const double *y, double *bx, double *by)
+{
+    const int din = net->size[0], dout = net->size[net->nl];
+    double s = 0;
+    for (int start = 0; start < n; start += w->cap) {
+        int B = n - start < w->cap ? n - start : w->cap;
+        gather(B, idx + start, din, dout, x, y, bx, by);
+        mlp_forward(net, w, B, bx);
+        const double *out = w->a[net->nl];
+        for (long i = 0; i < (long)B * dout; i++) {
+            double e = out[i] - by[i];
+            s += e * e;
+        }
+    }
+    return s / ((double)n * dout);
+}
+
+typedef struct fit_buf {
+    int *idx;
+    double *bx, *by, *g, *m1, *m2, *best;
+    mlp_work w;
+} fit_buf;
+
+static void fit_buf_free(fit_buf *b)
+{
+    free(b->idx);
+    free(b->bx);
+    free(b->by);
+    free(b->g);
+    free(b->m1);
+    free(b->m2);
+    free(b->best);
+    mlp_work_free(&b->w);
+}
+
+static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const double *x,
+                   const double *y, gsl_rng *rng, tn_fit_report *report, fit_buf *b)
+{
+    int nval = (int)floor(m->validation * n + 0.5);
+    if (m->validation > 0 && nval < 1)
+        nval = 1;
+    int ntrain = n - nval;
+    if (ntrain < 1)
+        return tn_error(ctx, TN_ERR_INVALID, "mlp: %d samples leave none to train on after a "
+                        "validation fraction of %g", n, m->validation);
+    int size[MLP_MAX_LAYERS + 1];
+    int nl = m->hidden.n + 1;
+    size[0] = din;
+    for (int l = 0; l < m->hidden.n; l++)
+        size[l + 1] = (int)m->hidden.v[l];
+    size[nl] = dout;
+    mlp_net_free(&m->net);
+    if (mlp_net_alloc(&m->net, nl, size, m->activation))
+        return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for the network");
+    mlp_net *net = &m->net;
+    const long np = net->np;
+    int bs = m->batch_size < ntrain ? m->batch_size : ntrain;
+    int cap = bs > 256 ? bs : 256;
+    free(m->train_loss);
+    free(m->val_loss);
+    m->train_loss = malloc(sizeof(double) * (size_t)m->max_epochs);
+    m->val_loss = malloc(sizeof(double) * (size_t)m->max_epochs);
+    b->idx = malloc(sizeof(int) * (size_t)n);
+    b->bx = malloc(sizeof(double) * (size_t)cap * (size_t)din);
+    b->by = malloc(sizeof(double) * (size_t)cap * (size_t)dout);
+    b->g = malloc(sizeof(double) * (size_t)np);
+    b->m1 = calloc((size_t)np, sizeof(double));
+    b->m2 = calloc((size_t)np, sizeof(double));
+    b->best = malloc(sizeof(double) * (size_t)np);
+    if (!m->train_loss || !m->val_loss || !b->idx || !b->bx || !b->by || !b->g || !b->m1 ||
+        !b->m2 || !b->best || mlp_work_alloc(&b->w, net, cap))
+        return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for %d samples", n);
+
+    /* The seeded split, then the initial weights, both from the rng. */
+    for (int i = 0; i < n; i++)
+        b->idx[i] = i;
+    shuffle(b->idx, n, rng);
+    int *val = b->idx + ntrain, *train = b->idx;
+    mlp_net_init(net, rng);
+    memcpy(b->best, net->p, sizeof(double) * (size_t)np);
+
+    double best = INFINITY, best_train = NAN;
+    int best_epoch = 0, bad = 0, epoch = 0;
+    long t = 0;
+    const double lr = m->learning_rate, b1 = m->beta1, b2 = m->beta2, eps = m->epsilon;
+    for (epoch = 0; epoch < m->max_epochs; epoch++) {
+        if (tn_interrupted())
+            return tn_error(ctx, TN_ERR_INTERRUPTED, "mlp: fit interrupted at epoch %d", epoch);
+        shuffle(train, ntrain, rng);
+        double sum = 0;
+        for (int start = 0; start < ntrain; start += bs) {
+            int B = ntrain - start < bs ? ntrain - start : bs;
+            gather(B, train + start, din, dout, x, y, b->bx, b->by);
+            mlp_forward(net, &b->w, B, b->bx);
+            const double *out = b->w.a[nl];
+            const double scale = 2.0 / ((double)B * dout);
+            for (long i = 0; i < (long)B * dout; i++) {
+                double e = out[i] - b->by[i];
+                sum += e * e;
+                b->w.d0[i] = scale * e;
+            }
+            memset(b->g, 0, sizeof(double) * (size_t)np);
+            mlp_backward(net, &b->w, B, b->bx, b->g, NULL);
+            t++;
+            const double c1 = 1.0 / (1.0 - pow(b1, (double)t));
+            const double c2 = 1.0 / (1.0 - pow(b2, (double)t));
+            double *p = net->p;
+            for (long k = 0; k < np; k++) {
+                double gk = b->g[k];
+                b->m1[k] = b1 * b->m1[k] + (1.0 - b1) * gk;
+                b->m2[k] = b2 * b->m2[k] + (1.0 - b2) * gk * gk;
+                p[k] -= lr * (b->m1[k] * c1) / (sqrt(b->m2[k] * c2) + eps);
+            }
+        }
+        double tl = sum / ((double)ntrain * dout);
+        if (!isfinite(tl))
+            return tn_error(ctx, TN_ERR_NONFINITE, "mlp: the training loss is %g at epoch %d; "
+                            "try a smaller learning_rate than %g", tl, epoch + 1, lr);
+        m->train_loss[epoch] = tl;
+        if (nval > 0) {
+            double vl = eval_mse(net, &b->w, nval, val, x, y, b->bx, b->by);
+            m->val_loss[epoch] = vl;
+            if (vl < best) {
+                best = vl;
+                best_train = tl;
+                best_epoch = epoch + 1;
+                bad = 0;
+                memcpy(b->best, net->p, sizeof(double) * (size_t)np);
+            } else if (++bad >= m->patience) {
+                epoch++;
+                break;
+            }
+        } else {
+            m->val_loss[epoch] = NAN;
+            best_train = tl;
+            best_epoch = epoch + 1;
+        }
+    }
+    if (nval > 0)
+        memcpy(net->p, b->best, sizeof(double) * (size_t)np);
+    report->epochs = epoch;
+    report->best_epoch = best_epoch;
+    report->train_loss = m->train_loss;
+    report->val_loss = m->val_loss;
+    report->final_train_loss = best_train;
+    report->final_val_loss = nval > 0 ? best : NAN;
+    report->log_likelihood = NAN;
+    return 0;
+}
+
+static int mlp_fit(void *self, tn_context *ctx, int n, int din, int dout, const double *x,
+                   const double *y, gsl_rng *rng, tn_fit_report *report)
+{
+    mlp *m = self;
+    fit_buf b;
+    memset(&b, 0, sizeof b);
+    /* One OpenBLAS thread: small products gain nothing from threads, and the fit must not
+     * depend on their number. The caller's setting is restored. */
+    int threads = openblas_get_num_threads();
+    openblas_set_num_threads(1);
+    int rc = fit_run(m, ctx, n, din, dout, x, y, rng, report, &b);
+    openblas_set_num_threads(threads);
+    fit_buf_free(&b);
+    if (rc)
+        mlp_net_free(&m->net);
+    return rc;
+}
+
+#define MLP_CHUNK 128 /* rows per pass: small buffers stay in cache and on the heap */
+
+static int mlp_predict(const void *self, tn_context *ctx, int n, const double *x, double *mean,
+                       double *var, double *grad)
+{
+    const mlp *m = self;
+    const mlp_net *net = &m->net;
+    if (!net->p)
+        return tn_error(ctx, TN_ERR_INVALID, "mlp: predict before fit");
+    if (var)
+        return TN_ERR_UNSUPPORTED;
+    const int din = net->size[0], dout = net->size[net->nl];
+    mlp_work w;
+    int cap = n < MLP_CHUNK ? n : MLP_CHUNK;
+    double *dx = grad ? malloc(sizeof(double) * (size_t)cap * (size_t)din) : NULL;
+    if (mlp_work_alloc(&w, net, cap) || (grad && !dx)) {
+        free(dx);
+        return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory to predict %d points", n);
+    }
+    for (int start = 0; start < n; start += cap) {
+        int B = n - start < cap ? n - start : cap;
+        const double *bx = x + (long)start * din;
+        mlp_forward(net, &w, B, bx);
+        memcpy(mean + (long)start * dout, w.a[net->nl], sizeof(double) * (size_t)B * dout);
+        if (!grad)
+            continue;
+        for (int o = 0; o < dout; o++) {
+            memset(w.d0, 0, sizeof(double) * (size_t)B * dout);
+            for (int i = 0; i < B; i++)
+                w.d0[(long)i * dout + o] = 1.0;
+            mlp_backward(net, &w, B, bx, NULL, dx);
+            for (int i = 0; i < B; i++)
+                memcpy(grad + (((long)start + i) * dout + o) * din, dx + (long)i * din,
+                       sizeof(double) * (size_t)din);
+        }
+    }
+    mlp_work_free(&w);
+    free(dx);
+    return 0;
+}
+
+static int mlp_save(const void *self, tn_context *ctx, FILE *f)
+{
+    const mlp *m = self;
+    if (!m->net.p)
+        return tn_error(ctx, TN_ERR_INVALID, "mlp: save before fit");
+    return mlp_net_save(&m->net, ctx, f);
+}
+
+static int mlp_load(void *self, tn_context *ctx, FILE *f)
+{
+    mlp *m = self;
+    return mlp_net_load(&m->net, ctx, f);
+}
+
+static const tn_surrogate_ops mlp_ops = {
+    .struct_size = sizeof(tn_surrogate_ops),
+    .fit = mlp_fit,
+    .predict = mlp_predict,
+    .save = mlp_save,
+    .load = mlp_load,
+};
+
+static const tn_plugin_desc mlp_desc = {
+    TN_PLUGIN_DESC_HEAD,
+    .kind = TN_KIND_SURROGATE,
+    .name = "mlp",
+    .version = "1.0.0",
+    .summary = "multi-layer perceptron (Adam, MSE, early stopping); means and input gradients",
+    .options = mlp_options,
+    .state_size = sizeof(mlp),
+    .init = NULL,
+    .fini = mlp_fini,
+    .ops = &mlp_ops,
+};
+
+TN_PLUGIN_DEFINE(&mlp_desc)

@@ -1,0 +1,58 @@
+/* mlp: private declarations shared by the plugin's files. */
+#ifndef TN_MLP_H
+#define TN_MLP_H
+
+#include <stdio.h>
+
+#include <tentacle/surrogate.h>
+
+#define MLP_MAX_HIDDEN 8
+#define MLP_MAX_LAYERS (MLP_MAX_HIDDEN + 1) /* weight layers */
+
+enum { MLP_TANH = 0, MLP_RELU = 1, MLP_SILU = 2 };
+
+/* A fitted network: nl weight layers, size[0] inputs .. size[nl] outputs; the parameters of
+ * layer l (1-based) are W_l (size[l] x size[l-1], row-major) at woff[l] and b_l at boff[l]. */
+typedef struct mlp_net {
+    int nl;
+    int size[MLP_MAX_LAYERS + 1];
+    int act;
+    long woff[MLP_MAX_LAYERS + 1], boff[MLP_MAX_LAYERS + 1];
+    long np;
+    double *p;
+} mlp_net;
+
+/* Buffers for batches of up to cap rows. */
+typedef struct mlp_work {
+    int cap;
+    double *z[MLP_MAX_LAYERS + 1];  /* pre-activations of layers 1..nl */
+    double *a[MLP_MAX_LAYERS + 1];  /* activations (a[nl] aliases z[nl]; a[0] is the input) */
+    double *d0, *d1;                /* back-propagated deltas, cap x the widest layer */
+} mlp_work;
+
+/* Lays out a network of the given sizes and allocates its parameters (zeroed). */
+int mlp_net_alloc(mlp_net *net, int nl, const int *size, int act);
+void mlp_net_free(mlp_net *net);
+
+int mlp_work_alloc(mlp_work *w, const mlp_net *net, int cap);
+void mlp_work_free(mlp_work *w);
+
+/* Forward pass of B rows of x (B x size[0]); the output is w->a[nl] (B x size[nl]). */
+void mlp_forward(const mlp_net *net, mlp_work *w, int B, const double *x);
+
+/* Back-propagates dout (B x size[nl], in w->d0 on entry, the gradient of the loss w.r.t. the
+ * outputs) after mlp_forward: adds the parameter gradient to g (np entries) if g is not NULL,
+ * and writes the input gradient (B x size[0]) to dx if dx is not NULL. */
+void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, double *g,
+                  double *dx);
+
+/* Glorot (tanh, and the linear output layer) or He (relu, silu) uniform initial weights, zero
+ * biases. */
+void mlp_net_init(mlp_net *net, gsl_rng *rng);
+
+int mlp_net_save(const mlp_net *net, tn_context *ctx, FILE *f);
+int mlp_net_load(mlp_net *net, tn_context *ctx, FILE *f);
+
+extern const char *const mlp_activation_names[];
+
+#endif

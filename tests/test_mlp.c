@@ -1,0 +1,238 @@
+/* The mlp surrogate through the core wrapper: input gradients against finite differences for
+ * each activation, learning a smooth function of four variables, the same fit for the same
+ * seed, save and load to the last bit, and no variances. */
+#include <stdlib.h>
+#include <string.h>
+
+#include <tentacle/registry.h>
+#include <tentacle/surr.h>
+
+#include "testutil.h"
+
+static tn_context *ctx;
+static tn_registry *reg;
+static const tn_plugin_desc *desc;
+
+static void setup(void)
+{
+    ctx = tn_context_new(7);
+    reg = tn_registry_new();
+    ck_assert_int_eq(tn_registry_load(reg, ctx, TN_TEST_PLUGIN_DIR "/mlp.so"), 0);
+    desc = tn_registry_find(reg, TN_KIND_SURROGATE, "mlp");
+    ck_assert_ptr_nonnull(desc);
+}
+
+static void teardown(void)
+{
+    tn_registry_free(reg);
+    tn_context_free(ctx);
+}
+
+/* Four variables with bounds unlike the unit cube, so that the wrapper's scaling matters. */
+static tn_space space4(void)
+{
+    tn_space s;
+    memset(&s, 0, sizeof s);
+    s.dim = 4;
+    s.nmodel = 2;
+    const char *names[] = { "a", "b", "c", "d" };
+    const double lo[] = { -1, 0.5, -2, 10 }, hi[] = { 2, 1.5, 1, 40 };
+    for (int i = 0; i < 4; i++) {
+        s.name[i] = names[i];
+        s.unit[i] = "-";
+        s.lo[i] = lo[i];
+        s.hi[i] = hi[i];
+    }
+    return s;
+}
+
+/* y = sin(x1) + x2 x3 - x4^2 on [-1, 1]^4 (variables of space4 mapped there), and a second
+ * output 2 x1 - x4. */
+static void target(const tn_space *s, const double *x, double *y)
+{
+    double v[4];
+    for (int d = 0; d < 4; d++)
+        v[d] = -1 + 2 * (x[d] - s->lo[d]) / (s->hi[d] - s->lo[d]);
+    y[0] = sin(v[0]) + v[1] * v[2] - v[3] * v[3];
+    y[1] = 2 * v[0] - v[3];
+}
+
+static void sample(const tn_space *s, gsl_rng *r, int n, double *x, double *y)
+{
+    for (int i = 0; i < n; i++) {
+        for (int d = 0; d < 4; d++)
+            x[i * 4 + d] = s->lo[d] + (s->hi[d] - s->lo[d]) * gsl_rng_uniform(r);
+        target(s, x + i * 4, y + i * 2);
+    }
+}
+
+static const char *const outnames[] = { "f", "g" };
+
+static tn_surr *fit_small(const char *activation, int epochs)
+{
+    tn_space s = space4();
+    char ep[32];
+    snprintf(ep, sizeof ep, "%d", epochs);
+    const char *kv[] = { "activation", activation, "max_epochs", ep, "hidden", "16 12", NULL };
+    tn_surr *sur = NULL;
+    ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
+    gsl_rng *r = tn_rng_new(ctx, "data", 0);
+    double x[200 * 4], y[200 * 2];
+    sample(&s, r, 200, x, y);
+    gsl_rng_free(r);
+    tn_fit_report rep;
+    int rc = tn_surr_fit(sur, ctx, 200, x, y, 2, outnames, 3, &rep);
+    ck_assert_msg(rc == 0, "fit: %s", tn_errmsg(ctx));
+    ck_assert_int_eq(rep.epochs, epochs);
+    ck_assert(rep.train_loss && rep.val_loss);
+    return sur;
+}
+
+START_TEST(gradient_matches_finite_differences)
+{
+    static const char *acts[] = { "tanh", "relu", "silu" };
+    const char *act = acts[_i];
+    tn_surr *sur = fit_small(act, 30);
+    tn_space s = space4();
+    gsl_rng *r = tn_rng_new(ctx, "points", 1);
+    double worst = 0;
+    for (int p = 0; p < 20; p++) {
+        double x[4], mean[2], grad[8];
+        for (int d = 0; d < 4; d++)
+            x[d] = s.lo[d] + (s.hi[d] - s.lo[d]) * (0.05 + 0.9 * gsl_rng_uniform(r));
+        ck_assert_int_eq(tn_surr_predict(sur, ctx, 1, x, mean, NULL, grad), 0);
+        for (int d = 0; d < 4; d++) {
+            double h = 1e-6 * (s.hi[d] - s.lo[d]);
+            double xp[4], xm[4], mp[2], mm[2];
+            memcpy(xp, x, sizeof x);
+            memcpy(xm, x, sizeof x);
+            xp[d] += h;
+            xm[d] -= h;
+            ck_assert_int_eq(tn_surr_predict(sur, ctx, 1, xp, mp, NULL, NULL), 0);
+            ck_assert_int_eq(tn_surr_predict(sur, ctx, 1, xm, mm, NULL, NULL), 0);
+            for (int o = 0; o < 2; o++) {
+                double fd = (mp[o] - mm[o]) / (2 * h);
+                double err = fabs(fd - grad[o * 4 + d]) / (fabs(fd) + 1e-3);
+                if (err > worst)
+                    worst = err;
+            }
+        }
+    }
+    gsl_rng_free(r);
+    ck_assert_msg(worst < 1e-5, "%s: worst relative gradient error %g", act, worst);
+    tn_surr_free(sur);
+}
+END_TEST
+
+START_TEST(variance_is_unsupported)
+{
+    tn_surr *sur = fit_small("tanh", 2);
+    double x[4] = { 0, 1, 0, 20 }, mean[2], var[2];
+    ck_assert_int_eq(tn_surr_predict(sur, ctx, 1, x, mean, var, NULL), TN_ERR_UNSUPPORTED);
+    ck_assert_ptr_nonnull(strstr(tn_errmsg(ctx), "variances"));
+    tn_surr_free(sur);
+}
+END_TEST
+
+START_TEST(same_seed_same_fit)
+{
+    tn_surr *a = fit_small("tanh", 10), *b = fit_small("tanh", 10);
+    tn_space s = space4();
+    double x[50 * 4], y[50 * 2], ma[100], mb[100];
+    gsl_rng *r = tn_rng_new(ctx, "points", 2);
+    sample(&s, r, 50, x, y);
+    gsl_rng_free(r);
+    ck_assert_int_eq(tn_surr_predict(a, ctx, 50, x, ma, NULL, NULL), 0);
+    ck_assert_int_eq(tn_surr_predict(b, ctx, 50, x, mb, NULL, NULL), 0);
+    ck_assert(memcmp(ma, mb, sizeof ma) == 0);
+    tn_surr_free(a);
+    tn_surr_free(b);
+}
+END_TEST
+
+/* The paper's recipe (64 64 tanh, Adam 1e-3, batch 64, early stopping on 10%) learns the
+ * function from 2,000 samples to a held-out RMSE below 0.03 (the output's sd is about 0.8). */
+START_TEST(learns_smooth_function)
+{
+    tn_space s = space4();
+    tn_surr *sur = NULL;
+    const char *kv[] = { "max_epochs", "400", NULL };
+    ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
+    enum { N = 2000, T = 1000 };
+    double *x = malloc(sizeof(double) * N * 4), *y = malloc(sizeof(double) * N * 2);
+    double *xt = malloc(sizeof(double) * T * 4), *yt = malloc(sizeof(double) * T * 2);
+    double *pt = malloc(sizeof(double) * T * 2);
+    gsl_rng *r = tn_rng_new(ctx, "data", 10);
+    sample(&s, r, N, x, y);
+    sample(&s, r, T, xt, yt);
+    gsl_rng_free(r);
+    tn_fit_report rep;
+    double t0 = tn_now();
+    ck_assert_msg(tn_surr_fit(sur, ctx, N, x, y, 2, outnames, 1, &rep) == 0, "%s",
+                  tn_errmsg(ctx));
+    double t1 = tn_now();
+    ck_assert_int_eq(tn_surr_predict(sur, ctx, T, xt, pt, NULL, NULL), 0);
+    double se[2] = { 0, 0 };
+    for (int i = 0; i < T; i++)
+        for (int o = 0; o < 2; o++)
+            se[o] += (pt[i * 2 + o] - yt[i * 2 + o]) * (pt[i * 2 + o] - yt[i * 2 + o]);
+    double rmse0 = sqrt(se[0] / T), rmse1 = sqrt(se[1] / T);
+    printf("mlp smooth function: %d epochs (best %d), val loss %.3g, held-out RMSE %.4g %.4g, "
+           "fit %.2f s\n", rep.epochs, rep.best_epoch, rep.final_val_loss, rmse0, rmse1,
+           t1 - t0);
+    ck_assert_msg(rmse0 < 0.03, "held-out RMSE %g", rmse0);
+    ck_assert_msg(rmse1 < 0.03, "held-out RMSE %g", rmse1);
+    ck_assert(rep.best_epoch >= 1 && rep.best_epoch <= rep.epochs);
+    ck_assert(rep.final_val_loss == rep.val_loss[rep.best_epoch - 1]);
+    free(x);
+    free(y);
+    free(xt);
+    free(yt);
+    free(pt);
+    tn_surr_free(sur);
+}
+END_TEST
+
+START_TEST(save_load_bit_exact)
+{
+    tn_surr *sur = fit_small("silu", 15);
+    const char *dir = tt_tmpdir("mlp_save");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/m.model", dir);
+    ck_assert_msg(tn_surr_save(sur, ctx, path) == 0, "%s", tn_errmsg(ctx));
+    tn_surr *back = NULL;
+    ck_assert_msg(tn_surr_load_registry(reg, ctx, path, "mlp", &back) == 0, "%s",
+                  tn_errmsg(ctx));
+    ck_assert_str_eq(tn_surr_plugin_name(back), "mlp");
+    ck_assert_int_eq(tn_surr_nout(back), 2);
+    ck_assert_str_eq(tn_surr_outname(back, 1), "g");
+    tn_space s = space4();
+    double x[64 * 4], y[64 * 2], m1[128], m2[128], g1[512], g2[512];
+    gsl_rng *r = tn_rng_new(ctx, "points", 3);
+    sample(&s, r, 64, x, y);
+    gsl_rng_free(r);
+    ck_assert_int_eq(tn_surr_predict(sur, ctx, 64, x, m1, NULL, g1), 0);
+    ck_assert_int_eq(tn_surr_predict(back, ctx, 64, x, m2, NULL, g2), 0);
+    ck_assert(memcmp(m1, m2, sizeof m1) == 0);
+    ck_assert(memcmp(g1, g2, sizeof g1) == 0);
+    tn_surr_free(sur);
+    tn_surr_free(back);
+}
+END_TEST
+
+static Suite *suite(void)
+{
+    Suite *s = suite_create("mlp");
+    TCase *tc = tcase_create("mlp");
+    tcase_add_checked_fixture(tc, setup, teardown);
+    tcase_set_timeout(tc, 600);
+    tcase_add_loop_test(tc, gradient_matches_finite_differences, 0, 3);
+    tcase_add_test(tc, variance_is_unsupported);
+    tcase_add_test(tc, same_seed_same_fit);
+    tcase_add_test(tc, learns_smooth_function);
+    tcase_add_test(tc, save_load_bit_exact);
+    suite_add_tcase(s, tc);
+    return s;
+}
+
+TT_MAIN(suite)
