@@ -60,6 +60,7 @@ install(DIRECTORY include/tentacle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # The SDK: pkg-config (tentacle.pc) and CMake (find_package(tentacle)) for plugins built out of
 # the tree against the installed headers.
 include(CMakePackageConfigHelpers)
+file(RELATIVE_PATH TN_PC_PREFIX_REL ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 configure_file(cmake/tentacle.pc.in ${CMAKE_BINARY_DIR}/tentacle.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/tentacle.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(EXPORT tentacleTargets NAMESPACE tentacle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)

@@ -1,0 +1,14 @@
+# The plugin SDK end to end (check_sdk.sh): install into a temporary prefix, build the
+# examples in examples/plugins/ with find_package(tentacle) and pkg-config, load them, check
+# their values and run a short study with each.
+find_program(TN_SDK_SH sh)
+find_program(TN_SDK_PKG_CONFIG pkg-config)
+if(TN_SDK_SH AND TN_SDK_PKG_CONFIG)
+  add_test(NAME sdk_examples
+    COMMAND ${TN_SDK_SH} ${CMAKE_CURRENT_SOURCE_DIR}/check_sdk.sh ${CMAKE_COMMAND}
+            ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work
+            ${CMAKE_C_COMPILER})
+  set_tests_properties(sdk_examples PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "tentacle: sdk_examples test skipped (needs sh and pkg-config)")
+endif()

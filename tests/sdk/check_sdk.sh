@@ -1,0 +1,121 @@
+#!/bin/sh
+# The plugin SDK, end to end: install the build tree into a temporary prefix, build the example
+# plugins (examples/plugins/) against it with find_package(tentacle) and with plain
+# `pkg-config --cflags --libs tentacle`, load them with TENTACLE_PLUGIN_PATH and --plugin-path,
+# check their values (check_plugins.c) and run a short study with each.
+#
+#   check_sdk.sh CMAKE BUILD_DIR SOURCE_DIR WORK_DIR CC
+#
+# Every failure says which step failed and where its log is; the work folder is kept then.
+set -u
+CMAKE=$1 BUILD=$2 SRC=$3 BASE=$4 CC=$5
+mkdir -p "$BASE" || exit 1
+W=$(mktemp -d "$BASE/sdk.XXXXXX") || { echo "sdk: FAIL: cannot make a folder in $BASE" >&2; exit 1; }
+P=$W/prefix
+fail() {
+    echo "sdk: FAIL: $*" >&2
+    echo "sdk: the work folder is kept: $W" >&2
+    exit 1
+}
+# run LOG CMD...: runs CMD with its output in W/LOG; on failure shows the log's end.
+run() {
+    log=$W/$1
+    shift
+    if ! "$@" >"$log" 2>&1; then
+        tail -n 30 "$log" >&2
+        return 1
+    fi
+}
+WARN="-Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Werror"
+unset TENTACLE_PLUGIN_PATH
+
+# 1. the SDK as installed
+run install.log "$CMAKE" --install "$BUILD" --prefix "$P" ||
+    fail "cmake --install $BUILD --prefix $P (log: $W/install.log)"
+for f in bin/tentacle lib/libtentacle.so include/tentacle/plugin.h lib/pkgconfig/tentacle.pc \
+         lib/cmake/tentacle/tentacleConfig.cmake lib/tentacle/plugins/waveforms.so; do
+    [ -e "$P/$f" ] || fail "the install has no $f (in $P)"
+done
+
+# 2. each example with find_package(tentacle) and tentacle_add_plugin, a fresh folder each
+for ex in pulse-waveform quadratic-surrogate; do
+    run "$ex-configure.log" "$CMAKE" -S "$SRC/examples/plugins/$ex" -B "$W/$ex" \
+        -DCMAKE_PREFIX_PATH="$P" -DCMAKE_C_COMPILER="$CC" -DCMAKE_C_FLAGS="-Werror" ||
+        fail "configuring examples/plugins/$ex against $P (log: $W/$ex-configure.log)"
+    run "$ex-build.log" "$CMAKE" --build "$W/$ex" ||
+        fail "building examples/plugins/$ex (warnings are errors; log: $W/$ex-build.log)"
+done
+[ -f "$W/pulse-waveform/pulse.so" ] || fail "the pulse example built no pulse.so"
+[ -f "$W/quadratic-surrogate/quadratic.so" ] || fail "the quadratic example built no quadratic.so"
+
+# 3. `tentacle plugins NAME` finds them through TENTACLE_PLUGIN_PATH
+TENTACLE_PLUGIN_PATH=$W/pulse-waveform:$W/quadratic-surrogate
+export TENTACLE_PLUGIN_PATH
+run plugins-pulse.log "$P/bin/tentacle" plugins pulse ||
+    fail "tentacle plugins pulse with TENTACLE_PLUGIN_PATH=$TENTACLE_PLUGIN_PATH (log: $W/plugins-pulse.log)"
+grep -q "^waveform pulse" "$W/plugins-pulse.log" ||
+    fail "tentacle plugins pulse does not list a waveform named pulse (log: $W/plugins-pulse.log)"
+grep -q "width" "$W/plugins-pulse.log" ||
+    fail "tentacle plugins pulse does not show the design variable width (log: $W/plugins-pulse.log)"
+grep -q "$W/pulse-waveform/pulse.so" "$W/plugins-pulse.log" ||
+    fail "tentacle plugins pulse did not load it from the example's build folder (log: $W/plugins-pulse.log)"
+run plugins-quadratic.log "$P/bin/tentacle" plugins quadratic ||
+    fail "tentacle plugins quadratic with TENTACLE_PLUGIN_PATH=$TENTACLE_PLUGIN_PATH (log: $W/plugins-quadratic.log)"
+grep -q "^surrogate quadratic" "$W/plugins-quadratic.log" ||
+    fail "tentacle plugins quadratic does not list a surrogate named quadratic (log: $W/plugins-quadratic.log)"
+grep -q "lambda" "$W/plugins-quadratic.log" ||
+    fail "tentacle plugins quadratic does not show the option lambda (log: $W/plugins-quadratic.log)"
+
+# 4. plain pkg-config against the installed prefix: a one-file plugin and a program, with cc.
+# The .pc file finds its prefix relative to itself, so a tree installed with --prefix anywhere
+# works as it is.
+PKG_CONFIG_PATH=$P/lib/pkgconfig
+export PKG_CONFIG_PATH
+PC="pkg-config"
+FLAGS=$($PC --cflags --libs tentacle 2>"$W/pkg-config.log") ||
+    fail "pkg-config --cflags --libs tentacle with PKG_CONFIG_PATH=$PKG_CONFIG_PATH: $(cat "$W/pkg-config.log")"
+case "$FLAGS" in
+*"-I$P/lib/pkgconfig/../../include"*"-ltentacle"*) ;;
+*) fail "pkg-config --cflags --libs tentacle gives '$FLAGS', expected -I$P/lib/pkgconfig/../../include ... -ltentacle" ;;
+esac
+mkdir -p "$W/pc"
+# shellcheck disable=SC2086
+run cc-pulse.log "$CC" -std=c11 $WARN -fPIC -shared -fvisibility=hidden -o "$W/pc/pulse.so" \
+    "$SRC/examples/plugins/pulse-waveform/pulse.c" $FLAGS -lm ||
+    fail "cc of pulse.c with \$(pkg-config --cflags --libs tentacle) (log: $W/cc-pulse.log)"
+# shellcheck disable=SC2086
+run cc-check.log "$CC" -std=c11 $WARN -o "$W/pc/check_plugins" "$SRC/tests/sdk/check_plugins.c" \
+    $FLAGS -Wl,-rpath,"$P/lib" -lm ||
+    fail "cc of tests/sdk/check_plugins.c with pkg-config (log: $W/cc-check.log)"
+run plugins-path.log env -u TENTACLE_PLUGIN_PATH "$P/bin/tentacle" plugins pulse --plugin-path "$W/pc" ||
+    fail "tentacle plugins pulse --plugin-path $W/pc (log: $W/plugins-path.log)"
+grep -q "$W/pc/pulse.so" "$W/plugins-path.log" ||
+    fail "--plugin-path $W/pc did not load the pkg-config-built pulse.so (log: $W/plugins-path.log)"
+
+# 5. the plugins' values: the pkg-config-built pulse, the CMake-built quadratic
+run check-plugins.log "$W/pc/check_plugins" "$W/pc" "$W/quadratic-surrogate" ||
+    fail "check_plugins: the example plugins' values (log: $W/check-plugins.log)"
+
+# 6. a short study with each
+CHEAP="--set sampler.levels=2 --set model.t_end=2 --set active.max_iterations=2
+       --set active.batch=4 --set active.verify=4 --set optimizer.population=16
+       --set optimizer.generations=10 --set study.progress=false"
+# shellcheck disable=SC2086
+run run-pulse.log "$P/bin/tentacle" run --set waveform.plugin=pulse $CHEAP -o "$W/study-pulse" ||
+    fail "tentacle run --set waveform.plugin=pulse (log: $W/run-pulse.log)"
+[ -f "$W/study-pulse/summary.json" ] || fail "the pulse study wrote no summary.json (in $W/study-pulse)"
+[ -f "$W/study-pulse/samples.csv" ] || fail "the pulse study wrote no samples.csv (in $W/study-pulse)"
+head -n 1 "$W/study-pulse/samples.csv" | tr ',' '\n' | grep -qx width ||
+    fail "the pulse study's samples.csv has no width column: $(head -n 1 "$W/study-pulse/samples.csv")"
+# shellcheck disable=SC2086
+run run-quadratic.log "$P/bin/tentacle" run --set surrogate.plugin=quadratic $CHEAP -o "$W/study-quadratic" ||
+    fail "tentacle run --set surrogate.plugin=quadratic (log: $W/run-quadratic.log)"
+[ -f "$W/study-quadratic/summary.json" ] ||
+    fail "the quadratic study wrote no summary.json (in $W/study-quadratic)"
+grep -q '"surrogate": *"quadratic"' "$W/study-quadratic/summary.json" ||
+    fail "the quadratic study's summary.json does not name the surrogate quadratic"
+grep -q "^quadratic 1" "$W/study-quadratic/surrogate.model" ||
+    fail "the quadratic study's surrogate.model holds no quadratic payload"
+
+echo "sdk: ok (install, find_package and pkg-config builds, plugin path, values, two studies)"
+rm -rf "$W"
