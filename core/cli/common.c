@@ -58,7 +58,7 @@ int tn_cli_parse(tn_cli *cli, int argc, char **argv, const char *usage, const ch
         if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
             printf("usage: %s\n", usage);
             exit(0);
-        } else if (strcmp(a, "-c") == 0 || strncmp(a, "--config", 8) == 0) {
+        } else if (strcmp(a, "-c") == 0 || (strncmp(a, "--config", 8) == 0 && (a[8] == 0 || a[8] == '='))) {
             NEEDS_VALUE(a[1] == 'c' ? "-c" : "--config");
             cli->config_file = val;
         } else if (strncmp(a, "--set", 5) == 0 && (a[5] == 0 || a[5] == '=')) {
@@ -69,7 +69,7 @@ int tn_cli_parse(tn_cli *cli, int argc, char **argv, const char *usage, const ch
             NEEDS_VALUE("--plugin-path");
             if (cli->npaths == 64) return usage_error(usage, "%s", "too many --plugin-path flags");
             cli->paths[cli->npaths++] = val;
-        } else if (strcmp(a, "-o") == 0 || strncmp(a, "--output", 8) == 0) {
+        } else if (strcmp(a, "-o") == 0 || (strncmp(a, "--output", 8) == 0 && (a[8] == 0 || a[8] == '='))) {
             NEEDS_VALUE(a[1] == 'o' ? "-o" : "--output");
             cli->output = val;
         } else if (strcmp(a, "--json") == 0) {
