@@ -415,3 +415,20 @@ int tn_store_export_csv(tn_store *st, tn_context *ctx, const char *path) {
     if (rename(tmp, path) != 0) return tn_error(ctx, TN_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
     return 0;
 }
+
+long tn_store_print_failures(tn_store *st, FILE *out, const char *prefix) {
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(st->db, "SELECT status, count(*), min(message) FROM samples WHERE status != 0 GROUP BY status ORDER BY 2 DESC",
+                           -1, &s, NULL) != SQLITE_OK)
+        return 0;
+    long total = 0;
+    while (sqlite3_step(s) == SQLITE_ROW) {
+        long n = (long)sqlite3_column_int64(s, 1);
+        const unsigned char *m = sqlite3_column_text(s, 2);
+        fprintf(out, "%s%ld failed (%s), for example: %s\n", prefix, n, tn_status_name(sqlite3_column_int(s, 0)),
+                m ? (const char *)m : "");
+        total += n;
+    }
+    sqlite3_finalize(s);
+    return total;
+}

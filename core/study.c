@@ -235,6 +235,8 @@ int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int res
                 es.total, es.simulated, es.cached, es.failed, es.wall_s);
     if (!rc) rc = run_loop(&S, resume);
     if (!rc) rc = tn_study_finish(&S);
+    if (S.st && !rc && tn_store_print_failures(S.st, stderr, "run: "))
+        fprintf(stderr, "run: failed simulations are stored with their reasons (samples.csv) and kept out of every fit\n");
     if (S.st && (!rc || rc == TN_ERR_INTERRUPTED)) {
         char csv[2048];
         snprintf(csv, sizeof csv, "%s/samples.csv", dir);

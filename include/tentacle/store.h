@@ -68,6 +68,10 @@ TN_API int tn_samples_ok(const tn_samples *s, double **x, double **y);
  * steps, rhs_evals, wall_s, iteration. */
 TN_API int tn_store_export_csv(tn_store *st, tn_context *ctx, const char *path);
 
+/** Prints, when some simulations failed, how many and why: a line per kind of failure with
+ * its count and one example message. Returns the number of failed samples. */
+TN_API long tn_store_print_failures(tn_store *st, FILE *out, const char *prefix);
+
 /** A key-value table of the store for the study's own state ("iteration", ...). */
 TN_API int tn_store_meta_set(tn_store *st, tn_context *ctx, const char *key, const char *value);
 TN_API int tn_store_meta_get(tn_store *st, const char *key, char *buf, size_t size);

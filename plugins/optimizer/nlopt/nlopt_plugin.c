@@ -198,6 +198,9 @@ static int nlo_minimize(void *self, tn_context *ctx, const tn_problem *p, gsl_rn
         res->evals[res->ngen++] = s.evals;
     }
     if (o->local != L_NONE) {
+        /* A global method may end a rounding error outside the box, which the local ones
+         * refuse (NLOPT_INVALID_ARGS, "bounds i fail lo <= x <= hi"): start from inside it. */
+        for (int i = 0; i < d; i++) x[i] = x[i] < p->lo[i] ? p->lo[i] : (x[i] > p->hi[i] ? p->hi[i] : x[i]);
         s.penalize = o->mode == MODE_EPSILON && !constrained;
         lopt = nlopt_create(la, (unsigned)d);
         if ((rc = setup(ctx, lopt, p, &s, o->local_evals))) goto done;
