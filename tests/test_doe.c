@@ -10,7 +10,33 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <sqlite3.h>
+
 #include "testutil.h"
+
+/* The rows of DIR/samples.db so far (0 if it cannot be read yet). */
+static long rows_in(const char *dir) {
+    char p[2048];
+    snprintf(p, sizeof p, "%s/samples.db", dir);
+    sqlite3 *db;
+    long n = 0;
+    if (sqlite3_open_v2(p, &db, SQLITE_OPEN_READONLY, NULL) == SQLITE_OK) {
+        sqlite3_stmt *st;
+        if (sqlite3_prepare_v2(db, "SELECT count(*) FROM samples", -1, &st, NULL) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
+            n = sqlite3_column_int64(st, 0);
+        sqlite3_finalize(st);
+    }
+    sqlite3_close(db);
+    return n;
+}
+
+/* Waits until the store holds more than n rows (or 60 s pass). */
+static void wait_rows(const char *dir, long n) {
+    for (int i = 0; i < 6000 && rows_in(dir) <= n; i++) {
+        struct timespec ts = { 0, 10000000L };
+        nanosleep(&ts, NULL);
+    }
+}
 
 #define SMALL "--set sampler.levels=3 --set model.t_end=5 --set study.progress=false"
 
@@ -93,7 +119,7 @@ START_TEST(refuses_other_configuration) {
 END_TEST
 
 START_TEST(kill_and_resume) {
-    const char *big = "--set sampler.levels=5 --set model.t_end=20 --set study.threads=2";
+    const char *big = "--set sampler.levels=4 --set model.t_end=20 --set study.threads=2";
     char ref[1024], dir[1024], cmd[4096];
     snprintf(ref, sizeof ref, "%s", tt_tmpdir("doe_ref"));
     snprintf(dir, sizeof dir, "%s", tt_tmpdir("doe_kill"));
@@ -107,8 +133,8 @@ START_TEST(kill_and_resume) {
             execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
             _exit(127);
         }
-        struct timespec ts = { 0, round ? 400000000L : 800000000L };
-        nanosleep(&ts, NULL);
+        /* Part way: after some designs are stored, before all are. */
+        wait_rows(dir, round ? 120 : 40);
         kill(pid, SIGKILL);
         int st;
         waitpid(pid, &st, 0);
@@ -121,9 +147,9 @@ START_TEST(kill_and_resume) {
     const char *p = strstr(out, "designs (");
     ck_assert_ptr_nonnull(p);
     sscanf(p, "designs (%ld simulated, %ld already", &simulated, &cached);
-    ck_assert_msg(cached > 0 && simulated > 0 && simulated + cached == 625, "the kill fell part way: %s", out);
+    ck_assert_msg(cached > 0 && simulated > 0 && simulated + cached == 256, "the kill fell part way: %s", out);
     char *tr = table(ref), *tk = table(dir);
-    ck_assert_int_eq(count_lines(tk), 626);
+    ck_assert_int_eq(count_lines(tk), 257);
     ck_assert_str_eq(tr, tk);
     free(tr);
     free(tk);

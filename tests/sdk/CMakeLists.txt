@@ -3,7 +3,11 @@
 # their values and run a short study with each.
 find_program(TN_SDK_SH sh)
 find_program(TN_SDK_PKG_CONFIG pkg-config)
-if(TN_SDK_SH AND TN_SDK_PKG_CONFIG)
+if(TN_ASAN OR TN_UBSAN)
+  # The examples build out of the tree without the sanitizers, and an uninstrumented program
+  # cannot load an instrumented libtentacle: the normal build runs this case.
+  message(STATUS "tentacle: sdk_examples test skipped in a sanitizer build")
+elseif(TN_SDK_SH AND TN_SDK_PKG_CONFIG)
   add_test(NAME sdk_examples
     COMMAND ${TN_SDK_SH} ${CMAKE_CURRENT_SOURCE_DIR}/check_sdk.sh ${CMAKE_COMMAND}
             ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work
