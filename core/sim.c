@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cblas.h>
+
 #include "tentacle/integrator.h"
 #include "tentacle/sim.h"
 
@@ -18,7 +20,10 @@ struct tn_sim {
     int nmodel, dim;
     double timeout, deadline;
     unsigned long nrhs;
-    int stop;        /* TN_ERR_TIMEOUT or TN_ERR_INTERRUPTED once requested */
+    int stop;        /* TN_ERR_TIMEOUT, TN_ERR_INTERRUPTED or TN_ERR_NONFINITE once it happened */
+    double bad_t;    /* where the right-hand side went non-finite */
+    int bad_i;
+    int neq;
     double *y;
     int ycap;
     /* observation schedule of the current solve */
@@ -47,7 +52,22 @@ static int sim_rhs(void *user, double t, const double *y, double *ydot) {
             return TN_ERR_INTERRUPTED;
         }
     }
-    return s->mops->rhs(s->model->state, t, y, ydot);
+    int r = s->mops->rhs(s->model->state, t, y, ydot);
+    if (r == 0) {
+        /* A NaN or infinity anywhere makes the sum non-finite: one cheap pass, and a model
+         * gone wrong fails at once with its reason instead of shrinking steps to the budget. */
+        double sum = 0;
+        for (int i = 0; i < s->neq; i++) sum += ydot[i];
+        if (!isfinite(sum)) {
+            int bad = 0;
+            while (bad < s->neq && isfinite(ydot[bad])) bad++;
+            s->stop = TN_ERR_NONFINITE;
+            s->bad_t = t;
+            s->bad_i = bad;
+            return TN_ERR_NONFINITE;
+        }
+    }
+    return r;
 }
 
 static int sim_jac(void *user, double t, const double *y, const double *f, double *J, int ld) {
@@ -80,6 +100,11 @@ static int series_observe(void *user, int k, double t, const double *y) {
 int tn_sim_new_with(const tn_runtime *rt, tn_context *ctx, const char *integrator,
                     const char *const *kv, tn_sim **out) {
     *out = NULL;
+    /* Simulations call no BLAS, but OpenBLAS's idle pool threads spin (sched_yield) for a
+     * while after any threaded call and take the cores from the simulation threads. One
+     * thread, once and for the whole process: the surrogates (mlp, gp) fit and predict with
+     * one thread anyway, set around their own calls, so none of them is slowed down. */
+    openblas_set_num_threads(1);
     tn_sim *s = calloc(1, sizeof *s);
     if (!s) return tn_error(ctx, TN_ERR_NOMEM, "no memory for a simulator");
     s->rt = rt;
@@ -213,6 +238,7 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         tn_error(s->ctx, r < 0 ? r : TN_ERR_INVALID, "model %s: initial state failed", s->model->desc->name);
         return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
     }
+    s->neq = sh.neq;
     tn_ode ode = { sh.neq, s, sim_rhs, s->mops->jac ? sim_jac : NULL, sh.jac_mu, sh.jac_ml };
     tn_integ_stats st;
     memset(&st, 0, sizeof st);
@@ -249,6 +275,10 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
                          s->timeout, st.t_reached);
         } else if (s->stop == TN_ERR_INTERRUPTED) {
             r = tn_error(s->ctx, TN_ERR_INTERRUPTED, "simulation interrupted at t = %g s", st.t_reached);
+        } else if (s->stop == TN_ERR_NONFINITE) {
+            r = tn_error(s->ctx, TN_ERR_NONFINITE,
+                         "model %s: the right-hand side gave a NaN or infinite value (state component %d) at t = %g s",
+                         s->model->desc->name, s->bad_i, s->bad_t);
         } else if (r > 0) {
             r = tn_error(s->ctx, TN_ERR_SOLVER, "the observer stopped the integration at t = %g s",
                          st.t_reached);

@@ -1,7 +1,9 @@
 /* CVODE integrators: cvode-bdf (variable-order BDF, for stiff problems: the default) and
  * cvode-adams (Adams-Moulton). Both solve their implicit equations by Newton's method with a
  * dense or banded direct solver; the Jacobian is a difference quotient (dense or banded) or
- * the model's analytic one. One SUNContext and one CVODE memory per instance, re-initialised
+ * the model's analytic one. The vector operations, the band matrix operations and the band LU
+ * are this plugin's own (cvode_fast.c, cvode_band.c): the distribution's SUNDIALS is built
+ * without optimisation. One SUNContext and one CVODE memory per instance, re-initialised
  * (CVodeReInit) from one solve to the next of the same size and kind. */
 #include <math.h>
 #include <stdio.h>
@@ -11,12 +13,13 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_band.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <tentacle/integrator.h>
+
+#include "cvode_fast.h"
 
 enum { JAC_DQ_DENSE = 0, JAC_DQ_BAND = 1, JAC_ANALYTIC = 2, JAC_ANALYTIC_BAND = 3, JAC_AUTO = 4 };
 static const char *const jac_choices[] = { "dq-dense", "dq-band", "analytic", "analytic-band",
@@ -162,6 +165,7 @@ static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const
     s->y = N_VNew_Serial(ode->neq, s->sun);
     if (!s->y) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for %d equations", s->name, ode->neq);
     memcpy(NV_DATA_S(s->y), y0, (size_t)ode->neq * sizeof(double));
+    cvf_fast_vector_ops(s->y); /* CVODE's vectors are clones of y */
     s->mem = CVodeCreate(s->lmm, s->sun);
     if (!s->mem) return tn_error(ctx, TN_ERR_NOMEM, "%s: CVodeCreate failed", s->name);
     CVodeSetErrHandlerFn(s->mem, cv_errh, s);
@@ -170,7 +174,10 @@ static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const
     if (!f) f = CVodeSetUserData(s->mem, s);
     if (kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) {
         s->A = SUNBandMatrix(ode->neq, mu, ml, s->sun);
-        s->LS = s->A ? SUNLinSol_Band(s->y, s->A, s->sun) : NULL;
+        if (s->A) {
+            cvf_fast_band_ops(s->A);
+            s->LS = cvf_band_solver(s->A, s->sun);
+        }
     } else {
         s->A = SUNDenseMatrix(ode->neq, ode->neq, s->sun);
         s->LS = s->A ? SUNLinSol_Dense(s->y, s->A, s->sun) : NULL;

@@ -71,16 +71,53 @@ void tent_free(tent_eqs *e) {
 #define TH(i) y[2 * (i)]
 #define OM(i) y[2 * (i) + 1]
 
+/* sin and cos of one angle together, within 2 ulp of the exact values (libm's are within 0.5
+ * ulp, and cost about three times as much: the right-hand side spent half of its time in
+ * them). Reduction by pi/2 in two parts (Cody and Waite: k pio2_1 is exact for |k| < 2^20),
+ * then fdlibm's minimax polynomials on [-pi/4, pi/4]; libm beyond |x| = 1e5 (and for NaN). */
+static void fast_sincos(double x, double *s, double *c) {
+    static const double invpio2 = 6.36619772367581382433e-01,
+        pio2_1 = 1.57079632673412561417e+00,  /* the first 33 bits of pi/2 */
+        pio2_1t = 6.07710050650619224932e-11, /* pi/2 - pio2_1 */
+        S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+        S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+        S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10,
+        C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+        C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+        C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+    if (!(fabs(x) < 1e5)) {
+        *s = sin(x);
+        *c = cos(x);
+        return;
+    }
+    /* round to the nearest integer by the 1.5 * 2^52 shift (exact for |x| < 2^51; a libm
+     * call to nearbyint would save and restore the floating-point environment) */
+    double k = (x * invpio2 + 6755399441055744.0) - 6755399441055744.0;
+    double r = (x - k * pio2_1) - k * pio2_1t;
+    double z = r * r;
+    double ps = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+    double pc = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    switch ((long)k & 3) {
+    case 0: *s = ps; *c = pc; break;
+    case 1: *s = pc; *c = -ps; break;
+    case 2: *s = -ps; *c = -pc; break;
+    default: *s = -pc; *c = ps; break;
+    }
+}
+
 /* sin/cos of the angles, then U and W by prefix sums of omega cos, omega sin. */
 static void normal_velocity(tent_eqs *e, const double *y) {
-    int n = e->n;
-    double L = e->L, Sc = 0, Ss = 0;
+    const int n = e->n;
+    const double L = e->L;
+    double *restrict cs = e->cs, *restrict sn = e->sn, *restrict Uv = e->U, *restrict Wv = e->W;
+    double Sc = 0, Ss = 0;
     for (int i = 0; i < n; i++) {
-        double c = cos(TH(i)), s = sin(TH(i)), w = OM(i);
-        e->cs[i] = c;
-        e->sn[i] = s;
-        e->U[i] = L * (c * Sc + s * Ss) + 0.5 * L * w;
-        e->W[i] = L * (s * Sc - c * Ss);
+        double c, s, w = OM(i);
+        fast_sincos(TH(i), &s, &c);
+        cs[i] = c;
+        sn[i] = s;
+        Uv[i] = L * (c * Sc + s * Ss) + 0.5 * L * w;
+        Wv[i] = L * (s * Sc - c * Ss);
         Sc += w * c;
         Ss += w * s;
     }
@@ -89,36 +126,40 @@ static void normal_velocity(tent_eqs *e, const double *y) {
 double tent_rhs(tent_eqs *e, const double base[3], const double *y, double *ydot) {
     const int n = e->n;
     const double L = e->L, rho = e->p.rho_water, cd = e->p.cd;
-    double v = y[2 * n];
+    const double v = y[2 * n];
+    /* local copies of the arrays: ydot cannot alias them, so nothing is reloaded */
+    const double *restrict k = e->k, *restrict b = e->b, *restrict cm = e->cm,
+                           *restrict I = e->I, *restrict a = e->a, *restrict ma = e->ma;
+    double *restrict cs = e->cs, *restrict sn = e->sn, *restrict Uv = e->U, *restrict Wv = e->W,
+                     *restrict alpha = e->alpha;
     normal_velocity(e, y);
     /* angular accelerations: springs and dampers on both sides, hydrodynamic moment */
     double thp = base[0], omp = base[1];
     for (int i = 0; i < n; i++) {
-        double M = e->k[i] * (TH(i) - thp) + e->b[i] * (OM(i) - omp)
-                 + e->cm[i] * OM(i) * fabs(e->U[i]);
-        if (i + 1 < n)
-            M += e->k[i + 1] * (TH(i) - TH(i + 1)) + e->b[i + 1] * (OM(i) - OM(i + 1));
-        e->alpha[i] = -M / e->I[i];
-        thp = TH(i);
-        omp = OM(i);
+        const double th = TH(i), om = OM(i);
+        double M = k[i] * (th - thp) + b[i] * (om - omp) + cm[i] * om * fabs(Uv[i]);
+        if (i + 1 < n) M += k[i + 1] * (th - TH(i + 1)) + b[i + 1] * (om - OM(i + 1));
+        alpha[i] = -M / I[i];
+        thp = th;
+        omp = om;
     }
     /* normal accelerations by prefix sums, then the forces of the water */
     double Ac = 0, As = 0, Oc = 0, Os = 0, T = 0, drag_area = 0;
     const int terms = e->p.thrust_terms;
     for (int i = 0; i < n; i++) {
-        double c = e->cs[i], s = e->sn[i], U = e->U[i], w = OM(i);
-        double P = L * (c * Ac + s * As) + L * (s * Oc - c * Os) + 0.5 * L * e->alpha[i];
-        double D = -0.5 * rho * cd * e->a[i] * U * fabs(U);
-        double G = -e->ma[i] * ((P - w * e->W[i]) * s + U * w * c);
+        const double c = cs[i], s = sn[i], U = Uv[i], w = OM(i), al = alpha[i];
+        double P = L * (c * Ac + s * As) + L * (s * Oc - c * Os) + 0.5 * L * al;
+        double D = -0.5 * rho * cd * a[i] * U * fabs(U);
+        double G = -ma[i] * ((P - w * Wv[i]) * s + U * w * c);
         if (terms != TENT_THRUST_ADDED_MASS) T += D * s;
         if (terms != TENT_THRUST_DRAG) T += G;
-        drag_area += e->a[i] * fabs(s);
-        Ac += e->alpha[i] * c;
-        As += e->alpha[i] * s;
+        drag_area += a[i] * fabs(s);
+        Ac += al * c;
+        As += al * s;
         Oc += w * w * c;
         Os += w * w * s;
         ydot[2 * i] = w;
-        ydot[2 * i + 1] = e->alpha[i];
+        ydot[2 * i + 1] = al;
     }
     ydot[2 * n] = (T - 0.5 * rho * v * fabs(v) * (e->p.body_cda + cd * drag_area)) / e->mtot;
     ydot[2 * n + 1] = T;
