@@ -239,7 +239,7 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
     }
     s->neq = sh.neq;
-    tn_ode ode = { sh.neq, s, sim_rhs, s->mops->jac ? sim_jac : NULL, sh.jac_mu, sh.jac_ml };
+    tn_ode ode = { sh.neq, s, sim_rhs, s->mops->jac ? sim_jac : NULL, sh.jac_mu, sh.jac_ml, sh.max_step };
     tn_integ_stats st;
     memset(&st, 0, sizeof st);
     if (csv) {

@@ -77,7 +77,7 @@ static void simulate(const tent_params *p, double l, double c, const char *wname
     tn_instance *in = NULL;
     ck_assert_int_eq(tn_instance_create(ctx, tn_registry_find(reg, TN_KIND_INTEGRATOR, "cvode-bdf"), kv, &in), 0);
     const tn_integrator_ops *ops = in->ops;
-    tn_ode ode = { 2 * n + 3, &d, drv_rhs, drv_jac, 2, 3 };
+    tn_ode ode = { 2 * n + 3, &d, drv_rhs, drv_jac, 2, 3, 0 };
     tn_integ_stats st;
     int r = ops->solve(in->state, ctx, &ode, 0.0, y, 1, &t_end, NULL, NULL, &st);
     ck_assert_msg(r == 0, "%s", tn_errmsg(ctx));

@@ -16,6 +16,8 @@ typedef struct tn_ode {
     int (*rhs)(void *user, double t, const double *y, double *ydot);
     int (*jac)(void *user, double t, const double *y, const double *f, double *J, int ld); /* or NULL */
     int jac_mu, jac_ml; /* -1 if dense */
+    double max_step;    /* the model's cap on the step (0: none); an integrator uses the smaller
+                         * of it and its own max_step option */
 } tn_ode;
 
 /** Called at each requested output time; a nonzero return stops the integration with it. */

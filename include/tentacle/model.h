@@ -27,6 +27,8 @@ typedef struct tn_ode_shape {
     int nobs;            /* number of observation times */
     const double *tobs;  /* owned by the model, valid until the next setup */
     int jac_mu, jac_ml;  /* the Jacobian's upper and lower bandwidths; -1 if dense */
+    double max_step;     /* the largest step the model's numerics call for; 0: none (the
+                          * legacy model reproduces a code that capped it at 1 ms) */
 } tn_ode_shape;
 
 typedef struct tn_model_ops {

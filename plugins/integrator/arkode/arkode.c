@@ -192,7 +192,6 @@ static int ark_create(ark *s, tn_context *ctx, const tn_ode *ode, int kind, int 
             if (!s->scratch) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the Jacobian", s->name);
             f = ARKStepSetJacFn(s->mem, ark_jac_band);
         }
-        if (!f && s->max_step > 0) f = ARKStepSetMaxStep(s->mem, s->max_step);
         if (!f && s->order > 0) f = ARKStepSetOrder(s->mem, s->order);
     } else {
         s->mem = ERKStepCreate(ark_rhs, t0, s->y, s->sun);
@@ -200,7 +199,6 @@ static int ark_create(ark *s, tn_context *ctx, const tn_ode *ode, int kind, int 
         ERKStepSetErrHandlerFn(s->mem, ark_errh, s);
         f = ERKStepSStolerances(s->mem, s->rtol, s->atol);
         if (!f) f = ERKStepSetUserData(s->mem, s);
-        if (!f && s->max_step > 0) f = ERKStepSetMaxStep(s->mem, s->max_step);
         if (!f && s->order > 0) f = ERKStepSetOrder(s->mem, s->order);
     }
     if (f) {
@@ -266,6 +264,11 @@ static int ark_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, 
     } else if ((r = ark_create(s, ctx, ode, kind, mu, ml, t0, y)) != 0) {
         return r;
     }
+    /* The smaller of the option and the model's cap; 0 is no limit for ARKODE. */
+    double hmax = s->max_step;
+    if (ode->max_step > 0 && (hmax <= 0 || ode->max_step < hmax)) hmax = ode->max_step;
+    if (s->implicit) ARKStepSetMaxStep(s->mem, hmax);
+    else ERKStepSetMaxStep(s->mem, hmax);
     double t = t0;
     for (int k = 0; k < nout; k++) {
         long done = 0;

@@ -190,7 +190,6 @@ static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const
             if (!s->scratch) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the Jacobian", s->name);
             f = CVodeSetJacFn(s->mem, cv_jac_band);
         }
-    if (!f && s->max_step > 0) f = CVodeSetMaxStep(s->mem, s->max_step);
     if (!f && s->max_order > 0) f = CVodeSetMaxOrd(s->mem, s->max_order);
     if (f) {
         char *nm = CVodeGetReturnFlagName(f);
@@ -241,6 +240,10 @@ static int cv_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, d
     } else if ((r = cv_create(s, ctx, ode, t0, y)) != 0) {
         return r;
     }
+    /* The smaller of the option and the model's cap; 0 is no limit for CVODE. */
+    double hmax = s->max_step;
+    if (ode->max_step > 0 && (hmax <= 0 || ode->max_step < hmax)) hmax = ode->max_step;
+    CVodeSetMaxStep(s->mem, hmax);
     double t = t0;
     for (int k = 0; k < nout; k++) {
         long done = 0;

@@ -14,7 +14,7 @@
 
 typedef struct legacy {
     leg_params p;
-    double t_end, average_from;
+    double t_end, average_from, max_step;
     int samples;
     leg_eqs e;
     tn_waveform_ref wave;
@@ -42,6 +42,8 @@ static const tn_option legacy_opts[] = {
                    "samples before this time are left out of the means"),
     TN_OPT_INT_(legacy, samples, "samples", "60000", 2, 100000000,
                 "points of the uniform post-processing grid over [0, t_end]"),
+    TN_OPT_DOUBLE_(legacy, max_step, "max_step", "1e-3", 0, 1e6, "s",
+                   "the largest integration step, as the Python code's solve_ivp(max_step=1e-3); 0: none"),
     TN_OPT_END };
 
 static const tn_design_var legacy_design[] = {
@@ -97,6 +99,7 @@ static int legacy_setup(void *self, tn_context *ctx, const double *vars, tn_wave
     shape->tobs = m->tobs;
     shape->jac_mu = 2; /* exact: the Jacobian is this band */
     shape->jac_ml = 3;
+    shape->max_step = m->max_step;
     return 0;
 }
 
