@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <jansson.h>
+#include <sqlite3.h>
 
 #include <tentacle/study.h>
 
@@ -192,6 +193,21 @@ START_TEST(resume_after_kill) {
         waitpid(pid, NULL, 0);
     }
     run_study(dir, "--resume");
+    /* The database survived the kills intact, with no design twice. */
+    char db[2048];
+    snprintf(db, sizeof db, "%s/samples.db", dir);
+    sqlite3 *h;
+    ck_assert_int_eq(sqlite3_open_v2(db, &h, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
+    sqlite3_stmt *q;
+    ck_assert_int_eq(sqlite3_prepare_v2(h, "PRAGMA integrity_check", -1, &q, NULL), SQLITE_OK);
+    ck_assert_int_eq(sqlite3_step(q), SQLITE_ROW);
+    ck_assert_str_eq((const char *)sqlite3_column_text(q, 0), "ok");
+    sqlite3_finalize(q);
+    ck_assert_int_eq(sqlite3_prepare_v2(h, "SELECT count(*) - count(DISTINCT x) FROM samples", -1, &q, NULL), SQLITE_OK);
+    ck_assert_int_eq(sqlite3_step(q), SQLITE_ROW);
+    ck_assert_int_eq(sqlite3_column_int(q, 0), 0);
+    sqlite3_finalize(q);
+    sqlite3_close(h);
     /* The same results: samples (less wall_s), history (less wall_s), the front. */
     const char *names[] = { "samples.csv", "history.csv", "pareto.csv", "sweeps.csv" };
     const int cols[] = { 2, 1, 0, 0 };

@@ -20,17 +20,12 @@
 
 #include <tentacle/integrator.h>
 
-enum { JAC_DQ_DENSE = 0, JAC_DQ_BAND = 1, JAC_ANALYTIC = 2, JAC_ANALYTIC_BAND = 3, JAC_AUTO = 4 };
-static const char *const jac_choices[] = { "dq-dense", "dq-band", "analytic", "analytic-band",
-                                           "auto", NULL };
+#include "sun_glue.h"
 
-static int jac_kind(int option, const tn_ode *ode) {
-    if (option != JAC_AUTO) return option;
-    if (!ode->jac) return JAC_DQ_DENSE;
-    return ode->jac_mu >= 0 && ode->jac_ml >= 0 ? JAC_ANALYTIC_BAND : JAC_ANALYTIC;
-}
+
 
 typedef struct ark {
+    tn_sun_glue g; /* first: the SUNDIALS user data is the state */
     double rtol, atol, max_step;
     int max_steps, jacobian, order;
     int implicit;
@@ -40,11 +35,7 @@ typedef struct ark {
     N_Vector y;
     SUNMatrix A;
     SUNLinearSolver LS;
-    int neq, jac_kind, mu, ml;
-    double *scratch; /* analytic-band: the model's dense Jacobian, neq x neq */
-    const tn_ode *ode;
-    int rhs_status;
-    char msg[512];
+    int jac_kind;
 } ark;
 
 static const tn_option erk_opts[] = {
@@ -63,7 +54,7 @@ static const tn_option dirk_opts[] = {
     TN_OPT_INT_(ark, max_steps, "max_steps", "1000000", 1, 2000000000,
                 "budget of steps for one whole solve"),
     TN_OPT_INT_(ark, order, "order", "0", 0, 5, "method order; 0: ARKODE's default (4)"),
-    TN_OPT_ENUM_(ark, jacobian, "jacobian", "auto", jac_choices,
+    TN_OPT_ENUM_(ark, jacobian, "jacobian", "auto", tn_sun_jac_choices,
                  "Newton matrix: difference quotient (dense or banded), the model's analytic "
                  "Jacobian (dense, or restricted to the model's band), or auto: analytic-band, "
                  "else analytic, else dq-dense, as the model allows"),
@@ -77,13 +68,13 @@ static void ark_release(ark *s) {
     if (s->LS) SUNLinSolFree(s->LS);
     if (s->A) SUNMatDestroy(s->A);
     if (s->y) N_VDestroy(s->y);
-    free(s->scratch);
-    s->scratch = NULL;
+    free(s->g.scratch);
+    s->g.scratch = NULL;
     s->mem = NULL;
     s->LS = NULL;
     s->A = NULL;
     s->y = NULL;
-    s->neq = 0;
+    s->g.neq = 0;
 }
 
 static int init_common(ark *s, tn_context *ctx, int implicit, const char *name) {
@@ -102,55 +93,9 @@ static void ark_fini(void *self) {
     if (s->sun) SUNContext_Free(&s->sun);
 }
 
-static int ark_rhs(realtype t, N_Vector y, N_Vector ydot, void *user) {
-    ark *s = user;
-    int r = s->ode->rhs(s->ode->user, t, NV_DATA_S(y), NV_DATA_S(ydot));
-    if (r == 0) return 0;
-    if (r > 0) return 1;
-    s->rhs_status = r;
-    return -1;
-}
 
-static int ark_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
-                   N_Vector t2, N_Vector t3) {
-    ark *s = user;
-    (void)t1; (void)t2; (void)t3;
-    SUNMatZero(J);
-    int r = s->ode->jac(s->ode->user, t, NV_DATA_S(y), NV_DATA_S(fy), SUNDenseMatrix_Data(J),
-                        (int)SUNDenseMatrix_Rows(J));
-    if (r == 0) return 0;
-    if (r > 0) return 1;
-    s->rhs_status = r;
-    return -1;
-}
 
-/* analytic-band: the model writes its dense Jacobian; the band is copied out of it. */
-static int ark_jac_band(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
-                   N_Vector t2, N_Vector t3) {
-    ark *s = user;
-    (void)t1; (void)t2; (void)t3;
-    int n = s->neq;
-    memset(s->scratch, 0, (size_t)n * (size_t)n * sizeof(double));
-    int r = s->ode->jac(s->ode->user, t, NV_DATA_S(y), NV_DATA_S(fy), s->scratch, n);
-    if (r) {
-        if (r > 0) return 1;
-        s->rhs_status = r;
-        return -1;
-    }
-    SUNMatZero(J);
-    for (int j = 0; j < n; j++) {
-        int lo = j - s->mu < 0 ? 0 : j - s->mu, hi = j + s->ml > n - 1 ? n - 1 : j + s->ml;
-        realtype *col = SUNBandMatrix_Column(J, j);
-        for (int i = lo; i <= hi; i++) SM_COLUMN_ELEMENT_B(col, i, j) = s->scratch[(size_t)j * n + i];
-    }
-    return 0;
-}
 
-static void ark_errh(int code, const char *module, const char *function, char *msg, void *user) {
-    ark *s = user;
-    (void)code; (void)module;
-    snprintf(s->msg, sizeof s->msg, "%s: %s", function, msg);
-}
 
 static char *flag_name(const ark *s, int f) {
     return s->implicit ? ARKStepGetReturnFlagName(f) : ERKStepGetReturnFlagName(f);
@@ -172,9 +117,9 @@ static int ark_create(ark *s, tn_context *ctx, const tn_ode *ode, int kind, int 
     memcpy(NV_DATA_S(s->y), y0, (size_t)ode->neq * sizeof(double));
     int f = 0;
     if (s->implicit) {
-        s->mem = ARKStepCreate(NULL, ark_rhs, t0, s->y, s->sun);
+        s->mem = ARKStepCreate(NULL, tn_sun_rhs, t0, s->y, s->sun);
         if (!s->mem) return tn_error(ctx, TN_ERR_NOMEM, "%s: ARKStepCreate failed", s->name);
-        ARKStepSetErrHandlerFn(s->mem, ark_errh, s);
+        ARKStepSetErrHandlerFn(s->mem, tn_sun_errh, s);
         f = ARKStepSStolerances(s->mem, s->rtol, s->atol);
         if (!f) f = ARKStepSetUserData(s->mem, s);
         if (kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) {
@@ -186,17 +131,17 @@ static int ark_create(ark *s, tn_context *ctx, const tn_ode *ode, int kind, int 
         }
         if (!s->LS) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the linear solver", s->name);
         if (!f) f = ARKStepSetLinearSolver(s->mem, s->LS, s->A);
-        if (!f && kind == JAC_ANALYTIC) f = ARKStepSetJacFn(s->mem, ark_jac);
+        if (!f && kind == JAC_ANALYTIC) f = ARKStepSetJacFn(s->mem, tn_sun_jac_dense);
         if (!f && kind == JAC_ANALYTIC_BAND) {
-            s->scratch = malloc((size_t)ode->neq * (size_t)ode->neq * sizeof(double));
-            if (!s->scratch) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the Jacobian", s->name);
-            f = ARKStepSetJacFn(s->mem, ark_jac_band);
+            s->g.scratch = malloc((size_t)ode->neq * (size_t)ode->neq * sizeof(double));
+            if (!s->g.scratch) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the Jacobian", s->name);
+            f = ARKStepSetJacFn(s->mem, tn_sun_jac_band);
         }
         if (!f && s->order > 0) f = ARKStepSetOrder(s->mem, s->order);
     } else {
-        s->mem = ERKStepCreate(ark_rhs, t0, s->y, s->sun);
+        s->mem = ERKStepCreate(tn_sun_rhs, t0, s->y, s->sun);
         if (!s->mem) return tn_error(ctx, TN_ERR_NOMEM, "%s: ERKStepCreate failed", s->name);
-        ERKStepSetErrHandlerFn(s->mem, ark_errh, s);
+        ERKStepSetErrHandlerFn(s->mem, tn_sun_errh, s);
         f = ERKStepSStolerances(s->mem, s->rtol, s->atol);
         if (!f) f = ERKStepSetUserData(s->mem, s);
         if (!f && s->order > 0) f = ERKStepSetOrder(s->mem, s->order);
@@ -204,15 +149,15 @@ static int ark_create(ark *s, tn_context *ctx, const tn_ode *ode, int kind, int 
     if (f) {
         char *nm = flag_name(s, f);
         int r = tn_error(ctx, TN_ERR_SOLVER, "%s: setting up ARKODE failed with %s: %s", s->name,
-                         nm ? nm : "?", s->msg);
+                         nm ? nm : "?", s->g.msg);
         free(nm);
         ark_release(s);
         return r;
     }
-    s->neq = ode->neq;
+    s->g.neq = ode->neq;
     s->jac_kind = kind;
-    s->mu = mu;
-    s->ml = ml;
+    s->g.mu = mu;
+    s->g.ml = ml;
     return 0;
 }
 
@@ -247,20 +192,20 @@ static int ark_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, 
     ark *s = self;
     memset(stats, 0, sizeof *stats);
     stats->t_reached = t0;
-    s->ode = ode;
-    s->rhs_status = 0;
-    s->msg[0] = 0;
-    int kind = s->implicit ? jac_kind(s->jacobian, ode) : -1;
+    s->g.ode = ode;
+    s->g.rhs_status = 0;
+    s->g.msg[0] = 0;
+    int kind = s->implicit ? tn_sun_jac_kind(s->jacobian, ode) : -1;
     int mu = ode->jac_mu, ml = ode->jac_ml;
     if ((kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) && (mu < 0 || ml < 0))
         mu = ml = ode->neq - 1;
     int r;
-    if (s->mem && s->neq == ode->neq && s->jac_kind == kind &&
-        ((kind != JAC_DQ_BAND && kind != JAC_ANALYTIC_BAND) || (s->mu == mu && s->ml == ml))) {
+    if (s->mem && s->g.neq == ode->neq && s->jac_kind == kind &&
+        ((kind != JAC_DQ_BAND && kind != JAC_ANALYTIC_BAND) || (s->g.mu == mu && s->g.ml == ml))) {
         memcpy(NV_DATA_S(s->y), y, (size_t)ode->neq * sizeof(double));
-        r = s->implicit ? ARKStepReInit(s->mem, NULL, ark_rhs, t0, s->y)
-                        : ERKStepReInit(s->mem, ark_rhs, t0, s->y);
-        if (r) return tn_error(ctx, TN_ERR_SOLVER, "%s: re-initialising failed: %s", s->name, s->msg);
+        r = s->implicit ? ARKStepReInit(s->mem, NULL, tn_sun_rhs, t0, s->y)
+                        : ERKStepReInit(s->mem, tn_sun_rhs, t0, s->y);
+        if (r) return tn_error(ctx, TN_ERR_SOLVER, "%s: re-initialising failed: %s", s->name, s->g.msg);
     } else if ((r = ark_create(s, ctx, ode, kind, mu, ml, t0, y)) != 0) {
         return r;
     }
@@ -288,14 +233,14 @@ static int ark_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, 
             stats->t_reached = t;
             char *nm = flag_name(s, f);
             int st = f == ARK_TOO_MUCH_WORK ? TN_ERR_BUDGET
-                   : (f == ARK_RHSFUNC_FAIL || f == ARK_LSETUP_FAIL) && s->rhs_status < 0 ? s->rhs_status
+                   : (f == ARK_RHSFUNC_FAIL || f == ARK_LSETUP_FAIL) && s->g.rhs_status < 0 ? s->g.rhs_status
                    : TN_ERR_SOLVER;
             if (f == ARK_TOO_MUCH_WORK)
                 r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: the budget of max_steps = %d "
                              "steps is spent", s->name, nm ? nm : "?", t, s->max_steps);
             else
                 r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: %s", s->name,
-                             nm ? nm : "?", t, s->msg[0] ? s->msg : "no message");
+                             nm ? nm : "?", t, s->g.msg[0] ? s->g.msg : "no message");
             free(nm);
             return r;
         }
@@ -316,16 +261,15 @@ static int ark_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, 
 
 static const tn_integrator_ops ark_ops = { sizeof(tn_integrator_ops), ark_solve };
 
-static const tn_plugin_desc erk_desc = {
+const tn_plugin_desc tn_arkode_erk_desc = {
     TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_INTEGRATOR, .name = "arkode-erk", .version = "1.0.0",
     .summary = "ARKODE explicit adaptive Runge-Kutta (non-stiff: needs tiny steps here)",
     .options = erk_opts, .state_size = sizeof(ark), .init = erk_init, .fini = ark_fini,
     .ops = &ark_ops, .design = NULL };
 
-static const tn_plugin_desc dirk_desc = {
+const tn_plugin_desc tn_arkode_dirk_desc = {
     TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_INTEGRATOR, .name = "arkode-dirk", .version = "1.0.0",
     .summary = "ARKODE diagonally implicit Runge-Kutta with Newton and a direct solver",
     .options = dirk_opts, .state_size = sizeof(ark), .init = dirk_init, .fini = ark_fini,
     .ops = &ark_ops, .design = NULL };
 
-TN_PLUGIN_DEFINE(&erk_desc, &dirk_desc)

@@ -19,20 +19,14 @@
 
 #include <tentacle/integrator.h>
 
+#include "sun_glue.h"
+
 #include "cvode_fast.h"
 
-enum { JAC_DQ_DENSE = 0, JAC_DQ_BAND = 1, JAC_ANALYTIC = 2, JAC_ANALYTIC_BAND = 3, JAC_AUTO = 4 };
-static const char *const jac_choices[] = { "dq-dense", "dq-band", "analytic", "analytic-band",
-                                           "auto", NULL };
 
-/* auto: the model's analytic Jacobian when it has one, else the dense difference quotient. */
-static int jac_kind(int option, const tn_ode *ode) {
-    if (option != JAC_AUTO) return option;
-    if (!ode->jac) return JAC_DQ_DENSE;
-    return ode->jac_mu >= 0 && ode->jac_ml >= 0 ? JAC_ANALYTIC_BAND : JAC_ANALYTIC;
-}
 
 typedef struct cv {
+    tn_sun_glue g; /* first: the SUNDIALS user data is the state */
     /* options */
     double rtol, atol, max_step;
     int max_steps, jacobian, max_order;
@@ -45,12 +39,7 @@ typedef struct cv {
     N_Vector y;
     SUNMatrix A;
     SUNLinearSolver LS;
-    int neq, jac_kind, mu, ml;
-    double *scratch; /* analytic-band: the model's dense Jacobian, neq x neq */
-    /* the current solve */
-    const tn_ode *ode;
-    int rhs_status;
-    char msg[512];
+    int jac_kind;
 } cv;
 
 static const tn_option cv_opts[] = {
@@ -59,7 +48,7 @@ static const tn_option cv_opts[] = {
     TN_OPT_DOUBLE_(cv, max_step, "max_step", "0", 0, INFINITY, "s", "largest step; 0: no limit"),
     TN_OPT_INT_(cv, max_steps, "max_steps", "1000000", 1, 2000000000,
                 "budget of steps for one whole solve"),
-    TN_OPT_ENUM_(cv, jacobian, "jacobian", "auto", jac_choices,
+    TN_OPT_ENUM_(cv, jacobian, "jacobian", "auto", tn_sun_jac_choices,
                  "Newton matrix: difference quotient (dense or banded), the model's analytic "
                  "Jacobian (dense, or restricted to the model's band), or auto: analytic-band, "
                  "else analytic, else dq-dense, as the model allows"),
@@ -72,13 +61,13 @@ static void cv_release(cv *s) {
     if (s->LS) SUNLinSolFree(s->LS);
     if (s->A) SUNMatDestroy(s->A);
     if (s->y) N_VDestroy(s->y);
-    free(s->scratch);
-    s->scratch = NULL;
+    free(s->g.scratch);
+    s->g.scratch = NULL;
     s->mem = NULL;
     s->LS = NULL;
     s->A = NULL;
     s->y = NULL;
-    s->neq = 0;
+    s->g.neq = 0;
 }
 
 static int init_common(cv *s, tn_context *ctx, int lmm, const char *name) {
@@ -97,59 +86,13 @@ static void cv_fini(void *self) {
     if (s->sun) SUNContext_Free(&s->sun);
 }
 
-static int cv_rhs(realtype t, N_Vector y, N_Vector ydot, void *user) {
-    cv *s = user;
-    int r = s->ode->rhs(s->ode->user, t, NV_DATA_S(y), NV_DATA_S(ydot));
-    if (r == 0) return 0;
-    if (r > 0) return 1;
-    s->rhs_status = r;
-    return -1;
-}
 
-static int cv_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
-                  N_Vector t2, N_Vector t3) {
-    cv *s = user;
-    (void)t1; (void)t2; (void)t3;
-    SUNMatZero(J);
-    int r = s->ode->jac(s->ode->user, t, NV_DATA_S(y), NV_DATA_S(fy), SUNDenseMatrix_Data(J),
-                        (int)SUNDenseMatrix_Rows(J));
-    if (r == 0) return 0;
-    if (r > 0) return 1;
-    s->rhs_status = r;
-    return -1;
-}
 
-/* analytic-band: the model writes its dense Jacobian; the band is copied out of it. */
-static int cv_jac_band(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
-                   N_Vector t2, N_Vector t3) {
-    cv *s = user;
-    (void)t1; (void)t2; (void)t3;
-    int n = s->neq;
-    memset(s->scratch, 0, (size_t)n * (size_t)n * sizeof(double));
-    int r = s->ode->jac(s->ode->user, t, NV_DATA_S(y), NV_DATA_S(fy), s->scratch, n);
-    if (r) {
-        if (r > 0) return 1;
-        s->rhs_status = r;
-        return -1;
-    }
-    SUNMatZero(J);
-    for (int j = 0; j < n; j++) {
-        int lo = j - s->mu < 0 ? 0 : j - s->mu, hi = j + s->ml > n - 1 ? n - 1 : j + s->ml;
-        realtype *col = SUNBandMatrix_Column(J, j);
-        for (int i = lo; i <= hi; i++) SM_COLUMN_ELEMENT_B(col, i, j) = s->scratch[(size_t)j * n + i];
-    }
-    return 0;
-}
 
-static void cv_errh(int code, const char *module, const char *function, char *msg, void *user) {
-    cv *s = user;
-    (void)code; (void)module;
-    snprintf(s->msg, sizeof s->msg, "%s: %s", function, msg);
-}
 
 /* Creates the CVODE memory for this ODE's size and Jacobian kind. */
 static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const double *y0) {
-    int kind = jac_kind(s->jacobian, ode);
+    int kind = tn_sun_jac_kind(s->jacobian, ode);
     int mu = ode->jac_mu, ml = ode->jac_ml;
     if ((kind == JAC_ANALYTIC || kind == JAC_ANALYTIC_BAND) && !ode->jac)
         return tn_error(ctx, TN_ERR_UNSUPPORTED,
@@ -168,8 +111,8 @@ static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const
     cvf_fast_vector_ops(s->y); /* CVODE's vectors are clones of y */
     s->mem = CVodeCreate(s->lmm, s->sun);
     if (!s->mem) return tn_error(ctx, TN_ERR_NOMEM, "%s: CVodeCreate failed", s->name);
-    CVodeSetErrHandlerFn(s->mem, cv_errh, s);
-    int f = CVodeInit(s->mem, cv_rhs, t0, s->y);
+    CVodeSetErrHandlerFn(s->mem, tn_sun_errh, s);
+    int f = CVodeInit(s->mem, tn_sun_rhs, t0, s->y);
     if (!f) f = CVodeSStolerances(s->mem, s->rtol, s->atol);
     if (!f) f = CVodeSetUserData(s->mem, s);
     if (kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) {
@@ -184,25 +127,25 @@ static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const
     }
     if (!s->LS) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the linear solver", s->name);
     if (!f) f = CVodeSetLinearSolver(s->mem, s->LS, s->A);
-    if (!f && kind == JAC_ANALYTIC) f = CVodeSetJacFn(s->mem, cv_jac);
+    if (!f && kind == JAC_ANALYTIC) f = CVodeSetJacFn(s->mem, tn_sun_jac_dense);
         if (!f && kind == JAC_ANALYTIC_BAND) {
-            s->scratch = malloc((size_t)ode->neq * (size_t)ode->neq * sizeof(double));
-            if (!s->scratch) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the Jacobian", s->name);
-            f = CVodeSetJacFn(s->mem, cv_jac_band);
+            s->g.scratch = malloc((size_t)ode->neq * (size_t)ode->neq * sizeof(double));
+            if (!s->g.scratch) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the Jacobian", s->name);
+            f = CVodeSetJacFn(s->mem, tn_sun_jac_band);
         }
     if (!f && s->max_order > 0) f = CVodeSetMaxOrd(s->mem, s->max_order);
     if (f) {
         char *nm = CVodeGetReturnFlagName(f);
         int r = tn_error(ctx, TN_ERR_SOLVER, "%s: setting up CVODE failed with %s: %s", s->name,
-                         nm ? nm : "?", s->msg);
+                         nm ? nm : "?", s->g.msg);
         free(nm);
         cv_release(s);
         return r;
     }
-    s->neq = ode->neq;
+    s->g.neq = ode->neq;
     s->jac_kind = kind;
-    s->mu = mu;
-    s->ml = ml;
+    s->g.mu = mu;
+    s->g.ml = ml;
     return 0;
 }
 
@@ -225,18 +168,18 @@ static int cv_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, d
     cv *s = self;
     memset(stats, 0, sizeof *stats);
     stats->t_reached = t0;
-    s->ode = ode;
-    s->rhs_status = 0;
-    s->msg[0] = 0;
-    int mu = ode->jac_mu, ml = ode->jac_ml, kind = jac_kind(s->jacobian, ode);
+    s->g.ode = ode;
+    s->g.rhs_status = 0;
+    s->g.msg[0] = 0;
+    int mu = ode->jac_mu, ml = ode->jac_ml, kind = tn_sun_jac_kind(s->jacobian, ode);
     if ((kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) && (mu < 0 || ml < 0))
         mu = ml = ode->neq - 1;
     int r;
-    if (s->mem && s->neq == ode->neq && s->jac_kind == kind &&
-        ((kind != JAC_DQ_BAND && kind != JAC_ANALYTIC_BAND) || (s->mu == mu && s->ml == ml))) {
+    if (s->mem && s->g.neq == ode->neq && s->jac_kind == kind &&
+        ((kind != JAC_DQ_BAND && kind != JAC_ANALYTIC_BAND) || (s->g.mu == mu && s->g.ml == ml))) {
         memcpy(NV_DATA_S(s->y), y, (size_t)ode->neq * sizeof(double));
         r = CVodeReInit(s->mem, t0, s->y);
-        if (r) return tn_error(ctx, TN_ERR_SOLVER, "%s: CVodeReInit failed: %s", s->name, s->msg);
+        if (r) return tn_error(ctx, TN_ERR_SOLVER, "%s: CVodeReInit failed: %s", s->name, s->g.msg);
     } else if ((r = cv_create(s, ctx, ode, t0, y)) != 0) {
         return r;
     }
@@ -255,14 +198,14 @@ static int cv_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, d
             stats->t_reached = t;
             char *nm = CVodeGetReturnFlagName(f);
             int st = f == CV_TOO_MUCH_WORK ? TN_ERR_BUDGET
-                   : (f == CV_RHSFUNC_FAIL || f == CV_LSETUP_FAIL) && s->rhs_status < 0 ? s->rhs_status
+                   : (f == CV_RHSFUNC_FAIL || f == CV_LSETUP_FAIL) && s->g.rhs_status < 0 ? s->g.rhs_status
                    : TN_ERR_SOLVER;
             if (f == CV_TOO_MUCH_WORK)
                 r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: the budget of max_steps = %d "
                              "steps is spent", s->name, nm ? nm : "?", t, s->max_steps);
             else
                 r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: %s", s->name,
-                             nm ? nm : "?", t, s->msg[0] ? s->msg : "no message");
+                             nm ? nm : "?", t, s->g.msg[0] ? s->g.msg : "no message");
             free(nm);
             return r;
         }
@@ -283,16 +226,15 @@ static int cv_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, d
 
 static const tn_integrator_ops cv_ops = { sizeof(tn_integrator_ops), cv_solve };
 
-static const tn_plugin_desc bdf_desc = {
+const tn_plugin_desc tn_cvode_bdf_desc = {
     TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_INTEGRATOR, .name = "cvode-bdf", .version = "1.0.0",
     .summary = "CVODE variable-order BDF with Newton and a direct solver (stiff; the default)",
     .options = cv_opts, .state_size = sizeof(cv), .init = bdf_init, .fini = cv_fini,
     .ops = &cv_ops, .design = NULL };
 
-static const tn_plugin_desc adams_desc = {
+const tn_plugin_desc tn_cvode_adams_desc = {
     TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_INTEGRATOR, .name = "cvode-adams", .version = "1.0.0",
     .summary = "CVODE variable-order Adams-Moulton with Newton and a direct solver",
     .options = cv_opts, .state_size = sizeof(cv), .init = adams_init, .fini = cv_fini,
     .ops = &cv_ops, .design = NULL };
 
-TN_PLUGIN_DEFINE(&bdf_desc, &adams_desc)

@@ -1,0 +1,65 @@
+/* The bridge from SUNDIALS' callbacks to a tn_ode, shared by CVODE and ARKODE, and the
+ * plugin's entry: one shared object for the SUNDIALS family. */
+#include <stdio.h>
+#include <string.h>
+
+#include <sunmatrix/sunmatrix_band.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "sun_glue.h"
+
+const char *const tn_sun_jac_choices[] = { "dq-dense", "dq-band", "analytic", "analytic-band", "auto", NULL };
+
+int tn_sun_jac_kind(int option, const tn_ode *ode) {
+    if (option != JAC_AUTO) return option;
+    if (!ode->jac) return JAC_DQ_DENSE;
+    return ode->jac_mu >= 0 && ode->jac_ml >= 0 ? JAC_ANALYTIC_BAND : JAC_ANALYTIC;
+}
+
+/* A model's status as SUNDIALS wants it: 0, 1 to retry with a smaller step, -1 to stop. */
+static int to_sundials(tn_sun_glue *g, int r) {
+    if (r == 0) return 0;
+    if (r > 0) return 1;
+    g->rhs_status = r;
+    return -1;
+}
+
+int tn_sun_rhs(realtype t, N_Vector y, N_Vector ydot, void *user) {
+    tn_sun_glue *g = user;
+    return to_sundials(g, g->ode->rhs(g->ode->user, t, NV_DATA_S(y), NV_DATA_S(ydot)));
+}
+
+int tn_sun_jac_dense(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
+                     N_Vector t2, N_Vector t3) {
+    tn_sun_glue *g = user;
+    (void)t1; (void)t2; (void)t3;
+    SUNMatZero(J);
+    return to_sundials(g, g->ode->jac(g->ode->user, t, NV_DATA_S(y), NV_DATA_S(fy), SUNDenseMatrix_Data(J),
+                                      (int)SUNDenseMatrix_Rows(J)));
+}
+
+/* analytic-band: the model writes its dense Jacobian; the band is copied out of it. */
+int tn_sun_jac_band(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
+                    N_Vector t2, N_Vector t3) {
+    tn_sun_glue *g = user;
+    (void)t1; (void)t2; (void)t3;
+    int n = g->neq;
+    memset(g->scratch, 0, (size_t)n * (size_t)n * sizeof(double));
+    int r = to_sundials(g, g->ode->jac(g->ode->user, t, NV_DATA_S(y), NV_DATA_S(fy), g->scratch, n));
+    if (r) return r;
+    SUNMatZero(J);
+    for (int j = 0; j < n; j++) {
+        int lo = j - g->mu < 0 ? 0 : j - g->mu, hi = j + g->ml > n - 1 ? n - 1 : j + g->ml;
+        realtype *col = SUNBandMatrix_Column(J, j);
+        for (int i = lo; i <= hi; i++) SM_COLUMN_ELEMENT_B(col, i, j) = g->scratch[(size_t)j * n + i];
+    }
+    return 0;
+}
+
+void tn_sun_errh(int code, const char *module, const char *function, char *msg, void *user) {
+    tn_sun_glue *g = user;
+    (void)code; (void)module;
+    snprintf(g->msg, sizeof g->msg, "%s: %s", function, msg);
+}
+
+TN_PLUGIN_DEFINE(&tn_cvode_bdf_desc, &tn_cvode_adams_desc, &tn_arkode_erk_desc, &tn_arkode_dirk_desc)

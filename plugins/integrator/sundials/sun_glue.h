@@ -1,0 +1,42 @@
+/* What the CVODE and ARKODE integrators share: the bridge from SUNDIALS' callbacks to a
+ * tn_ode (right-hand side, Jacobians dense and banded, error messages) and the choice of the
+ * Newton matrix. Each integrator's state starts with a tn_sun_glue and passes itself as the
+ * SUNDIALS user data. Internal to the sundials plugin. */
+#ifndef TN_SUN_GLUE_H
+#define TN_SUN_GLUE_H
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_matrix.h>
+
+#include <tentacle/integrator.h>
+
+enum { JAC_DQ_DENSE = 0, JAC_DQ_BAND = 1, JAC_ANALYTIC = 2, JAC_ANALYTIC_BAND = 3, JAC_AUTO = 4 };
+
+/* The choices of the `jacobian` option, in the order of the enum. */
+extern const char *const tn_sun_jac_choices[];
+
+typedef struct tn_sun_glue {
+    const tn_ode *ode;  /* the current solve */
+    int rhs_status;     /* a fatal status the model returned, for the message */
+    int neq, mu, ml;    /* size and band of the SUNDIALS objects kept across solves */
+    double *scratch;    /* analytic-band: the model's dense Jacobian, neq x neq */
+    char msg[512];      /* SUNDIALS' last error message */
+} tn_sun_glue;
+
+/* auto: the model's analytic Jacobian (restricted to its band when it has one), else the
+ * dense difference quotient. */
+int tn_sun_jac_kind(int option, const tn_ode *ode);
+
+/* The SUNDIALS callbacks; user is the integrator's state, which starts with a tn_sun_glue. */
+int tn_sun_rhs(realtype t, N_Vector y, N_Vector ydot, void *user);
+int tn_sun_jac_dense(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
+                     N_Vector t2, N_Vector t3);
+int tn_sun_jac_band(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user, N_Vector t1,
+                    N_Vector t2, N_Vector t3);
+void tn_sun_errh(int code, const char *module, const char *function, char *msg, void *user);
+
+/* The descriptors of the family, defined in cvode.c and arkode.c. */
+extern const tn_plugin_desc tn_cvode_bdf_desc, tn_cvode_adams_desc;
+extern const tn_plugin_desc tn_arkode_erk_desc, tn_arkode_dirk_desc;
+
+#endif
