@@ -1,4 +1,4 @@
-/* tentacle bench integrators [-c FILE] [--set ...] [--json] [--csv F] [--quick]
+/* tentacle bench integrators [-c FILE] [--set ...] [--json] [--csv F] [--quick] [--only NAME,...]
  * Every integrator at a ladder of tolerances on a fixed set of designs spanning the box,
  * against a reference (cvode-bdf, rtol 1e-10, atol 1e-12): relative errors of the mean thrust
  * and velocity, steps, evaluations and wall time per simulation. Failures are reported. */
@@ -16,7 +16,21 @@
 #include "common.h"
 
 static const char *const usage =
-    "tentacle bench integrators [-c FILE] [--set S.K=V]... [--json] [--csv F.csv] [--quick]";
+    "tentacle bench integrators [-c FILE] [--set S.K=V]... [--json] [--csv F.csv] [--quick] [--only NAME,...]";
+
+/* Whether name is in a comma-separated list (NULL: everything is). */
+static int in_list(const char *list, const char *name) {
+    if (!list) return 1;
+    size_t n = strlen(name);
+    for (const char *p = list; *p;) {
+        const char *q = strchr(p, ',');
+        size_t l = q ? (size_t)(q - p) : strlen(p);
+        if (l == n && strncmp(p, name, n) == 0) return 1;
+        if (!q) break;
+        p = q + 1;
+    }
+    return 0;
+}
 
 /* Designs (l [m], c, f [Hz], A [deg]) spanning the box; other variables at their centre. */
 static const double designs[][4] = {
@@ -52,7 +66,7 @@ static double rel_err(double v, double ref) {
 
 int tn_cmd_bench_integrators(int argc, char **argv) {
     tn_cli cli;
-    static const char *const extra[] = { "--csv=", "--quick", NULL };
+    static const char *const extra[] = { "--csv=", "--quick", "--only=", NULL };
     int rc = tn_cli_parse(&cli, argc, argv, usage, extra);
     if (rc) return rc;
     if (cli.nrest) {
@@ -61,6 +75,7 @@ int tn_cmd_bench_integrators(int argc, char **argv) {
     }
     if ((rc = tn_cli_open(&cli)) != 0) return rc;
     int quick = tn_cli_flag(&cli, "--quick") != NULL;
+    const char *only = tn_cli_flag(&cli, "--only");
     const char *csv_path = tn_cli_flag(&cli, "--csv");
     if (!csv_path) csv_path = "bench-integrators.csv";
     const tn_space *sp = tn_runtime_space(cli.rt);
@@ -124,6 +139,7 @@ int tn_cmd_bench_integrators(int argc, char **argv) {
                "rtol", "design", "status", "err_T", "err_v", "steps", "rhs", "jac", "wall_ms");
     int failures = 0;
     for (int m = 0; m < nm; m++) {
+        if (!in_list(only, methods[m].integrator)) continue;
         for (int t = 0; t < nr; t++) {
             char rt_s[32], at_s[32];
             double rtol = rtols[quick ? t + 1 : t];
