@@ -64,6 +64,12 @@ int tn_eval_next(tn_eval_job *job) {
 void tn_eval_finish(tn_eval_job *job, int i, const tn_sim_result *r) {
     pthread_mutex_lock(&job->lock);
     job->res[i] = *r;
+    /* A simulation cut short by Ctrl-C is not a result: it is neither stored nor counted, so
+     * that --resume simulates it again. */
+    if (r->status == TN_ERR_INTERRUPTED) {
+        pthread_mutex_unlock(&job->lock);
+        return;
+    }
     job->done++;
     if (r->status) job->failed++;
     if (job->st && !job->store_rc) {

@@ -158,6 +158,40 @@ START_TEST(kill_and_resume) {
 }
 END_TEST
 
+/* Ctrl-C: the run stops with status 1, what finished is stored, nothing in flight is stored as a
+ * failure, and --resume completes it. */
+START_TEST(interrupt_keeps_what_finished) {
+    const char *big = "--set sampler.levels=4 --set model.t_end=20";
+    char dir[1024], cmd[4096];
+    snprintf(dir, sizeof dir, "%s", tt_tmpdir("doe_int"));
+    pid_t pid = fork();
+    if (pid == 0) {
+        snprintf(cmd, sizeof cmd, "exec %s doe " SMALL " %s -o %s >/dev/null 2>&1", TN_TEST_BIN, big, dir);
+        execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+        _exit(127);
+    }
+    wait_rows(dir, 30);
+    kill(pid, SIGINT);
+    int st;
+    waitpid(pid, &st, 0);
+    ck_assert(WIFEXITED(st));
+    ck_assert_int_eq(WEXITSTATUS(st), 1);
+    long kept = rows_in(dir);
+    ck_assert(kept > 30 && kept < 256);
+    char *t = table(dir);
+    ck_assert_msg(strstr(t, ",interrupted,") == NULL, "an interrupted simulation was stored as a failure");
+    free(t);
+    char *err = NULL, *out = NULL;
+    snprintf(cmd, sizeof cmd, "%s doe " SMALL " %s -o %s --resume", TN_TEST_BIN, big, dir);
+    ck_assert_int_eq(tt_run(cmd, &out, &err), 0);
+    char want[128];
+    snprintf(want, sizeof want, "(%ld simulated, %ld already in the store, 0 failed)", 256 - kept, kept);
+    ck_assert_msg(strstr(out, want) != NULL, "%s", out);
+    free(out);
+    free(err);
+}
+END_TEST
+
 #ifdef TN_TEST_MPI
 START_TEST(mpi_two_ranks) {
     char a[1024], b[1024], cmd[4096];
@@ -186,6 +220,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, threads_do_not_change_results);
     tcase_add_test(tc, refuses_other_configuration);
     tcase_add_test(tc, kill_and_resume);
+    tcase_add_test(tc, interrupt_keeps_what_finished);
 #ifdef TN_TEST_MPI
     tcase_add_test(tc, mpi_two_ranks);
 #endif
