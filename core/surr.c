@@ -281,7 +281,7 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
     return 0;
 }
 
-#define SURR_CHUNK 1024
+#define SURR_CHUNK 16384
 
 int tn_surr_predict(const tn_surr *s, tn_context *ctx, int n, const double *x, double *mean,
                     double *var, double *grad)

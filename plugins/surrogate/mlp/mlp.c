@@ -2,7 +2,10 @@
  * Adam (learning rate 1e-3), early stopping on a seeded 10% validation split with the best
  * weights restored. The products run through CBLAS (OpenBLAS); fit runs OpenBLAS on one
  * thread, so that the result depends only on the data, the options and the seed. */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
+#include <pthread.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -245,6 +248,51 @@ static int mlp_fit(void *self, tn_context *ctx, int n, int din, int dout, const 
 
 #define MLP_CHUNK 128 /* rows per pass: small buffers stay in cache and on the heap */
 
+/* Predicts the chunks first, first + step, ... of n points (chunks of cap rows, the same
+ * whatever the number of threads, so that the results are too). */
+typedef struct pred_job {
+    const mlp_net *net;
+    int n, cap, first, step;
+    const double *x;
+    double *mean, *grad;
+    int rc;
+} pred_job;
+
+static void *predict_chunks(void *arg) {
+    pred_job *j = arg;
+    const mlp_net *net = j->net;
+    const int din = net->size[0], dout = net->size[net->nl];
+    mlp_work w;
+    double *dx = j->grad ? malloc(sizeof(double) * (size_t)j->cap * (size_t)din) : NULL;
+    if (mlp_work_alloc(&w, net, j->cap) || (j->grad && !dx)) {
+        free(dx);
+        j->rc = TN_ERR_NOMEM;
+        return NULL;
+    }
+    for (int start = j->first * j->cap; start < j->n; start += j->step * j->cap) {
+        int B = j->n - start < j->cap ? j->n - start : j->cap;
+        const double *bx = j->x + (long)start * din;
+        mlp_forward(net, &w, B, bx);
+        memcpy(j->mean + (long)start * dout, w.a[net->nl], sizeof(double) * (size_t)B * dout);
+        if (!j->grad)
+            continue;
+        for (int o = 0; o < dout; o++) {
+            memset(w.d0, 0, sizeof(double) * (size_t)B * dout);
+            for (int i = 0; i < B; i++)
+                w.d0[(long)i * dout + o] = 1.0;
+            mlp_backward(net, &w, B, bx, NULL, dx);
+            for (int i = 0; i < B; i++)
+                memcpy(j->grad + (((long)start + i) * dout + o) * din, dx + (long)i * din,
+                       sizeof(double) * (size_t)din);
+        }
+    }
+    mlp_work_free(&w);
+    free(dx);
+    return NULL;
+}
+
+#define MLP_MAX_THREADS 16
+
 static int mlp_predict(const void *self, tn_context *ctx, int n, const double *x, double *mean,
                        double *var, double *grad)
 {
@@ -254,33 +302,33 @@ static int mlp_predict(const void *self, tn_context *ctx, int n, const double *x
         return tn_error(ctx, TN_ERR_INVALID, "mlp: predict before fit");
     if (var)
         return TN_ERR_UNSUPPORTED;
-    const int din = net->size[0], dout = net->size[net->nl];
-    mlp_work w;
     int cap = n < MLP_CHUNK ? n : MLP_CHUNK;
-    double *dx = grad ? malloc(sizeof(double) * (size_t)cap * (size_t)din) : NULL;
-    if (mlp_work_alloc(&w, net, cap) || (grad && !dx)) {
-        free(dx);
-        return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory to predict %d points", n);
+    /* Large batches (a sweep, a benchmark) are shared among the cores, chunk by chunk; the
+     * optimizer's populations are too small to be worth a thread. */
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    int nchunks = cap ? (n + cap - 1) / cap : 0;
+    int T = nchunks >= 8 && cores > 1 ? (int)(cores < MLP_MAX_THREADS ? cores : MLP_MAX_THREADS) : 1;
+    if (T > nchunks / 4) T = nchunks / 4 > 1 ? nchunks / 4 : 1;
+    pred_job jobs[MLP_MAX_THREADS];
+    pthread_t th[MLP_MAX_THREADS];
+    int started[MLP_MAX_THREADS] = { 0 };
+    for (int t = 0; t < T; t++) {
+        pred_job jb = { net, n, cap, t, T, x, mean, grad, 0 };
+        jobs[t] = jb;
     }
-    for (int start = 0; start < n; start += cap) {
-        int B = n - start < cap ? n - start : cap;
-        const double *bx = x + (long)start * din;
-        mlp_forward(net, &w, B, bx);
-        memcpy(mean + (long)start * dout, w.a[net->nl], sizeof(double) * (size_t)B * dout);
-        if (!grad)
-            continue;
-        for (int o = 0; o < dout; o++) {
-            memset(w.d0, 0, sizeof(double) * (size_t)B * dout);
-            for (int i = 0; i < B; i++)
-                w.d0[(long)i * dout + o] = 1.0;
-            mlp_backward(net, &w, B, bx, NULL, dx);
-            for (int i = 0; i < B; i++)
-                memcpy(grad + (((long)start + i) * dout + o) * din, dx + (long)i * din,
-                       sizeof(double) * (size_t)din);
-        }
+    /* The chunks are small products: OpenBLAS's own threads would only fight these. */
+    int blas_threads = openblas_get_num_threads();
+    openblas_set_num_threads(1);
+    for (int t = 1; t < T; t++) started[t] = pthread_create(&th[t], NULL, predict_chunks, &jobs[t]) == 0;
+    predict_chunks(&jobs[0]);
+    int rc = jobs[0].rc;
+    for (int t = 1; t < T; t++) {
+        if (started[t]) pthread_join(th[t], NULL);
+        else predict_chunks(&jobs[t]);
+        if (!rc) rc = jobs[t].rc;
     }
-    mlp_work_free(&w);
-    free(dx);
+    openblas_set_num_threads(blas_threads);
+    if (rc) return tn_error(ctx, rc, "mlp: no memory to predict %d points", n);
     return 0;
 }
 
