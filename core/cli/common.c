@@ -12,7 +12,6 @@ int tn_cli_exit_code(int status) {
     case TN_ERR_PLUGIN:
     case TN_ERR_VERSION:
     case TN_ERR_STORE:
-        return 2;
     case TN_ERR_IO:
         return 2;
     default:
@@ -122,10 +121,7 @@ int tn_cli_open(tn_cli *cli) {
     }
     tn_runtime_args a = { cli->config_file, cli->sets, cli->nsets, cli->paths, cli->npaths };
     int rc = tn_runtime_open(cli->ctx, &a, &cli->rt);
-    if (rc) {
-        int code = tn_cli_fail(cli, rc);
-        return code == 1 && rc == TN_ERR_IO ? 2 : code;
-    }
+    if (rc) return tn_cli_fail(cli, rc);
     tn_context_set_seed(cli->ctx, (uint64_t)tn_runtime_study(cli->rt)->seed);
     return 0;
 }
