@@ -231,18 +231,8 @@ static int ark_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, 
         if (f < 0) {
             ark_stats(s, stats);
             stats->t_reached = t;
-            char *nm = flag_name(s, f);
-            int st = f == ARK_TOO_MUCH_WORK ? TN_ERR_BUDGET
-                   : (f == ARK_RHSFUNC_FAIL || f == ARK_LSETUP_FAIL) && s->g.rhs_status < 0 ? s->g.rhs_status
-                   : TN_ERR_SOLVER;
-            if (f == ARK_TOO_MUCH_WORK)
-                r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: the budget of max_steps = %d "
-                             "steps is spent", s->name, nm ? nm : "?", t, s->max_steps);
-            else
-                r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: %s", s->name,
-                             nm ? nm : "?", t, s->g.msg[0] ? s->g.msg : "no message");
-            free(nm);
-            return r;
+            return tn_sun_fail(&s->g, ctx, s->name, flag_name(s, f), f == ARK_TOO_MUCH_WORK,
+                               f == ARK_RHSFUNC_FAIL || f == ARK_LSETUP_FAIL, t, s->max_steps);
         }
         if (observe) {
             int o = observe(obs_user, k, t, NV_DATA_S(s->y));

@@ -196,18 +196,8 @@ static int cv_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, d
         if (f < 0) {
             cv_stats(s, stats);
             stats->t_reached = t;
-            char *nm = CVodeGetReturnFlagName(f);
-            int st = f == CV_TOO_MUCH_WORK ? TN_ERR_BUDGET
-                   : (f == CV_RHSFUNC_FAIL || f == CV_LSETUP_FAIL) && s->g.rhs_status < 0 ? s->g.rhs_status
-                   : TN_ERR_SOLVER;
-            if (f == CV_TOO_MUCH_WORK)
-                r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: the budget of max_steps = %d "
-                             "steps is spent", s->name, nm ? nm : "?", t, s->max_steps);
-            else
-                r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: %s", s->name,
-                             nm ? nm : "?", t, s->g.msg[0] ? s->g.msg : "no message");
-            free(nm);
-            return r;
+            return tn_sun_fail(&s->g, ctx, s->name, CVodeGetReturnFlagName(f), f == CV_TOO_MUCH_WORK,
+                               f == CV_RHSFUNC_FAIL || f == CV_LSETUP_FAIL, t, s->max_steps);
         }
         if (observe) {
             int o = observe(obs_user, k, t, NV_DATA_S(s->y));

@@ -1,6 +1,7 @@
 /* The bridge from SUNDIALS' callbacks to a tn_ode, shared by CVODE and ARKODE, and the
  * plugin's entry: one shared object for the SUNDIALS family. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <sunmatrix/sunmatrix_band.h>
@@ -60,6 +61,20 @@ void tn_sun_errh(int code, const char *module, const char *function, char *msg, 
     tn_sun_glue *g = user;
     (void)code; (void)module;
     snprintf(g->msg, sizeof g->msg, "%s: %s", function, msg);
+}
+
+int tn_sun_fail(const tn_sun_glue *g, tn_context *ctx, const char *name, char *flag, int budget,
+                int model_failed, double t, int max_steps) {
+    int st = budget ? TN_ERR_BUDGET : model_failed && g->rhs_status < 0 ? g->rhs_status : TN_ERR_SOLVER;
+    int r;
+    if (budget)
+        r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: the budget of max_steps = %d steps is spent",
+                     name, flag ? flag : "?", t, max_steps);
+    else
+        r = tn_error(ctx, st, "%s failed with %s at t = %.6g s: %s", name, flag ? flag : "?", t,
+                     g->msg[0] ? g->msg : "no message");
+    free(flag);
+    return r;
 }
 
 TN_PLUGIN_DEFINE(&tn_cvode_bdf_desc, &tn_cvode_adams_desc, &tn_arkode_erk_desc, &tn_arkode_dirk_desc)

@@ -35,6 +35,12 @@ int tn_sun_jac_band(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user
                     N_Vector t2, N_Vector t3);
 void tn_sun_errh(int code, const char *module, const char *function, char *msg, void *user);
 
+/* The status and message of a failed solve, freeing flag (SUNDIALS' name of the return flag):
+ * the step budget spent, the model's own fatal status, or the solver's failure with its
+ * message, each with the time reached. */
+int tn_sun_fail(const tn_sun_glue *g, tn_context *ctx, const char *name, char *flag, int budget,
+                int model_failed, double t, int max_steps);
+
 /* The descriptors of the family, defined in cvode.c and arkode.c. */
 extern const tn_plugin_desc tn_cvode_bdf_desc, tn_cvode_adams_desc;
 extern const tn_plugin_desc tn_arkode_erk_desc, tn_arkode_dirk_desc;
