@@ -29,6 +29,21 @@ START_TEST(round_trip) {
 }
 END_TEST
 
+/* examples/studies/paper.ini is the built-in configuration written out. */
+START_TEST(paper_ini_is_the_builtin) {
+    char cmd[4096], *a = NULL, *b = NULL, *err = NULL;
+    snprintf(cmd, sizeof cmd, "%s config", TN_TEST_BIN);
+    ck_assert_int_eq(tt_run(cmd, &a, &err), 0);
+    free(err);
+    snprintf(cmd, sizeof cmd, "%s config -c %s/../examples/studies/paper.ini", TN_TEST_BIN, TN_TEST_SOURCE_DIR);
+    ck_assert_int_eq(tt_run(cmd, &b, &err), 0);
+    ck_assert_str_eq(a, b);
+    free(a);
+    free(b);
+    free(err);
+}
+END_TEST
+
 START_TEST(set_overrides_file) {
     tn_context *ctx = tn_context_new(1);
     tn_config *cfg = tn_config_new();
@@ -92,6 +107,7 @@ static Suite *suite(void) {
     TCase *tc = tcase_create("config");
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, round_trip);
+    tcase_add_test(tc, paper_ini_is_the_builtin);
     tcase_add_test(tc, set_overrides_file);
     tcase_add_test(tc, missing_file);
     tcase_add_test(tc, bad_set_from_command_line);
