@@ -45,7 +45,11 @@ int tn_sun_jac_band(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *user
     tn_sun_glue *g = user;
     (void)t1; (void)t2; (void)t3;
     int n = g->neq;
-    memset(g->scratch, 0, (size_t)n * (size_t)n * sizeof(double));
+    /* Only the band is copied out, so only the band needs zeroing first. */
+    for (int j = 0; j < n; j++) {
+        int lo = j - g->mu < 0 ? 0 : j - g->mu, hi = j + g->ml > n - 1 ? n - 1 : j + g->ml;
+        memset(g->scratch + (size_t)j * n + lo, 0, (size_t)(hi - lo + 1) * sizeof(double));
+    }
     int r = to_sundials(g, g->ode->jac(g->ode->user, t, NV_DATA_S(y), NV_DATA_S(fy), g->scratch, n));
     if (r) return r;
     SUNMatZero(J);
