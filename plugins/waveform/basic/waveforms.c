@@ -58,18 +58,8 @@ static int ramp_setup(void *self, tn_context *ctx, const double *vars) {
 static void saw_eval(const void *self, double t, double out[3]) {
     const wave *s = self;
     double x = s->w * t, th = 0, om = 0, al = 0;
-    /* sin(kx) and cos(kx) by the angle-addition recurrence from sin(x) and cos(x): one libm
-     * call per evaluation instead of one per harmonic (the right-hand side calls this once per
-     * evaluation), exact to a few ulp for the harmonics used. */
-    const double s1 = sin(x), c1 = cos(x);
-    double sn = s1, cs = c1;
     for (int k = 1; k <= s->harmonics; k++) {
-        if (k > 1) {
-            double sk = sn * c1 + cs * s1;
-            cs = cs * c1 - sn * s1;
-            sn = sk;
-        }
-        double sg = (k & 1) ? 1.0 : -1.0;
+        double sn = sin(k * x), cs = cos(k * x), sg = (k & 1) ? 1.0 : -1.0;
         th += sg * sn / k;
         om += sg * cs;
         al -= sg * k * sn;
