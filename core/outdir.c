@@ -60,30 +60,27 @@ static int significant(const char *line, const char *section) {
     return 1;
 }
 
+/* The next significant line of text at *p into line (empty at the end), tracking its section. */
+static void next_line(const char **p, char *section, char *line, size_t size) {
+    line[0] = 0;
+    while (**p) {
+        const char *e = strchr(*p, '\n');
+        size_t l = e ? (size_t)(e - *p) : strlen(*p);
+        snprintf(line, size, "%.*s", (int)l, *p);
+        *p += l + (e ? 1 : 0);
+        if (line[0] == '[') sscanf(line, "[%63[^]]", section);
+        if (significant(line, section)) return;
+        line[0] = 0;
+    }
+}
+
 /* Compares two resolved configurations; on a difference, describes the first one. */
 static int same_config(const char *a, const char *b, char *diff, size_t size) {
     char sa[64] = "", sb[64] = "";
-    const char *pa = a, *pb = b;
     for (;;) {
-        char la[4096] = "", lb[4096] = "";
-        while (*pa) {
-            const char *e = strchr(pa, '\n');
-            size_t l = e ? (size_t)(e - pa) : strlen(pa);
-            snprintf(la, sizeof la, "%.*s", (int)l, pa);
-            pa += l + (e ? 1 : 0);
-            if (la[0] == '[') sscanf(la, "[%63[^]]", sa);
-            if (significant(la, sa)) break;
-            la[0] = 0;
-        }
-        while (*pb) {
-            const char *e = strchr(pb, '\n');
-            size_t l = e ? (size_t)(e - pb) : strlen(pb);
-            snprintf(lb, sizeof lb, "%.*s", (int)l, pb);
-            pb += l + (e ? 1 : 0);
-            if (lb[0] == '[') sscanf(lb, "[%63[^]]", sb);
-            if (significant(lb, sb)) break;
-            lb[0] = 0;
-        }
+        char la[4096], lb[4096];
+        next_line(&a, sa, la, sizeof la);
+        next_line(&b, sb, lb, sizeof lb);
         if (strcmp(la, lb) != 0) {
             snprintf(diff, size, "[%s] '%s' in the folder, '%s' now", sa, la, lb);
             return 0;

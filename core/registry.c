@@ -45,12 +45,6 @@ const tn_plugin_desc *tn_registry_at(const tn_registry *reg, int i, const char *
     return reg->e[i].desc;
 }
 
-const tn_plugin_desc *tn_registry_find(const tn_registry *reg, int kind, const char *name) {
-    for (int i = 0; i < reg->n; i++)
-        if ((int)reg->e[i].desc->kind == kind && strcmp(reg->e[i].desc->name, name) == 0)
-            return reg->e[i].desc;
-    return NULL;
-}
 
 const tn_plugin_desc *tn_registry_find_any(const tn_registry *reg, const char *name) {
     for (int i = 0; i < reg->n; i++)
@@ -94,6 +88,11 @@ static int check_desc(const tn_registry *reg, tn_context *ctx, const tn_plugin_d
         return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: a %s plugin named '%s' is already loaded from %s",
                         file, kname, d->name, dup->file);
     return 0;
+}
+
+const tn_plugin_desc *tn_registry_find(const tn_registry *reg, int kind, const char *name) {
+    const reg_entry *e = find_entry(reg, kind, name);
+    return e ? e->desc : NULL;
 }
 
 static int push(tn_registry *reg, const tn_plugin_desc *d, const char *file, const char *dir) {

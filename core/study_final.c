@@ -150,6 +150,8 @@ int tn_study_finish(study *S) {
     if (!rc) rc = tn_write_file_atomic(S->ctx, S->dir, "pareto.csv", b.s);
     /* Best by objective, among the simulated designs (front and polished ends). */
     json_t *root = json_object();
+    int best_of[TN_MAX_OUTPUTS];     /* the best simulated design per objective, or -1 */
+    char best_name[TN_MAX_OUTPUTS][64];
     for (int j = 0; !rc && j < m; j++) {
         int best = -1;
         for (int i = 0; i < nv + polished; i++) {
@@ -160,7 +162,9 @@ int tn_study_finish(study *S) {
         char key[128];
         const char *nm = S->objname[j];
         const char *us = strrchr(nm, '_');
-        snprintf(key, sizeof key, "best_%.*s", us ? (int)(us - nm) : (int)strlen(nm), nm);
+        snprintf(best_name[j], sizeof best_name[j], "%.*s", us ? (int)(us - nm) : (int)strlen(nm), nm);
+        snprintf(key, sizeof key, "best_%s", best_name[j]);
+        best_of[j] = best;
         json_object_set_new(root, key, best < 0 ? json_null()
                                                 : best_json(S, vx + (size_t)best * dim, &vr[best], best >= nv ? "polished" : "front"));
     }
@@ -205,24 +209,14 @@ int tn_study_finish(study *S) {
     /* sweeps.csv: each variable alone through each best design, predicted (figure 7). */
     b.n = 0;
     if (b.s) b.s[0] = 0;
-    sb_printf(&b, "optimum");
-    sb_printf(&b, ",variable,value");
+    sb_printf(&b, "optimum,variable,value");
     for (int j = 0; j < m; j++) sb_printf(&b, ",%s", S->objname[j]);
     sb_printf(&b, "\n");
     int np = S->ao->sweep_points;
     double *sx = malloc((size_t)np * dim * sizeof *sx), *sy = malloc((size_t)np * m * sizeof *sy);
-    const char *keys[TN_MAX_OUTPUTS];
-    for (int j = 0; j < m; j++) keys[j] = NULL;
-    void *it = json_object_iter(root);
-    int nb = 0;
-    for (; it && nb < m; it = json_object_iter_next(root, it))
-        if (strncmp(json_object_iter_key(it), "best_", 5) == 0) keys[nb++] = json_object_iter_key(it);
-    for (int j = 0; !rc && j < nb; j++) {
-        json_t *bj = json_object_get(root, keys[j]);
-        if (!json_is_object(bj)) continue;
-        json_t *dj = json_object_get(bj, "design");
-        double base[TN_MAX_DIM];
-        for (int d = 0; d < dim; d++) base[d] = json_real_value(json_object_get(dj, S->sp->name[d]));
+    for (int j = 0; !rc && j < m; j++) {
+        if (best_of[j] < 0) continue;
+        const double *base = vx + (size_t)best_of[j] * dim;
         for (int v = 0; v < dim && !rc; v++) {
             for (int p = 0; p < np; p++) {
                 memcpy(sx + (size_t)p * dim, base, (size_t)dim * sizeof(double));
@@ -231,7 +225,7 @@ int tn_study_finish(study *S) {
             }
             rc = tn_surr_predict(S->surr, S->ctx, np, sx, sy, NULL, NULL);
             for (int p = 0; !rc && p < np; p++) {
-                sb_printf(&b, "%s,%s,%.10g", keys[j] + 5, S->sp->name[v], sx[(size_t)p * dim + v]);
+                sb_printf(&b, "%s,%s,%.10g", best_name[j], S->sp->name[v], sx[(size_t)p * dim + v]);
                 for (int k = 0; k < m; k++) sb_printf(&b, ",%.10g", sy[(size_t)p * m + k]);
                 sb_printf(&b, "\n");
             }
