@@ -1,6 +1,7 @@
 /* One simulation: a model, a waveform and an integrator instantiated from the runtime, run on
  * design points (sim.h). */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,6 +11,31 @@
 #include "tentacle/integrator.h"
 #include "tentacle/sim.h"
 
+/* The waveform as the model sees it: the last evaluation remembered. CVODE evaluates the
+ * right-hand side several times at one t (each Newton iteration, the Jacobian), and the
+ * waveform's harmonics cost a tenth of a simulation. The values are the waveform's own. */
+typedef struct wave_memo {
+    const tn_waveform_ops *ops;
+    const void *self;
+    uint64_t tbits; /* t's bit pattern: -0.0 and 0.0 kept apart */
+    int valid;
+    double out[3];
+} wave_memo;
+
+static void memo_eval(const void *self, double t, double out[3]) {
+    wave_memo *m = (wave_memo *)(uintptr_t)self; /* the sim's own, per thread */
+    uint64_t bits;
+    memcpy(&bits, &t, sizeof bits);
+    if (!m->valid || bits != m->tbits) {
+        m->ops->eval(m->self, t, m->out);
+        m->tbits = bits;
+        m->valid = 1;
+    }
+    out[0] = m->out[0];
+    out[1] = m->out[1];
+    out[2] = m->out[2];
+}
+
 struct tn_sim {
     const tn_runtime *rt;
     tn_context *ctx;
@@ -17,6 +43,8 @@ struct tn_sim {
     const tn_model_ops *mops;
     const tn_waveform_ops *wops;
     const tn_integrator_ops *iops;
+    tn_waveform_ops memo_ops;
+    wave_memo memo;
     int nmodel, dim;
     double timeout, deadline;
     unsigned long nrhs;
@@ -126,6 +154,8 @@ int tn_sim_new_with(const tn_runtime *rt, tn_context *ctx, const char *integrato
     }
     s->mops = s->model->ops;
     s->wops = s->wave->ops;
+    s->memo_ops = (tn_waveform_ops){ .struct_size = sizeof s->memo_ops, .setup = NULL,
+                                     .eval = memo_eval };
     s->iops = s->integ->ops;
     const tn_space *sp = tn_runtime_space(rt);
     s->nmodel = sp->nmodel;
@@ -213,7 +243,8 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         tn_error_prefix(s->ctx, "waveform %s", s->wave->desc->name);
         return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
     }
-    tn_waveform_ref wref = { s->wops, s->wave->state };
+    s->memo = (wave_memo){ .ops = s->wops, .self = s->wave->state };
+    tn_waveform_ref wref = { &s->memo_ops, &s->memo };
     tn_ode_shape sh;
     memset(&sh, 0, sizeof sh);
     sh.jac_mu = sh.jac_ml = -1;

@@ -24,7 +24,7 @@ typedef struct lsband {
     realtype *rdiag;            /* 1 / u_kk */
     realtype *urow;             /* U's row k right of the diagonal, packed: s_mu per row */
     realtype *lcol;             /* L's column k below the diagonal, ml per column, zero-padded */
-    realtype *work;             /* n + ml: the solution, with room for the padding */
+    realtype *work;             /* n + ml + 1: the solution, with room for the padding */
     sunindextype last_flag;
 } lsband;
 
@@ -118,8 +118,29 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
     return (c->last_flag = SUNLS_SUCCESS);
 }
 
-/* The forward substitution with L's columns of ML entries: a fixed count the compiler
- * unrolls for the usual narrow bands. */
+/* The forward substitution with L's columns of ML entries, a fixed count the compiler
+ * unrolls for the usual narrow bands. The ML + 1 entries of w that step k touches stay in
+ * registers (r[i] = w[k + i]), so the chain from one step to the next is one multiply and
+ * one subtraction, not a store and a reload; a pivot swap (rare) goes through memory. The
+ * arithmetic is the textbook loop's, operation for operation. w has n + ml + 1 entries. */
+#define FORWARD_FIXED(ML)                                                                   \
+    do {                                                                                    \
+        realtype r[(ML) + 1];                                                               \
+        _Pragma("GCC unroll 8") for (int i = 0; i <= (ML); i++) r[i] = w[i];                \
+        for (sunindextype k = 0; k < n; k++) {                                              \
+            const sunindextype d = piv[k] - k;                                              \
+            _Pragma("GCC unroll 8") for (int i = 1; i <= (ML); i++) if (d == i) {           \
+                realtype t = r[0];                                                          \
+                r[0] = r[i];                                                                \
+                r[i] = t;                                                                   \
+            }                                                                               \
+            const realtype t = r[0], *l = lcol + k * (ML);                                  \
+            _Pragma("GCC unroll 8") for (int i = 0; i < (ML); i++) r[i] = r[i + 1] - l[i] * t; \
+            r[(ML)] = w[k + 1 + (ML)];                                                      \
+            w[k] = t;                                                                       \
+        }                                                                                   \
+    } while (0)
+
 #define FORWARD(ML)                                                                         \
     for (sunindextype k = 0; k < n; k++) {                                                  \
         sunindextype p = piv[k];                                                            \
@@ -130,6 +151,32 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
         for (sunindextype i = 0; i < (ML); i++) w[k + 1 + i] -= l[i] * t;                   \
     }
 
+/* The back substitution with U's rows of at most SMU entries right of the diagonal, the last
+ * SMU unknowns found kept in registers (q[j] = x[k + 1 + j]); row k's terms are subtracted
+ * in the textbook loop's order, the ones past its last nonzero skipped. */
+#define BACKWARD_FIXED(SMU)                                                                 \
+    do {                                                                                    \
+        realtype q[(SMU)];                                                                  \
+        _Pragma("GCC unroll 8") for (int j = 0; j < (SMU); j++) q[j] = 0.0;                 \
+        for (sunindextype k = n - 1; k >= 0; k--) {                                         \
+            const realtype *u = urow + k * (SMU);                                           \
+            const sunindextype m = ext[k] - k;                                              \
+            realtype s = w[k];                                                              \
+            _Pragma("GCC unroll 8") for (int j = 0; j < (SMU); j++) if (j < m) s -= u[j] * q[j]; \
+            _Pragma("GCC unroll 8") for (int j = (SMU) - 1; j > 0; j--) q[j] = q[j - 1];    \
+            q[0] = s * rdiag[k];                                                            \
+            w[k] = q[0];                                                                    \
+        }                                                                                   \
+    } while (0)
+
+#define BACKWARD(SMU)                                                                       \
+    for (sunindextype k = n - 1; k >= 0; k--) {                                             \
+        const realtype *u = urow + k * (SMU), *wk = w + k + 1;                              \
+        realtype s = w[k];                                                                  \
+        for (sunindextype j = 0, m = ext[k] - k; j < m; j++) s -= u[j] * wk[j];             \
+        w[k] = s * rdiag[k];                                                                \
+    }
+
 static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
     const lsband *c = LSC(S);
     const sunindextype n = BC(A)->N, ml = BC(A)->ml, smu = BC(A)->s_mu;
@@ -138,19 +185,21 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, real
     realtype *w = c->work;
     (void)tol;
     memcpy(w, NV_DATA_S(b), (size_t)n * sizeof *w);
-    for (sunindextype i = 0; i < ml; i++) w[n + i] = 0.0;
+    for (sunindextype i = 0; i <= ml; i++) w[n + i] = 0.0;
     switch (ml) {
-    case 1: FORWARD(1) break;
-    case 2: FORWARD(2) break;
-    case 3: FORWARD(3) break;
-    case 4: FORWARD(4) break;
+    case 1: FORWARD_FIXED(1); break;
+    case 2: FORWARD_FIXED(2); break;
+    case 3: FORWARD_FIXED(3); break;
+    case 4: FORWARD_FIXED(4); break;
     default: FORWARD(ml) break;
     }
-    for (sunindextype k = n - 1; k >= 0; k--) {
-        const realtype *u = urow + k * smu, *wk = w + k + 1;
-        realtype s = w[k];
-        for (sunindextype j = 0, m = ext[k] - k; j < m; j++) s -= u[j] * wk[j];
-        w[k] = s * rdiag[k];
+    switch (smu) {
+    case 2: BACKWARD_FIXED(2); break;
+    case 3: BACKWARD_FIXED(3); break;
+    case 4: BACKWARD_FIXED(4); break;
+    case 5: BACKWARD_FIXED(5); break;
+    case 6: BACKWARD_FIXED(6); break;
+    default: BACKWARD(smu) break;
     }
     memcpy(NV_DATA_S(x), w, (size_t)n * sizeof *w);
     return (LSC(S)->last_flag = SUNLS_SUCCESS);
@@ -171,7 +220,7 @@ SUNLinearSolver cvf_band_solver(SUNMatrix A, SUNContext sun) {
     c->rdiag = malloc((size_t)c->n * sizeof *c->rdiag);
     c->urow = malloc((size_t)c->n * (size_t)(BC(A)->s_mu > 0 ? BC(A)->s_mu : 1) * sizeof *c->urow);
     c->lcol = malloc((size_t)c->n * (size_t)(BC(A)->ml > 0 ? BC(A)->ml : 1) * sizeof *c->lcol);
-    c->work = malloc((size_t)(c->n + BC(A)->ml) * sizeof *c->work);
+    c->work = malloc((size_t)(c->n + BC(A)->ml + 1) * sizeof *c->work);
     if (!c->piv || !c->ext || !c->rdiag || !c->urow || !c->lcol || !c->work) {
         ls_free(S);
         return NULL;
