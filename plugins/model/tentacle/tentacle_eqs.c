@@ -3,7 +3,9 @@
 #include "tentacle_eqs.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -71,38 +73,52 @@ void tent_free(tent_eqs *e) {
 #define TH(i) y[2 * (i)]
 #define OM(i) y[2 * (i) + 1]
 
-/* sin and cos of one angle together, within 2 ulp of the exact values (libm's are within 0.5
- * ulp, and cost about three times as much: the right-hand side spent half of its time in
- * them). Reduction by pi/2 in two parts (Cody and Waite: k pio2_1 is exact for |k| < 2^20),
- * then fdlibm's minimax polynomials on [-pi/4, pi/4]; libm beyond |x| = 1e5 (and for NaN). */
-static void fast_sincos(double x, double *s, double *c) {
+/* sin and cos of n angles, within 2 ulp of the exact values (libm's are within 0.5 ulp, and
+ * cost about three times as much: the right-hand side spent half of its time in them).
+ * Reduction by pi/2 in two parts (Cody and Waite: k pio2_1 is exact for |k| < 2^20), then
+ * fdlibm's minimax polynomials on [-pi/4, pi/4], the quadrant applied without branches (it
+ * changes as the segments swing, and a mispredicted branch costs as much as a polynomial), so
+ * the loop vectorises; libm beyond |x| = 1e5 (and for NaN). */
+static void fast_sincos(int n, const double *restrict y, double *restrict sn, double *restrict cs) {
     static const double invpio2 = 6.36619772367581382433e-01,
         pio2_1 = 1.57079632673412561417e+00,  /* the first 33 bits of pi/2 */
         pio2_1t = 6.07710050650619224932e-11, /* pi/2 - pio2_1 */
+        shift = 6755399441055744.0,           /* 1.5 * 2^52 */
         S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
         S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
         S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10,
         C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
         C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
         C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-    if (!(fabs(x) < 1e5)) {
-        *s = sin(x);
-        *c = cos(x);
-        return;
+    int far = 0;
+    for (int i = 0; i < n; i++) {
+        double x = TH(i);
+        far |= !(fabs(x) < 1e5);
+        /* round to the nearest integer by the shift (exact for |x| < 2^51); the shifted
+         * value's low bits are k's, two's complement */
+        double ks = x * invpio2 + shift, k = ks - shift;
+        uint64_t q;
+        memcpy(&q, &ks, sizeof q);
+        double r = (x - k * pio2_1) - k * pio2_1t;
+        double z = r * r;
+        double ps = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+        double pc = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+        /* quadrant q & 3: (s, c) = (ps, pc), (pc, -ps), (-ps, -pc), (-pc, ps) */
+        uint64_t bs, bc, odd = 0 - (q & 1), sign = (uint64_t)1 << 63;
+        memcpy(&bs, &ps, sizeof bs);
+        memcpy(&bc, &pc, sizeof bc);
+        uint64_t us = (bs & ~odd) | (bc & odd), uc = (bc & ~odd) | (bs & odd);
+        us ^= (q & 2) ? sign : 0;
+        uc ^= ((q + 1) & 2) ? sign : 0;
+        memcpy(&sn[i], &us, sizeof us);
+        memcpy(&cs[i], &uc, sizeof uc);
     }
-    /* round to the nearest integer by the 1.5 * 2^52 shift (exact for |x| < 2^51; a libm
-     * call to nearbyint would save and restore the floating-point environment) */
-    double k = (x * invpio2 + 6755399441055744.0) - 6755399441055744.0;
-    double r = (x - k * pio2_1) - k * pio2_1t;
-    double z = r * r;
-    double ps = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
-    double pc = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-    switch ((long)k & 3) {
-    case 0: *s = ps; *c = pc; break;
-    case 1: *s = pc; *c = -ps; break;
-    case 2: *s = -ps; *c = -pc; break;
-    default: *s = -pc; *c = ps; break;
-    }
+    if (far)
+        for (int i = 0; i < n; i++)
+            if (!(fabs(TH(i)) < 1e5)) {
+                sn[i] = sin(TH(i));
+                cs[i] = cos(TH(i));
+            }
 }
 
 /* sin/cos of the angles, then U and W by prefix sums of omega cos, omega sin. */
@@ -111,11 +127,9 @@ static void normal_velocity(tent_eqs *e, const double *y) {
     const double L = e->L;
     double *restrict cs = e->cs, *restrict sn = e->sn, *restrict Uv = e->U, *restrict Wv = e->W;
     double Sc = 0, Ss = 0;
+    fast_sincos(n, y, sn, cs);
     for (int i = 0; i < n; i++) {
-        double c, s, w = OM(i);
-        fast_sincos(TH(i), &s, &c);
-        cs[i] = c;
-        sn[i] = s;
+        double c = cs[i], s = sn[i], w = OM(i);
         Uv[i] = L * (c * Sc + s * Ss) + 0.5 * L * w;
         Wv[i] = L * (s * Sc - c * Ss);
         Sc += w * c;
