@@ -90,10 +90,8 @@ static void fast_sincos(int n, const double *restrict y, double *restrict sn, do
         C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
         C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
         C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-    int far = 0;
     for (int i = 0; i < n; i++) {
         double x = TH(i);
-        far |= !(fabs(x) < 1e5);
         /* round to the nearest integer by the shift (exact for |x| < 2^51); the shifted
          * value's low bits are k's, two's complement */
         double ks = x * invpio2 + shift, k = ks - shift;
@@ -104,21 +102,20 @@ static void fast_sincos(int n, const double *restrict y, double *restrict sn, do
         double ps = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
         double pc = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
         /* quadrant q & 3: (s, c) = (ps, pc), (pc, -ps), (-ps, -pc), (-pc, ps) */
-        uint64_t bs, bc, odd = 0 - (q & 1), sign = (uint64_t)1 << 63;
+        uint64_t bs, bc, odd = 0 - (q & 1);
         memcpy(&bs, &ps, sizeof bs);
         memcpy(&bc, &pc, sizeof bc);
         uint64_t us = (bs & ~odd) | (bc & odd), uc = (bc & ~odd) | (bs & odd);
-        us ^= (q & 2) ? sign : 0;
-        uc ^= ((q + 1) & 2) ? sign : 0;
+        us ^= (q & 2) << 62; /* the sign bit */
+        uc ^= ((q + 1) & 2) << 62;
         memcpy(&sn[i], &us, sizeof us);
         memcpy(&cs[i], &uc, sizeof uc);
     }
-    if (far)
-        for (int i = 0; i < n; i++)
-            if (!(fabs(TH(i)) < 1e5)) {
-                sn[i] = sin(TH(i));
-                cs[i] = cos(TH(i));
-            }
+    for (int i = 0; i < n; i++)
+        if (!(fabs(TH(i)) < 1e5)) {
+            sn[i] = sin(TH(i));
+            cs[i] = cos(TH(i));
+        }
 }
 
 /* sin/cos of the angles, then U and W by prefix sums of omega cos, omega sin. */
