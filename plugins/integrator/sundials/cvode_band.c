@@ -22,7 +22,7 @@
 typedef struct lsband {
     sunindextype n, *piv, *ext; /* ext[k]: last column of U's row k */
     realtype *rdiag;            /* 1 / u_kk */
-    realtype *urow;             /* U's row k right of the diagonal, packed: s_mu per row */
+    realtype *urow;             /* U's row k right of the diagonal over u_kk, packed: s_mu per row */
     realtype *lcol;             /* L's column k below the diagonal, ml per column, zero-padded */
     realtype *work;             /* n + ml + 1: the solution, with room for the padding */
     sunindextype last_flag;
@@ -112,7 +112,7 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
     for (sunindextype k = 0; k < n; k++) {
         realtype *u = c->urow + k * smu, *l = c->lcol + k * ml;
         const realtype *ck = cols[k] + smu;
-        for (sunindextype j = k + 1; j <= ext[k]; j++) u[j - k - 1] = cols[j][smu + k - j];
+        for (sunindextype j = k + 1; j <= ext[k]; j++) u[j - k - 1] = cols[j][smu + k - j] * c->rdiag[k];
         for (sunindextype i = 1; i <= ml; i++) l[i - 1] = k + i < n ? ck[i] : 0.0;
     }
     return (c->last_flag = SUNLS_SUCCESS);
@@ -151,9 +151,10 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
         for (sunindextype i = 0; i < (ML); i++) w[k + 1 + i] -= l[i] * t;                   \
     }
 
-/* The back substitution with U's rows of at most SMU entries right of the diagonal, the last
- * SMU unknowns found kept in registers (q[j] = x[k + 1 + j]); row k's terms are subtracted
- * in the textbook loop's order, the ones past its last nonzero skipped. */
+/* The back substitution, x_k = w_k / u_kk - sum_j (u_kj / u_kk) x_j, with U's rows scaled by
+ * their pivots when packed and the last SMU unknowns found kept in registers (q[j] =
+ * x[k + 1 + j]). The terms are subtracted from the farthest to the nearest, so each unknown
+ * waits for the one before it through one multiply and one subtraction only. */
 #define BACKWARD_FIXED(SMU)                                                                 \
     do {                                                                                    \
         realtype q[(SMU)];                                                                  \
@@ -161,20 +162,20 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
         for (sunindextype k = n - 1; k >= 0; k--) {                                         \
             const realtype *u = urow + k * (SMU);                                           \
             const sunindextype m = ext[k] - k;                                              \
-            realtype s = w[k];                                                              \
-            _Pragma("GCC unroll 8") for (int j = 0; j < (SMU); j++) if (j < m) s -= u[j] * q[j]; \
+            realtype s = w[k] * rdiag[k];                                                   \
+            _Pragma("GCC unroll 8") for (int j = (SMU) - 1; j >= 0; j--) if (j < m) s -= u[j] * q[j]; \
             _Pragma("GCC unroll 8") for (int j = (SMU) - 1; j > 0; j--) q[j] = q[j - 1];    \
-            q[0] = s * rdiag[k];                                                            \
-            w[k] = q[0];                                                                    \
+            q[0] = s;                                                                       \
+            w[k] = s;                                                                       \
         }                                                                                   \
     } while (0)
 
 #define BACKWARD(SMU)                                                                       \
     for (sunindextype k = n - 1; k >= 0; k--) {                                             \
         const realtype *u = urow + k * (SMU), *wk = w + k + 1;                              \
-        realtype s = w[k];                                                                  \
-        for (sunindextype j = 0, m = ext[k] - k; j < m; j++) s -= u[j] * wk[j];             \
-        w[k] = s * rdiag[k];                                                                \
+        realtype s = w[k] * rdiag[k];                                                       \
+        for (sunindextype j = ext[k] - k - 1; j >= 0; j--) s -= u[j] * wk[j];               \
+        w[k] = s;                                                                           \
     }
 
 static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {

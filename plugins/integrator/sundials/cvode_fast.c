@@ -90,14 +90,22 @@ static realtype v_maxnorm(N_Vector x) {
     return m;
 }
 
+/* Four partial sums: a single one makes every element wait for the last addition, and the
+ * norms are taken several times per step (error test, Newton convergence). */
 static realtype v_wsqrsum(N_Vector x, N_Vector w) {
     const realtype *xd = D(x), *wd = D(w);
-    realtype s = 0.0;
-    for (sunindextype i = 0, n = N(x); i < n; i++) {
+    realtype s[4] = { 0.0, 0.0, 0.0, 0.0 };
+    sunindextype n = N(x), i = 0;
+    for (; i + 4 <= n; i += 4)
+        for (int j = 0; j < 4; j++) {
+            realtype p = xd[i + j] * wd[i + j];
+            s[j] += p * p;
+        }
+    for (; i < n; i++) {
         realtype p = xd[i] * wd[i];
-        s += p * p;
+        s[0] += p * p;
     }
-    return s;
+    return (s[0] + s[1]) + (s[2] + s[3]);
 }
 
 static realtype v_wrmsnorm(N_Vector x, N_Vector w) {

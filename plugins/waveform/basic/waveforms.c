@@ -54,12 +54,32 @@ static int ramp_setup(void *self, tn_context *ctx, const double *vars) {
     return 0;
 }
 
+/* The harmonics sin(k x), cos(k x), k = 1, 2, ..., by rotation through the angle x: one
+ * sine and one cosine from libm per evaluation instead of two per harmonic (they were a
+ * tenth of a simulation's time), within k ulp or so of libm's values. */
+typedef struct harmonic {
+    double s1, c1, s, c; /* sin x, cos x; sin k x, cos k x */
+} harmonic;
+
+static void harmonic_start(harmonic *h, double x) {
+    h->s1 = h->s = sin(x);
+    h->c1 = h->c = cos(x);
+}
+
+static void harmonic_next(harmonic *h) {
+    double s = h->s * h->c1 + h->c * h->s1;
+    h->c = h->c * h->c1 - h->s * h->s1;
+    h->s = s;
+}
+
 /* sawtooth: theta = A/2 + (A/pi) sum (-1)^(k-1) sin(k x)/k */
 static void saw_eval(const void *self, double t, double out[3]) {
     const wave *s = self;
     double x = s->w * t, th = 0, om = 0, al = 0;
-    for (int k = 1; k <= s->harmonics; k++) {
-        double sn = sin(k * x), cs = cos(k * x), sg = (k & 1) ? 1.0 : -1.0;
+    harmonic h;
+    harmonic_start(&h, x);
+    for (int k = 1; k <= s->harmonics; k++, harmonic_next(&h)) {
+        double sn = h.s, cs = h.c, sg = (k & 1) ? 1.0 : -1.0;
         th += sg * sn / k;
         om += sg * cs;
         al -= sg * k * sn;
@@ -80,9 +100,14 @@ static void sine_eval(const void *self, double t, double out[3]) {
 static void tri_eval(const void *self, double t, double out[3]) {
     const wave *s = self;
     double x = s->w * t, th = 0, om = 0, al = 0;
-    for (int j = 0; j < s->harmonics; j++) {
+    harmonic h, h2; /* h2 rotates by 2 x: the odd harmonics only */
+    harmonic_start(&h, x);
+    harmonic_start(&h2, 2.0 * x);
+    h.s1 = h2.s1;
+    h.c1 = h2.c1;
+    for (int j = 0; j < s->harmonics; j++, harmonic_next(&h)) {
         double m = 2.0 * j + 1.0, sg = (j & 1) ? -1.0 : 1.0;
-        double sn = sin(m * x), cs = cos(m * x);
+        double sn = h.s, cs = h.c;
         th += sg * sn / (m * m);
         om += sg * cs / m;
         al -= sg * sn;
@@ -107,9 +132,11 @@ static void fourier_eval(const void *self, double t, double out[3]) {
     const wave *s = self;
     double x = s->w * t, th = s->a0, om = 0, al = 0;
     int n = s->a.n > s->b.n ? s->a.n : s->b.n;
-    for (int k = 1; k <= n; k++) {
+    harmonic h;
+    harmonic_start(&h, x);
+    for (int k = 1; k <= n; k++, harmonic_next(&h)) {
         double ak = k <= s->a.n ? s->a.v[k - 1] : 0.0, bk = k <= s->b.n ? s->b.v[k - 1] : 0.0;
-        double sn = sin(k * x), cs = cos(k * x);
+        double sn = h.s, cs = h.c;
         th += ak * cs + bk * sn;
         om += k * (-ak * sn + bk * cs);
         al -= (double)k * k * (ak * cs + bk * sn);
