@@ -78,3 +78,7 @@ foreach(f ${TN_TEST_AREAS})
   get_filename_component(d ${f} DIRECTORY)
   add_subdirectory(${d})
 endforeach()
+
+# The CVODE plugin's band solver, compiled into its test (the plugin keeps it internal).
+target_sources(test_band PRIVATE ${PROJECT_SOURCE_DIR}/plugins/integrator/sundials/cvode_band.c)
+target_link_libraries(test_band PRIVATE tn_sundials)

@@ -14,7 +14,8 @@ typedef struct tn_waveform_ops {
     /** Prepares for one design. vars holds the waveform's design variables in the order of
      * its descriptor's design table, in the configuration's units (Hz, deg, ...). */
     int (*setup)(void *self, tn_context *ctx, const double *vars);
-    /** The angle [rad], rate [rad/s] and acceleration [rad/s^2] at t [s]. Reads self only. */
+    /** The angle [rad], rate [rad/s] and acceleration [rad/s^2] at t [s]. Reads self only: a
+     * function of t and of what setup set (a simulation remembers the last t's values). */
     void (*eval)(const void *self, double t, double out[3]);
 } tn_waveform_ops;
 

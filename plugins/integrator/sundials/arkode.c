@@ -55,9 +55,7 @@ static const tn_option dirk_opts[] = {
                 "budget of steps for one whole solve"),
     TN_OPT_INT_(ark, order, "order", "0", 0, 5, "method order; 0: ARKODE's default (4)"),
     TN_OPT_ENUM_(ark, jacobian, "jacobian", "auto", tn_sun_jac_choices,
-                 "Newton matrix: difference quotient (dense or banded), the model's analytic "
-                 "Jacobian (dense, or restricted to the model's band), or auto: analytic-band, "
-                 "else analytic, else dq-dense, as the model allows"),
+                 TN_SUN_JAC_HELP),
     TN_OPT_END };
 
 static void ark_release(ark *s) {

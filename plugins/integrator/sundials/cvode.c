@@ -49,9 +49,7 @@ static const tn_option cv_opts[] = {
     TN_OPT_INT_(cv, max_steps, "max_steps", "1000000", 1, 2000000000,
                 "budget of steps for one whole solve"),
     TN_OPT_ENUM_(cv, jacobian, "jacobian", "auto", tn_sun_jac_choices,
-                 "Newton matrix: difference quotient (dense or banded), the model's analytic "
-                 "Jacobian (dense, or restricted to the model's band), or auto: analytic-band, "
-                 "else analytic, else dq-dense, as the model allows"),
+                 TN_SUN_JAC_HELP),
     TN_OPT_INT_(cv, max_order, "max_order", "0", 0, 12,
                 "largest method order; 0: CVODE's (5 for BDF, 12 for Adams)"),
     TN_OPT_END };

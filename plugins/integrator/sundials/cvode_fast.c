@@ -11,12 +11,21 @@
 #include <nvector/nvector_serial.h>
 #include <sunmatrix/sunmatrix_band.h>
 
+/* The element-wise kernels in AVX2 too where the processor has it, chosen at load time
+ * (GCC's function multiversioning). Element-wise sums and products round the same at any
+ * width, and no FMA is enabled, so the results do not depend on the processor. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define WIDE __attribute__((target_clones("avx2", "default")))
+#else
+#define WIDE
+#endif
+
 #define D(v) NV_DATA_S(v)
 #define N(v) NV_LENGTH_S(v)
 
 /* ---- N_Vector (serial) ---- */
 
-static void v_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
+WIDE static void v_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
     const realtype *xd = D(x), *yd = D(y);
     realtype *zd = D(z);
     sunindextype n = N(x);
@@ -32,24 +41,24 @@ static void v_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector
     }
 }
 
-static void v_const(realtype c, N_Vector z) {
+WIDE static void v_const(realtype c, N_Vector z) {
     realtype *zd = D(z);
     for (sunindextype i = 0, n = N(z); i < n; i++) zd[i] = c;
 }
 
-static void v_prod(N_Vector x, N_Vector y, N_Vector z) {
+WIDE static void v_prod(N_Vector x, N_Vector y, N_Vector z) {
     const realtype *xd = D(x), *yd = D(y);
     realtype *zd = D(z);
     for (sunindextype i = 0, n = N(x); i < n; i++) zd[i] = xd[i] * yd[i];
 }
 
-static void v_div(N_Vector x, N_Vector y, N_Vector z) {
+WIDE static void v_div(N_Vector x, N_Vector y, N_Vector z) {
     const realtype *xd = D(x), *yd = D(y);
     realtype *zd = D(z);
     for (sunindextype i = 0, n = N(x); i < n; i++) zd[i] = xd[i] / yd[i];
 }
 
-static void v_scale(realtype c, N_Vector x, N_Vector z) {
+WIDE static void v_scale(realtype c, N_Vector x, N_Vector z) {
     const realtype *xd = D(x);
     realtype *zd = D(z);
     sunindextype n = N(x);
@@ -62,19 +71,19 @@ static void v_scale(realtype c, N_Vector x, N_Vector z) {
     }
 }
 
-static void v_abs(N_Vector x, N_Vector z) {
+WIDE static void v_abs(N_Vector x, N_Vector z) {
     const realtype *xd = D(x);
     realtype *zd = D(z);
     for (sunindextype i = 0, n = N(x); i < n; i++) zd[i] = fabs(xd[i]);
 }
 
-static void v_inv(N_Vector x, N_Vector z) {
+WIDE static void v_inv(N_Vector x, N_Vector z) {
     const realtype *xd = D(x);
     realtype *zd = D(z);
     for (sunindextype i = 0, n = N(x); i < n; i++) zd[i] = 1.0 / xd[i];
 }
 
-static void v_addconst(N_Vector x, realtype b, N_Vector z) {
+WIDE static void v_addconst(N_Vector x, realtype b, N_Vector z) {
     const realtype *xd = D(x);
     realtype *zd = D(z);
     for (sunindextype i = 0, n = N(x); i < n; i++) zd[i] = xd[i] + b;
@@ -92,7 +101,7 @@ static realtype v_maxnorm(N_Vector x) {
 
 /* Four partial sums: a single one makes every element wait for the last addition, and the
  * norms are taken several times per step (error test, Newton convergence). */
-static realtype v_wsqrsum(N_Vector x, N_Vector w) {
+WIDE static realtype v_wsqrsum(N_Vector x, N_Vector w) {
     const realtype *xd = D(x), *wd = D(w);
     realtype s[4] = { 0.0, 0.0, 0.0, 0.0 };
     sunindextype n = N(x), i = 0;
@@ -154,7 +163,7 @@ static booleantype v_invtest(N_Vector x, N_Vector z) {
 }
 
 /* z = sum_k c[k] X[k]; z may be any X[k]. */
-static int v_linearcombination(int nv, realtype *c, N_Vector *X, N_Vector z) {
+WIDE static int v_linearcombination(int nv, realtype *c, N_Vector *X, N_Vector z) {
     realtype *zd = D(z);
     sunindextype n = N(z);
     if (nv < 1) return -1;
@@ -191,7 +200,7 @@ static int v_linearcombination(int nv, realtype *c, N_Vector *X, N_Vector z) {
 }
 
 /* Z[k] = a[k] x + Y[k]; Z[k] may be Y[k]. */
-static int v_scaleaddmulti(int nv, realtype *a, N_Vector x, N_Vector *Y, N_Vector *Z) {
+WIDE static int v_scaleaddmulti(int nv, realtype *a, N_Vector x, N_Vector *Y, N_Vector *Z) {
     const realtype *xd = D(x);
     sunindextype n = N(x);
     for (int k = 0; k < nv; k++) {

@@ -12,8 +12,15 @@
 
 enum { JAC_DQ_DENSE = 0, JAC_DQ_BAND = 1, JAC_ANALYTIC = 2, JAC_ANALYTIC_BAND = 3, JAC_AUTO = 4 };
 
-/* The choices of the `jacobian` option, in the order of the enum. */
+/* The choices of the `jacobian` option, in the order of the enum, and its help. */
 extern const char *const tn_sun_jac_choices[];
+#define TN_SUN_JAC_HELP                                                                     \
+    "Newton matrix: difference quotient (dense or banded), the model's analytic Jacobian "  \
+    "(dense, or restricted to the model's band), or auto: analytic-band, else analytic, "   \
+    "else dq-dense, as the model allows. dq-band differences columns in groups, so it is "  \
+    "only right when the whole Jacobian lies in the band (tentacle's does not: its means "   \
+    "come out wrong)"
+
 
 typedef struct tn_sun_glue {
     const tn_ode *ode;  /* the current solve */
