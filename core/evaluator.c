@@ -139,8 +139,8 @@ int tn_evaluate(tn_evaluator *ev, tn_context *ctx, tn_store *st, int n, const do
     job.store_ctx = ctx;
     job.iteration = iteration;
     job.todo = todo;
-    /* Rank 0 decides what to simulate: not what the store has, and each design once. */
-    if (tn_mpi_rank() == 0) {
+    /* What to simulate: not what the store has, and each design once. */
+    {
         for (int i = 0; i < n; i++) {
             dup_of[i] = -1;
             memset(&res[i], 0, sizeof res[i]);
@@ -158,10 +158,10 @@ int tn_evaluate(tn_evaluator *ev, tn_context *ctx, tn_store *st, int n, const do
         }
     }
     const tn_study_opts *so = tn_runtime_study(ev->rt);
-    job.progress = tn_mpi_rank() == 0 ? tn_progress_new(label, n, so->progress && label != NULL) : NULL;
-    int rc = tn_mpi_size() > 1 ? tn_eval_run_mpi(ev, &job, n, dup_of) : tn_eval_run_threads(ev, &job, ev->nthreads);
+    job.progress = tn_progress_new(label, n, so->progress && label != NULL);
+    int rc = tn_mpi_size() > 1 ? tn_eval_run_mpi(ev, &job, n) : tn_eval_run_threads(ev, &job, ev->nthreads);
     for (int i = 0; i < n; i++)
-        if (tn_mpi_rank() == 0 && dup_of[i] >= 0) {
+        if (dup_of[i] >= 0) {
             res[i] = res[dup_of[i]];
             job.cached++;
         }

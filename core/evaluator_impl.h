@@ -23,7 +23,7 @@ typedef struct tn_eval_job {
     const double *x;
     int dim;
     tn_sim_result *res;
-    tn_store *st;           /* NULL on ranks other than 0 */
+    tn_store *st;
     tn_context *store_ctx;
     int store_rc;
     int iteration;
@@ -36,6 +36,6 @@ typedef struct tn_eval_job {
 int tn_eval_next(tn_eval_job *job);
 void tn_eval_finish(tn_eval_job *job, int i, const tn_sim_result *r);
 int tn_eval_run_threads(tn_evaluator *ev, tn_eval_job *job, int nthreads);
-int tn_eval_run_mpi(tn_evaluator *ev, tn_eval_job *job, int n, int *dup_of);
+int tn_eval_run_mpi(tn_evaluator *ev, tn_eval_job *job, int n);
 
 #endif

@@ -199,7 +199,7 @@ START_TEST(mpi_two_ranks) {
     snprintf(b, sizeof b, "%s", tt_tmpdir("doe_mpi_threads"));
     doe(b, "--set study.threads=2", 0);
     char *err = NULL, *out = NULL;
-    snprintf(cmd, sizeof cmd, "mpirun --allow-run-as-root --oversubscribe -n 2 %s doe " SMALL " -o %s", TN_TEST_BIN, a);
+    snprintf(cmd, sizeof cmd, TT_MPIRUN " %s doe " SMALL " -o %s", TN_TEST_BIN, a);
     int rc = tt_run(cmd, &out, &err);
     ck_assert_msg(rc == 0, "mpirun: %d: %s", rc, err);
     ck_assert_msg(strstr(out, "thread x 2 ranks") != NULL, "%s", out);
@@ -208,6 +208,26 @@ START_TEST(mpi_two_ranks) {
     free(ta);
     free(tb);
     free(out);
+    free(err);
+}
+END_TEST
+
+/* Under mpirun, a refusal of rank 0 (a folder of another configuration) ends every rank at
+ * once with its message, instead of leaving the others waiting for a batch. */
+START_TEST(mpi_refusal_ends_every_rank) {
+    char a[1024], cmd[4096];
+    snprintf(a, sizeof a, "%s", tt_tmpdir("doe_mpi_other"));
+    doe(a, "", 0);
+    char *before = table(a), *err = NULL;
+    snprintf(cmd, sizeof cmd, TT_MPIRUN " %s doe " SMALL
+             " --set integrator.rtol=1e-6 -o %s", TN_TEST_BIN, a);
+    int rc = tt_run(cmd, NULL, &err);
+    ck_assert_msg(rc == 2, "mpirun: exit %d (124: it hung): %s", rc, err);
+    ck_assert_msg(strstr(err, "/study.ini holds another configuration") != NULL, "%s", err);
+    char *after = table(a);
+    ck_assert_str_eq(before, after);
+    free(before);
+    free(after);
     free(err);
 }
 END_TEST
@@ -223,6 +243,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, interrupt_keeps_what_finished);
 #ifdef TN_TEST_MPI
     tcase_add_test(tc, mpi_two_ranks);
+    tcase_add_test(tc, mpi_refusal_ends_every_rank);
 #endif
     suite_add_tcase(s, tc);
     return s;

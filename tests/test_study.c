@@ -115,6 +115,18 @@ static char *file_without(const char *dir, const char *name, int col_from_end) {
     return out;
 }
 
+/* Two studies wrote the same samples and history (but for their wall times), front and sweeps. */
+static void same_results(const char *ref, const char *dir, const char *what) {
+    const char *names[] = { "samples.csv", "history.csv", "pareto.csv", "sweeps.csv" };
+    const int wall[] = { 2, 1, 0, 0 }; /* the wall-time column, from the end */
+    for (int i = 0; i < 4; i++) {
+        char *a = file_without(ref, names[i], wall[i]), *b = file_without(dir, names[i], wall[i]);
+        ck_assert_msg(strcmp(a, b) == 0, "%s differs %s", names[i], what);
+        free(a);
+        free(b);
+    }
+}
+
 static void run_study(const char *dir, const char *extra) {
     char cmd[4096], *err = NULL;
     snprintf(cmd, sizeof cmd, "%s run " QUICK " %s -o %s", TN_TEST_BIN, extra, dir);
@@ -208,17 +220,28 @@ START_TEST(resume_after_kill) {
     ck_assert_int_eq(sqlite3_column_int(q, 0), 0);
     sqlite3_finalize(q);
     sqlite3_close(h);
-    /* The same results: samples (less wall_s), history (less wall_s), the front. */
-    const char *names[] = { "samples.csv", "history.csv", "pareto.csv", "sweeps.csv" };
-    const int cols[] = { 2, 1, 0, 0 };
-    for (int i = 0; i < 4; i++) {
-        char *a = file_without(ref, names[i], cols[i]), *b = file_without(dir, names[i], cols[i]);
-        ck_assert_msg(strcmp(a, b) == 0, "%s differs after resume", names[i]);
-        free(a);
-        free(b);
-    }
+    same_results(ref, dir, "after resume");
 }
 END_TEST
+
+#ifdef TN_TEST_MPI
+/* The whole study under mpirun with 2 ranks (the second serves rank 0's batches) writes the
+ * samples, history, front and sweeps of a run on 2 threads. */
+START_TEST(mpi_two_ranks) {
+    char a[1024], b[1024], cmd[4096];
+    snprintf(a, sizeof a, "%s", tt_tmpdir("study_mpi"));
+    snprintf(b, sizeof b, "%s", tt_tmpdir("study_mpi_threads"));
+    run_study(b, "--set study.threads=2");
+    char *err = NULL;
+    snprintf(cmd, sizeof cmd, TT_MPIRUN " %s run " QUICK " -o %s",
+             TN_TEST_BIN, a);
+    int rc = tt_run(cmd, NULL, &err);
+    ck_assert_msg(rc == 0, "mpirun: %d: %s", rc, err);
+    free(err);
+    same_results(b, a, "between 2 threads and 2 ranks");
+}
+END_TEST
+#endif
 
 static Suite *suite(void) {
     Suite *s = suite_create("study");
@@ -228,6 +251,9 @@ static Suite *suite(void) {
     tcase_add_test(tc, selection_and_perturbation);
     tcase_add_test(tc, quick_study_files);
     tcase_add_test(tc, resume_after_kill);
+#ifdef TN_TEST_MPI
+    tcase_add_test(tc, mpi_two_ranks);
+#endif
     suite_add_tcase(s, tc);
     return s;
 }

@@ -29,6 +29,10 @@ char *tt_read_file(const char *path);
 #define tt_assert_rel(a, b, rel) do { double a_ = (a), b_ = (b), r_ = (rel); \
     ck_assert_msg(fabs(a_ - b_) <= r_ * fabs(b_), "%s = %.17g, expected %.17g within %g relative", #a, a_, b_, r_); } while (0)
 
+/** The prefix of a command run on 2 MPI ranks of this machine, ended after 5 minutes (a hang
+ * fails the test with exit status 124 instead of stalling the suite). */
+#define TT_MPIRUN "timeout 300 mpirun --allow-run-as-root --oversubscribe -n 2"
+
 /** The main() of a suite file: runs the suite made by fn and returns nonzero on failure. */
 #define TT_MAIN(fn) int main(void) { \
     SRunner *sr_ = srunner_create(fn()); srunner_run_all(sr_, CK_NORMAL); \

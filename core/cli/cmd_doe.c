@@ -16,19 +16,22 @@ int tn_cmd_doe(int argc, char **argv) {
         return 2;
     }
     tn_mpi_init(&argc, &argv);
-    if ((rc = tn_cli_open(&cli))) {
+    rc = tn_cli_open(&cli);
+    int status = 0;
+    if (tn_cli_mpi(&cli, "doe", rc, &status) || rc) {
+        if (!rc) tn_cli_close(&cli);
         tn_mpi_finalize();
-        return rc;
+        return rc ? rc : status;
     }
     const char *dir = cli.output ? cli.output : tn_runtime_study(cli.rt)->output;
     tn_evaluator *ev = NULL;
     tn_store *st = NULL;
     double *x = NULL;
-    int n = 0, status = 0;
+    int n = 0;
     rc = tn_evaluator_new(cli.rt, cli.ctx, &ev);
     int nout = 0;
     const tn_output_desc *outs = rc ? NULL : tn_evaluator_outputs(ev, &nout);
-    if (!rc && tn_mpi_rank() == 0) rc = tn_outdir_open(cli.rt, cli.ctx, dir, cli.resume, 0, outs, nout, &st);
+    if (!rc) rc = tn_outdir_open(cli.rt, cli.ctx, dir, cli.resume, 0, outs, nout, &st);
     if (!rc) rc = tn_doe_points(cli.rt, cli.ctx, &x, &n);
     tn_eval_stats s = { 0, 0, 0, 0, 0 };
     if (!rc) rc = tn_evaluate(ev, cli.ctx, st, n, x, 0, NULL, cli.quiet ? NULL : "doe", &s);
@@ -38,7 +41,7 @@ int tn_cmd_doe(int argc, char **argv) {
         int erc = tn_store_export_csv(st, cli.ctx, csv);
         if (!rc) rc = erc;
     }
-    if (tn_mpi_rank() == 0) {
+    {
         if (rc == TN_ERR_INTERRUPTED) {
             fprintf(stderr, "tentacle: doe: %s; run the same command with --resume to finish\n", tn_errmsg(cli.ctx));
             status = 1;

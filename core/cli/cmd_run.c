@@ -16,21 +16,16 @@ int tn_cmd_run(int argc, char **argv) {
         return 2;
     }
     tn_mpi_init(&argc, &argv);
-    if ((rc = tn_cli_open(&cli))) {
+    rc = tn_cli_open(&cli);
+    int status = 0;
+    if (tn_cli_mpi(&cli, "run", rc, &status) || rc) {
+        if (!rc) tn_cli_close(&cli);
         tn_mpi_finalize();
-        return rc;
-    }
-    if (tn_mpi_size() > 1) {
-        if (tn_mpi_rank() == 0)
-            fprintf(stderr, "tentacle: run: a study cannot run under mpirun yet; share the design of experiments with `mpirun tentacle doe`, then `tentacle run --resume` on one machine\n");
-        tn_cli_close(&cli);
-        tn_mpi_finalize();
-        return 2;
+        return rc ? rc : status;
     }
     const char *dir = cli.output ? cli.output : tn_runtime_study(cli.rt)->output;
     double t0 = tn_now();
     rc = tn_study_run(cli.rt, cli.ctx, dir, cli.resume);
-    int status = 0;
     if (rc == TN_ERR_INTERRUPTED) {
         fprintf(stderr, "tentacle: run: %s; run the same command with --resume to continue\n", tn_errmsg(cli.ctx));
         status = 1;

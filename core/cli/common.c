@@ -5,6 +5,8 @@
 
 #include "common.h"
 
+#include <tentacle/evaluator.h>
+
 int tn_cli_exit_code(int status) {
     if (status == 0) return 0;
     switch (status) {
@@ -124,6 +126,27 @@ int tn_cli_open(tn_cli *cli) {
     if (rc) return tn_cli_fail(cli, rc);
     tn_context_set_seed(cli->ctx, (uint64_t)tn_runtime_study(cli->rt)->seed);
     return 0;
+}
+
+int tn_cli_mpi(tn_cli *cli, const char *cmd, int open_rc, int *status) {
+    if (tn_mpi_size() < 2) return 0;
+    if (!tn_mpi_agree(open_rc == 0)) {
+        if (!open_rc && tn_mpi_rank() == 0)
+            fprintf(stderr, "tentacle: %s: another MPI rank could not load the configuration (see its message)\n", cmd);
+        *status = open_rc ? open_rc : 2;
+        return 1;
+    }
+    if (tn_mpi_rank() == 0) return 0;
+    tn_evaluator *ev = NULL;
+    int rc = tn_evaluator_new(cli->rt, cli->ctx, &ev);
+    if (rc) {
+        fprintf(stderr, "tentacle: %s: MPI rank %d: %s\n", cmd, tn_mpi_rank(), tn_errmsg(cli->ctx));
+        tn_mpi_abort(1);
+    }
+    tn_mpi_serve(ev);
+    tn_evaluator_free(ev);
+    *status = 0;
+    return 1;
 }
 
 void tn_cli_close(tn_cli *cli) {

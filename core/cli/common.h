@@ -39,6 +39,12 @@ const char *tn_cli_flag(const tn_cli *cli, const char *flag);
  * failure that is not the user's input) on failure. */
 int tn_cli_open(tn_cli *cli);
 
+/** Under mpirun, right after tn_cli_open (open_rc its result): every rank agrees that the
+ * configuration loaded, then the ranks other than 0 serve rank 0's batches. Returns 1 when the
+ * caller should finalise MPI and return *status at once (a serving rank is done, or some rank
+ * could not load the configuration), else 0 (rank 0, or no MPI: go on). */
+int tn_cli_mpi(tn_cli *cli, const char *cmd, int open_rc, int *status);
+
 /** Frees what tn_cli_open made. */
 void tn_cli_close(tn_cli *cli);
 
