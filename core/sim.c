@@ -250,9 +250,9 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
     sh.jac_mu = sh.jac_ml = -1;
     r = s->mops->setup(s->model->state, s->ctx, design, wref, &sh);
     if (r) return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
-    if (sh.neq < 1 || sh.nobs < 1 || !sh.tobs || !(sh.t1 > sh.t0)) {
-        tn_error(s->ctx, TN_ERR_PLUGIN, "model %s: setup gave neq = %d, nobs = %d, span [%g, %g]",
-                 s->model->desc->name, sh.neq, sh.nobs, sh.t0, sh.t1);
+    if (sh.neq < 1 || sh.nobs < 1 || !sh.tobs || !(sh.t1 > sh.t0) || sh.nquad < 0 || sh.nquad > sh.neq) {
+        tn_error(s->ctx, TN_ERR_PLUGIN, "model %s: setup gave neq = %d, nobs = %d, span [%g, %g], nquad = %d",
+                 s->model->desc->name, sh.neq, sh.nobs, sh.t0, sh.t1, sh.nquad);
         return fail(s, res, TN_ERR_PLUGIN);
     }
     if (sh.neq > s->ycap) {
@@ -270,7 +270,7 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
     }
     s->neq = sh.neq;
-    tn_ode ode = { sh.neq, s, sim_rhs, s->mops->jac ? sim_jac : NULL, sh.jac_mu, sh.jac_ml, sh.max_step };
+    tn_ode ode = { sh.neq, s, sim_rhs, s->mops->jac ? sim_jac : NULL, sh.jac_mu, sh.jac_ml, sh.max_step, sh.nquad };
     tn_integ_stats st;
     memset(&st, 0, sizeof st);
     if (csv) {

@@ -56,7 +56,7 @@ static int solve(const char *name, const char *const *kv, prob *p, int with_jac,
     tn_instance *in = NULL;
     ck_assert_int_eq(tn_instance_create(ctx, d, kv, &in), 0);
     const tn_integrator_ops *ops = in->ops;
-    tn_ode ode = { 2, p, rhs, with_jac ? jac : NULL, 0, 0, 0 };
+    tn_ode ode = { 2, p, rhs, with_jac ? jac : NULL, 0, 0, 0, 0 };
     const double tout[3] = { 0.5, 1.0, 2.0 };
     int r = 0;
     for (int rep = 0; rep < 2 && r == 0; rep++) { /* twice: the second reuses the memory */

@@ -77,7 +77,7 @@ static void simulate(const tent_params *p, double l, double c, const char *wname
     tn_instance *in = NULL;
     ck_assert_int_eq(tn_instance_create(ctx, tn_registry_find(reg, TN_KIND_INTEGRATOR, "cvode-bdf"), kv, &in), 0);
     const tn_integrator_ops *ops = in->ops;
-    tn_ode ode = { 2 * n + 3, &d, drv_rhs, drv_jac, 2, 3, 0 };
+    tn_ode ode = { 2 * n + 3, &d, drv_rhs, drv_jac, 2, 3, 0, 0 };
     tn_integ_stats st;
     int r = ops->solve(in->state, ctx, &ode, 0.0, y, 1, &t_end, NULL, NULL, &st);
     ck_assert_msg(r == 0, "%s", tn_errmsg(ctx));
@@ -283,6 +283,36 @@ START_TEST(cli_simulate) {
 }
 END_TEST
 
+/* The mean thrust printed by `simulate --json` with the given settings. */
+static double cli_thrust(const char *args) {
+    int rc;
+    char *err = NULL, *out = run_cli(args, &rc, &err);
+    ck_assert_msg(rc == 0, "%s: rc %d: %s", args, rc, err ? err : "");
+    const char *p = strstr(out, "\"thrust_mN\": ");
+    ck_assert_ptr_nonnull(p);
+    double v = strtod(p + strlen("\"thrust_mN\": "), NULL);
+    free(out);
+    free(err);
+    return v;
+}
+
+/* A design whose mean thrust (2.49e-3 mN, cvode-bdf at rtol 1e-10, atol 1e-12) integrates to
+ * a Q_T of 1.5e-7 N s: at the paper's atol 1e-6 the quadrature is hardly controlled and the
+ * mean is off by a factor of three; the quadratures' own atol brings it within 5 %, while the
+ * state keeps the paper's tolerances. */
+START_TEST(quadrature_tolerance) {
+    const double ref = 2.49328e-3;
+    double plain = cli_thrust("l=0.1 c=0 f=0.1 A=20 --json");
+    double tight = cli_thrust("--set integrator.atol_quadrature=1e-11 l=0.1 c=0 f=0.1 A=20 --json");
+    ck_assert_msg(fabs(plain - ref) > 1.0 * ref, "plain %g", plain);
+    tt_assert_rel(tight, ref, 0.05);
+    /* the same with arkode-dirk, which reads the same option */
+    double dirk = cli_thrust("--set integrator.plugin=arkode-dirk --set integrator.atol_quadrature=1e-11 "
+                             "l=0.1 c=0 f=0.1 A=20 --json");
+    tt_assert_rel(dirk, ref, 0.05);
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("model_tentacle");
     TCase *tc = tcase_create("checks");
@@ -296,6 +326,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, halving_tolerances);
     tcase_add_test(tc, added_mass_impulse);
     tcase_add_test(tc, cli_simulate);
+    tcase_add_test(tc, quadrature_tolerance);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -18,6 +18,7 @@ typedef struct tn_ode {
     int jac_mu, jac_ml; /* -1 if dense */
     double max_step;    /* the model's cap on the step (0: none); an integrator uses the smaller
                          * of it and its own max_step option */
+    int nquad;          /* ABI 1.1: the last nquad components are the model's quadratures */
 } tn_ode;
 
 /** Called at each requested output time; a nonzero return stops the integration with it. */

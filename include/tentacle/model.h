@@ -29,6 +29,8 @@ typedef struct tn_ode_shape {
     int jac_mu, jac_ml;  /* the Jacobian's upper and lower bandwidths; -1 if dense */
     double max_step;     /* the largest step the model's numerics call for; 0: none (the
                           * legacy model reproduces a code that capped it at 1 ms) */
+    int nquad;           /* ABI 1.1: the last nquad components are quadratures (integrals the
+                          * outputs come from), for an integrator's own absolute tolerance */
 } tn_ode_shape;
 
 typedef struct tn_model_ops {

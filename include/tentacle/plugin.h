@@ -25,7 +25,7 @@ extern "C" {
 #endif
 
 #define TN_ABI_MAJOR 1
-#define TN_ABI_MINOR 0
+#define TN_ABI_MINOR 1 /* 1: tn_ode_shape.nquad, tn_ode.nquad */
 
 typedef enum tn_kind {
     TN_KIND_MODEL = 1,

@@ -26,7 +26,7 @@
 
 typedef struct ark {
     tn_sun_glue g; /* first: the SUNDIALS user data is the state */
-    double rtol, atol, max_step;
+    double rtol, atol, atol_q, max_step;
     int max_steps, jacobian, order;
     int implicit;
     const char *name;
@@ -41,6 +41,7 @@ typedef struct ark {
 static const tn_option erk_opts[] = {
     TN_OPT_DOUBLE_(ark, rtol, "rtol", "1e-4", 1e-14, 1, NULL, "relative tolerance"),
     TN_OPT_DOUBLE_(ark, atol, "atol", "1e-6", 1e-300, 1e10, NULL, "absolute tolerance"),
+    TN_OPT_DOUBLE_(ark, atol_q, "atol_quadrature", "0", 0, 1e10, NULL, TN_SUN_ATOL_Q_HELP),
     TN_OPT_DOUBLE_(ark, max_step, "max_step", "0", 0, INFINITY, "s", "largest step; 0: no limit"),
     TN_OPT_INT_(ark, max_steps, "max_steps", "1000000", 1, 2000000000,
                 "budget of steps for one whole solve"),
@@ -50,6 +51,7 @@ static const tn_option erk_opts[] = {
 static const tn_option dirk_opts[] = {
     TN_OPT_DOUBLE_(ark, rtol, "rtol", "1e-4", 1e-14, 1, NULL, "relative tolerance"),
     TN_OPT_DOUBLE_(ark, atol, "atol", "1e-6", 1e-300, 1e10, NULL, "absolute tolerance"),
+    TN_OPT_DOUBLE_(ark, atol_q, "atol_quadrature", "0", 0, 1e10, NULL, TN_SUN_ATOL_Q_HELP),
     TN_OPT_DOUBLE_(ark, max_step, "max_step", "0", 0, INFINITY, "s", "largest step; 0: no limit"),
     TN_OPT_INT_(ark, max_steps, "max_steps", "1000000", 1, 2000000000,
                 "budget of steps for one whole solve"),
@@ -114,11 +116,14 @@ static int ark_create(ark *s, tn_context *ctx, const tn_ode *ode, int kind, int 
     if (!s->y) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for %d equations", s->name, ode->neq);
     memcpy(NV_DATA_S(s->y), y0, (size_t)ode->neq * sizeof(double));
     int f = 0;
+    N_Vector av = NULL;
     if (s->implicit) {
         s->mem = ARKStepCreate(NULL, tn_sun_rhs, t0, s->y, s->sun);
         if (!s->mem) return tn_error(ctx, TN_ERR_NOMEM, "%s: ARKStepCreate failed", s->name);
         ARKStepSetErrHandlerFn(s->mem, tn_sun_errh, s);
-        f = ARKStepSStolerances(s->mem, s->rtol, s->atol);
+        av = tn_sun_abstol(ode, s->y, s->atol, s->atol_q);
+        f = av ? ARKStepSVtolerances(s->mem, s->rtol, av) : ARKStepSStolerances(s->mem, s->rtol, s->atol);
+        if (av) N_VDestroy(av);
         if (!f) f = ARKStepSetUserData(s->mem, s);
         if (kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) {
             s->A = SUNBandMatrix(ode->neq, mu, ml, s->sun);
@@ -140,7 +145,9 @@ static int ark_create(ark *s, tn_context *ctx, const tn_ode *ode, int kind, int 
         s->mem = ERKStepCreate(tn_sun_rhs, t0, s->y, s->sun);
         if (!s->mem) return tn_error(ctx, TN_ERR_NOMEM, "%s: ERKStepCreate failed", s->name);
         ERKStepSetErrHandlerFn(s->mem, tn_sun_errh, s);
-        f = ERKStepSStolerances(s->mem, s->rtol, s->atol);
+        av = tn_sun_abstol(ode, s->y, s->atol, s->atol_q);
+        f = av ? ERKStepSVtolerances(s->mem, s->rtol, av) : ERKStepSStolerances(s->mem, s->rtol, s->atol);
+        if (av) N_VDestroy(av);
         if (!f) f = ERKStepSetUserData(s->mem, s);
         if (!f && s->order > 0) f = ERKStepSetOrder(s->mem, s->order);
     }
@@ -153,6 +160,7 @@ static int ark_create(ark *s, tn_context *ctx, const tn_ode *ode, int kind, int 
         return r;
     }
     s->g.neq = ode->neq;
+    s->g.nquad = ode->nquad;
     s->jac_kind = kind;
     s->g.mu = mu;
     s->g.ml = ml;
@@ -198,7 +206,7 @@ static int ark_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, 
     if ((kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) && (mu < 0 || ml < 0))
         mu = ml = ode->neq - 1;
     int r;
-    if (s->mem && s->g.neq == ode->neq && s->jac_kind == kind &&
+    if (s->mem && s->g.neq == ode->neq && s->g.nquad == ode->nquad && s->jac_kind == kind &&
         ((kind != JAC_DQ_BAND && kind != JAC_ANALYTIC_BAND) || (s->g.mu == mu && s->g.ml == ml))) {
         memcpy(NV_DATA_S(s->y), y, (size_t)ode->neq * sizeof(double));
         r = s->implicit ? ARKStepReInit(s->mem, NULL, tn_sun_rhs, t0, s->y)

@@ -28,7 +28,7 @@
 typedef struct cv {
     tn_sun_glue g; /* first: the SUNDIALS user data is the state */
     /* options */
-    double rtol, atol, max_step;
+    double rtol, atol, atol_q, max_step;
     int max_steps, jacobian, max_order;
     /* set by the descriptor's init */
     int lmm;
@@ -45,6 +45,7 @@ typedef struct cv {
 static const tn_option cv_opts[] = {
     TN_OPT_DOUBLE_(cv, rtol, "rtol", "1e-4", 1e-14, 1, NULL, "relative tolerance"),
     TN_OPT_DOUBLE_(cv, atol, "atol", "1e-6", 1e-300, 1e10, NULL, "absolute tolerance"),
+    TN_OPT_DOUBLE_(cv, atol_q, "atol_quadrature", "0", 0, 1e10, NULL, TN_SUN_ATOL_Q_HELP),
     TN_OPT_DOUBLE_(cv, max_step, "max_step", "0", 0, INFINITY, "s", "largest step; 0: no limit"),
     TN_OPT_INT_(cv, max_steps, "max_steps", "1000000", 1, 2000000000,
                 "budget of steps for one whole solve"),
@@ -111,7 +112,9 @@ static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const
     if (!s->mem) return tn_error(ctx, TN_ERR_NOMEM, "%s: CVodeCreate failed", s->name);
     CVodeSetErrHandlerFn(s->mem, tn_sun_errh, s);
     int f = CVodeInit(s->mem, tn_sun_rhs, t0, s->y);
-    if (!f) f = CVodeSStolerances(s->mem, s->rtol, s->atol);
+    N_Vector av = f ? NULL : tn_sun_abstol(ode, s->y, s->atol, s->atol_q);
+    if (!f) f = av ? CVodeSVtolerances(s->mem, s->rtol, av) : CVodeSStolerances(s->mem, s->rtol, s->atol);
+    if (av) N_VDestroy(av);
     if (!f) f = CVodeSetUserData(s->mem, s);
     if (kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) {
         s->A = SUNBandMatrix(ode->neq, mu, ml, s->sun);
@@ -140,6 +143,7 @@ static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const
         cv_release(s);
         return r;
     }
+    s->g.nquad = ode->nquad;
     s->g.neq = ode->neq;
     s->jac_kind = kind;
     s->g.mu = mu;
@@ -173,7 +177,7 @@ static int cv_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, d
     if ((kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) && (mu < 0 || ml < 0))
         mu = ml = ode->neq - 1;
     int r;
-    if (s->mem && s->g.neq == ode->neq && s->jac_kind == kind &&
+    if (s->mem && s->g.neq == ode->neq && s->g.nquad == ode->nquad && s->jac_kind == kind &&
         ((kind != JAC_DQ_BAND && kind != JAC_ANALYTIC_BAND) || (s->g.mu == mu && s->g.ml == ml))) {
         memcpy(NV_DATA_S(s->y), y, (size_t)ode->neq * sizeof(double));
         r = CVodeReInit(s->mem, t0, s->y);

@@ -82,3 +82,12 @@ int tn_sun_fail(const tn_sun_glue *g, tn_context *ctx, const char *name, char *f
 }
 
 TN_PLUGIN_DEFINE(&tn_cvode_bdf_desc, &tn_cvode_adams_desc, &tn_arkode_erk_desc, &tn_arkode_dirk_desc)
+
+N_Vector tn_sun_abstol(const tn_ode *ode, N_Vector like, double atol, double atol_q) {
+    if (!(atol_q > 0) || ode->nquad <= 0) return NULL;
+    N_Vector v = N_VClone(like);
+    if (!v) return NULL;
+    double *d = NV_DATA_S(v);
+    for (int i = 0; i < ode->neq; i++) d[i] = i < ode->neq - ode->nquad ? atol : atol_q;
+    return v;
+}

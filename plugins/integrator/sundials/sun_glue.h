@@ -26,6 +26,7 @@ typedef struct tn_sun_glue {
     const tn_ode *ode;  /* the current solve */
     int rhs_status;     /* a fatal status the model returned, for the message */
     int neq, mu, ml;    /* size and band of the SUNDIALS objects kept across solves */
+    int nquad;          /* and the quadratures their tolerances were set for */
     double *scratch;    /* analytic-band: the model's dense Jacobian, neq x neq */
     char msg[512];      /* SUNDIALS' last error message */
 } tn_sun_glue;
@@ -33,6 +34,17 @@ typedef struct tn_sun_glue {
 /* auto: the model's analytic Jacobian (restricted to its band when it has one), else the
  * dense difference quotient. */
 int tn_sun_jac_kind(int option, const tn_ode *ode);
+
+/* The option shared by the family: the quadratures' absolute tolerance. */
+#define TN_SUN_ATOL_Q_HELP                                                                  \
+    "absolute tolerance of the model's quadratures, the integrals its means come from "    \
+    "(tentacle: Q_T in N s, Q_v in m); 0: atol. At atol 1e-6 a mean thrust under about "     \
+    "0.1 mN is known to some ten per cent only"
+
+/* The absolute tolerances of a solve: NULL when the scalar atol serves (atol_q = 0 or no
+ * quadratures), else a new vector like `like`: atol for the state, atol_q for the model's
+ * last nquad components. The caller destroys it (SUNDIALS keeps its own copy). */
+N_Vector tn_sun_abstol(const tn_ode *ode, N_Vector like, double atol, double atol_q);
 
 /* The SUNDIALS callbacks; user is the integrator's state, which starts with a tn_sun_glue. */
 int tn_sun_rhs(realtype t, N_Vector y, N_Vector ydot, void *user);

@@ -106,6 +106,7 @@ static int model_setup(void *self, tn_context *ctx, const double *vars, tn_wavef
      * the thrust's dependence on the tentacle (rows v and Q_T) lie outside it */
     shape->jac_mu = 2;
     shape->jac_ml = 3;
+    shape->nquad = 2; /* Q_T [N s], Q_v [m] */
     return 0;
 }
 
