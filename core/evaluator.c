@@ -140,22 +140,20 @@ int tn_evaluate(tn_evaluator *ev, tn_context *ctx, tn_store *st, int n, const do
     job.iteration = iteration;
     job.todo = todo;
     /* What to simulate: not what the store has, and each design once. */
-    {
-        for (int i = 0; i < n; i++) {
-            dup_of[i] = -1;
-            memset(&res[i], 0, sizeof res[i]);
-            if (st && tn_store_lookup(st, x + (size_t)i * dim, &res[i])) {
-                job.cached++;
-                if (res[i].status) job.failed++;
-                continue;
-            }
-            for (int k = 0; k < job.ntodo; k++)
-                if (same_design(x + (size_t)todo[k] * dim, x + (size_t)i * dim, dim)) {
-                    dup_of[i] = todo[k];
-                    break;
-                }
-            if (dup_of[i] < 0) todo[job.ntodo++] = i;
+    for (int i = 0; i < n; i++) {
+        dup_of[i] = -1;
+        memset(&res[i], 0, sizeof res[i]);
+        if (st && tn_store_lookup(st, x + (size_t)i * dim, &res[i])) {
+            job.cached++;
+            if (res[i].status) job.failed++;
+            continue;
         }
+        for (int k = 0; k < job.ntodo; k++)
+            if (same_design(x + (size_t)todo[k] * dim, x + (size_t)i * dim, dim)) {
+                dup_of[i] = todo[k];
+                break;
+            }
+        if (dup_of[i] < 0) todo[job.ntodo++] = i;
     }
     const tn_study_opts *so = tn_runtime_study(ev->rt);
     job.progress = tn_progress_new(label, n, so->progress && label != NULL);

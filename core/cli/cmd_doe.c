@@ -41,19 +41,17 @@ int tn_cmd_doe(int argc, char **argv) {
         int erc = tn_store_export_csv(st, cli.ctx, csv);
         if (!rc) rc = erc;
     }
-    {
-        if (rc == TN_ERR_INTERRUPTED) {
-            fprintf(stderr, "tentacle: doe: %s; run the same command with --resume to finish\n", tn_errmsg(cli.ctx));
-            status = 1;
-        } else if (rc) {
-            status = tn_cli_fail(&cli, rc);
-        } else {
-            printf("doe: %ld designs (%ld simulated, %ld already in the store, %ld failed) in %.1f s on %d thread%s x %d rank%s -> %s/samples.db\n",
-                   s.total, s.simulated, s.cached, s.failed, s.wall_s, tn_evaluator_threads(ev),
-                   tn_evaluator_threads(ev) > 1 ? "s" : "", tn_mpi_size(), tn_mpi_size() > 1 ? "s" : "", dir);
-            if (s.failed && tn_store_print_failures(st, stdout, "doe: "))
-                printf("doe: the reasons of every failure are in %s/samples.csv (status, message); failed designs are kept out of every fit\n", dir);
-        }
+    if (rc == TN_ERR_INTERRUPTED) {
+        fprintf(stderr, "tentacle: doe: %s; run the same command with --resume to finish\n", tn_errmsg(cli.ctx));
+        status = 1;
+    } else if (rc) {
+        status = tn_cli_fail(&cli, rc);
+    } else {
+        printf("doe: %ld designs (%ld simulated, %ld already in the store, %ld failed) in %.1f s on %d thread%s x %d rank%s -> %s/samples.db\n",
+               s.total, s.simulated, s.cached, s.failed, s.wall_s, tn_evaluator_threads(ev),
+               tn_evaluator_threads(ev) > 1 ? "s" : "", tn_mpi_size(), tn_mpi_size() > 1 ? "s" : "", dir);
+        if (s.failed && tn_store_print_failures(st, stdout, "doe: "))
+            printf("doe: the reasons of every failure are in %s/samples.csv (status, message); failed designs are kept out of every fit\n", dir);
     }
     free(x);
     tn_store_close(st);
