@@ -192,6 +192,31 @@ static void ark_stats(ark *s, tn_integ_stats *st) {
     st->t_reached = t;
 }
 
+static long ark_steps(void *self) {
+    ark *s = self;
+    long v = 0;
+    if (s->implicit) ARKStepGetNumSteps(s->mem, &v);
+    else ERKStepGetNumSteps(s->mem, &v);
+    return v;
+}
+
+static int ark_evolve(void *self, long budget, double tout, double *t) {
+    ark *s = self;
+    if (s->implicit) {
+        ARKStepSetMaxNumSteps(s->mem, budget);
+        return ARKStepEvolve(s->mem, tout, s->y, t, ARK_NORMAL);
+    }
+    ERKStepSetMaxNumSteps(s->mem, budget);
+    return ERKStepEvolve(s->mem, tout, s->y, t, ARK_NORMAL);
+}
+
+static void ark_stats_of(void *self, tn_integ_stats *st) { ark_stats(self, st); }
+
+static char *ark_flag_name(const void *self, int f) { return flag_name(self, f); }
+
+static const tn_sun_stepper ark_stepper = { ark_steps, ark_evolve, ark_stats_of, ark_flag_name,
+                                            ARK_TOO_MUCH_WORK, ARK_RHSFUNC_FAIL, ARK_LSETUP_FAIL };
+
 static int ark_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, double *y,
                      int nout, const double *tout, tn_ode_observer observe, void *obs_user,
                      tn_integ_stats *stats) {
@@ -220,39 +245,8 @@ static int ark_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, 
     if (ode->max_step > 0 && (hmax <= 0 || ode->max_step < hmax)) hmax = ode->max_step;
     if (s->implicit) ARKStepSetMaxStep(s->mem, hmax);
     else ERKStepSetMaxStep(s->mem, hmax);
-    double t = t0;
-    for (int k = 0; k < nout; k++) {
-        long done = 0;
-        if (s->implicit) ARKStepGetNumSteps(s->mem, &done);
-        else ERKStepGetNumSteps(s->mem, &done);
-        long left = s->max_steps - done > 0 ? s->max_steps - done : 1;
-        int f;
-        if (s->implicit) {
-            ARKStepSetMaxNumSteps(s->mem, left);
-            f = ARKStepEvolve(s->mem, tout[k], s->y, &t, ARK_NORMAL);
-        } else {
-            ERKStepSetMaxNumSteps(s->mem, left);
-            f = ERKStepEvolve(s->mem, tout[k], s->y, &t, ARK_NORMAL);
-        }
-        if (f < 0) {
-            ark_stats(s, stats);
-            stats->t_reached = t;
-            return tn_sun_fail(&s->g, ctx, s->name, flag_name(s, f), f == ARK_TOO_MUCH_WORK,
-                               f == ARK_RHSFUNC_FAIL || f == ARK_LSETUP_FAIL, t, s->max_steps);
-        }
-        if (observe) {
-            int o = observe(obs_user, k, t, NV_DATA_S(s->y));
-            if (o) {
-                ark_stats(s, stats);
-                memcpy(y, NV_DATA_S(s->y), (size_t)ode->neq * sizeof(double));
-                return o;
-            }
-        }
-    }
-    ark_stats(s, stats);
-    stats->t_reached = t;
-    memcpy(y, NV_DATA_S(s->y), (size_t)ode->neq * sizeof(double));
-    return 0;
+    return tn_sun_march(s, &ark_stepper, ctx, s->name, s->max_steps, s->y, y, nout, tout, observe,
+                        obs_user, stats);
 }
 
 static const tn_integrator_ops ark_ops = { sizeof(tn_integrator_ops), ark_solve };

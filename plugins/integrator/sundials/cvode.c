@@ -164,6 +164,28 @@ static void cv_stats(cv *s, tn_integ_stats *st) {
     CVodeGetCurrentTime(s->mem, &t); st->t_reached = t;
 }
 
+static long cv_steps(void *self) {
+    long v = 0;
+    CVodeGetNumSteps(((cv *)self)->mem, &v);
+    return v;
+}
+
+static int cv_evolve(void *self, long budget, double tout, double *t) {
+    cv *s = self;
+    CVodeSetMaxNumSteps(s->mem, budget);
+    return CVode(s->mem, tout, s->y, t, CV_NORMAL);
+}
+
+static void cv_stats_of(void *self, tn_integ_stats *st) { cv_stats(self, st); }
+
+static char *cv_flag_name(const void *self, int f) {
+    (void)self;
+    return CVodeGetReturnFlagName(f);
+}
+
+static const tn_sun_stepper cv_stepper = { cv_steps, cv_evolve, cv_stats_of, cv_flag_name,
+                                           CV_TOO_MUCH_WORK, CV_RHSFUNC_FAIL, CV_LSETUP_FAIL };
+
 static int cv_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, double *y,
                     int nout, const double *tout, tn_ode_observer observe, void *obs_user,
                     tn_integ_stats *stats) {
@@ -189,31 +211,8 @@ static int cv_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, d
     double hmax = s->max_step;
     if (ode->max_step > 0 && (hmax <= 0 || ode->max_step < hmax)) hmax = ode->max_step;
     CVodeSetMaxStep(s->mem, hmax);
-    double t = t0;
-    for (int k = 0; k < nout; k++) {
-        long done = 0;
-        CVodeGetNumSteps(s->mem, &done);
-        CVodeSetMaxNumSteps(s->mem, s->max_steps - done > 0 ? s->max_steps - done : 1);
-        int f = CVode(s->mem, tout[k], s->y, &t, CV_NORMAL);
-        if (f < 0) {
-            cv_stats(s, stats);
-            stats->t_reached = t;
-            return tn_sun_fail(&s->g, ctx, s->name, CVodeGetReturnFlagName(f), f == CV_TOO_MUCH_WORK,
-                               f == CV_RHSFUNC_FAIL || f == CV_LSETUP_FAIL, t, s->max_steps);
-        }
-        if (observe) {
-            int o = observe(obs_user, k, t, NV_DATA_S(s->y));
-            if (o) {
-                cv_stats(s, stats);
-                memcpy(y, NV_DATA_S(s->y), (size_t)ode->neq * sizeof(double));
-                return o;
-            }
-        }
-    }
-    cv_stats(s, stats);
-    stats->t_reached = t;
-    memcpy(y, NV_DATA_S(s->y), (size_t)ode->neq * sizeof(double));
-    return 0;
+    return tn_sun_march(s, &cv_stepper, ctx, s->name, s->max_steps, s->y, y, nout, tout, observe,
+                        obs_user, stats);
 }
 
 static const tn_integrator_ops cv_ops = { sizeof(tn_integrator_ops), cv_solve };

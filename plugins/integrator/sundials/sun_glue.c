@@ -81,6 +81,35 @@ int tn_sun_fail(const tn_sun_glue *g, tn_context *ctx, const char *name, char *f
     return r;
 }
 
+int tn_sun_march(void *self, const tn_sun_stepper *sp, tn_context *ctx, const char *name,
+                 int max_steps, N_Vector y_vec, double *y, int nout, const double *tout,
+                 tn_ode_observer observe, void *obs_user, tn_integ_stats *stats) {
+    const size_t bytes = (size_t)NV_LENGTH_S(y_vec) * sizeof(double);
+    double t = stats->t_reached;
+    for (int k = 0; k < nout; k++) {
+        long done = sp->steps(self);
+        int f = sp->evolve(self, max_steps - done > 0 ? max_steps - done : 1, tout[k], &t);
+        if (f < 0) {
+            sp->stats(self, stats);
+            stats->t_reached = t;
+            return tn_sun_fail(self, ctx, name, sp->flag_name(self, f), f == sp->too_much_work,
+                               f == sp->rhs_fail || f == sp->lsetup_fail, t, max_steps);
+        }
+        if (observe) {
+            int o = observe(obs_user, k, t, NV_DATA_S(y_vec));
+            if (o) {
+                sp->stats(self, stats);
+                memcpy(y, NV_DATA_S(y_vec), bytes);
+                return o;
+            }
+        }
+    }
+    sp->stats(self, stats);
+    stats->t_reached = t;
+    memcpy(y, NV_DATA_S(y_vec), bytes);
+    return 0;
+}
+
 TN_PLUGIN_DEFINE(&tn_cvode_bdf_desc, &tn_cvode_adams_desc, &tn_arkode_erk_desc, &tn_arkode_dirk_desc)
 
 N_Vector tn_sun_abstol(const tn_ode *ode, N_Vector like, double atol, double atol_q) {

@@ -60,6 +60,22 @@ void tn_sun_errh(int code, const char *module, const char *function, char *msg, 
 int tn_sun_fail(const tn_sun_glue *g, tn_context *ctx, const char *name, char *flag, int budget,
                 int model_failed, double t, int max_steps);
 
+/* One family's stepping calls, for tn_sun_march; self is the integrator's state. */
+typedef struct tn_sun_stepper {
+    long (*steps)(void *self);                    /* steps taken in this solve so far */
+    int (*evolve)(void *self, long budget, double tout, double *t); /* to tout; a SUNDIALS flag */
+    void (*stats)(void *self, tn_integ_stats *st);
+    char *(*flag_name)(const void *self, int flag); /* malloc'd, as SUNDIALS' */
+    int too_much_work, rhs_fail, lsetup_fail;     /* the family's flags for those failures */
+} tn_sun_stepper;
+
+/* The output loop of a solve: integrates y_vec to each tout in turn, within a budget of
+ * max_steps for the whole solve, and calls observe at each; then copies the state into y and
+ * fills stats. A failure comes back as tn_sun_fail's status; a nonzero observe stops it. */
+int tn_sun_march(void *self, const tn_sun_stepper *sp, tn_context *ctx, const char *name,
+                 int max_steps, N_Vector y_vec, double *y, int nout, const double *tout,
+                 tn_ode_observer observe, void *obs_user, tn_integ_stats *stats);
+
 /* The descriptors of the family, defined in cvode.c and arkode.c. */
 extern const tn_plugin_desc tn_cvode_bdf_desc, tn_cvode_adams_desc;
 extern const tn_plugin_desc tn_arkode_erk_desc, tn_arkode_dirk_desc;
