@@ -35,26 +35,15 @@ typedef struct ark {
     N_Vector y;
     SUNMatrix A;
     SUNLinearSolver LS;
-    int jac_kind;
 } ark;
 
 static const tn_option erk_opts[] = {
-    TN_OPT_DOUBLE_(ark, rtol, "rtol", "1e-4", 1e-14, 1, NULL, "relative tolerance"),
-    TN_OPT_DOUBLE_(ark, atol, "atol", "1e-6", 1e-300, 1e10, NULL, "absolute tolerance"),
-    TN_OPT_DOUBLE_(ark, atol_q, "atol_quadrature", "0", 0, 1e10, NULL, TN_SUN_ATOL_Q_HELP),
-    TN_OPT_DOUBLE_(ark, max_step, "max_step", "0", 0, INFINITY, "s", "largest step; 0: no limit"),
-    TN_OPT_INT_(ark, max_steps, "max_steps", "1000000", 1, 2000000000,
-                "budget of steps for one whole solve"),
+    TN_SUN_COMMON_OPTS(ark),
     TN_OPT_INT_(ark, order, "order", "0", 0, 8, "method order; 0: ARKODE's default (4)"),
     TN_OPT_END };
 
 static const tn_option dirk_opts[] = {
-    TN_OPT_DOUBLE_(ark, rtol, "rtol", "1e-4", 1e-14, 1, NULL, "relative tolerance"),
-    TN_OPT_DOUBLE_(ark, atol, "atol", "1e-6", 1e-300, 1e10, NULL, "absolute tolerance"),
-    TN_OPT_DOUBLE_(ark, atol_q, "atol_quadrature", "0", 0, 1e10, NULL, TN_SUN_ATOL_Q_HELP),
-    TN_OPT_DOUBLE_(ark, max_step, "max_step", "0", 0, INFINITY, "s", "largest step; 0: no limit"),
-    TN_OPT_INT_(ark, max_steps, "max_steps", "1000000", 1, 2000000000,
-                "budget of steps for one whole solve"),
+    TN_SUN_COMMON_OPTS(ark),
     TN_OPT_INT_(ark, order, "order", "0", 0, 5, "method order; 0: ARKODE's default (4)"),
     TN_OPT_ENUM_(ark, jacobian, "jacobian", "auto", tn_sun_jac_choices,
                  TN_SUN_JAC_HELP),
@@ -103,14 +92,8 @@ static char *flag_name(const ark *s, int f) {
 
 static int ark_create(ark *s, tn_context *ctx, const tn_ode *ode, int kind, int mu, int ml,
                       double t0, const double *y0) {
-    if (s->implicit && (kind == JAC_ANALYTIC || kind == JAC_ANALYTIC_BAND) && !ode->jac)
-        return tn_error(ctx, TN_ERR_UNSUPPORTED,
-                        "%s: jacobian = analytic, but the model has no Jacobian; "
-                        "use jacobian = dq-dense or dq-band", s->name);
-    if (kind == JAC_ANALYTIC_BAND && (mu < 0 || ml < 0))
-        return tn_error(ctx, TN_ERR_UNSUPPORTED,
-                        "%s: jacobian = analytic-band, but the model declares no band; "
-                        "use jacobian = analytic", s->name);
+    int r = tn_sun_check_jac(ctx, s->name, kind, ode);
+    if (r) return r;
     ark_release(s);
     s->y = N_VNew_Serial(ode->neq, s->sun);
     if (!s->y) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for %d equations", s->name, ode->neq);
@@ -153,17 +136,13 @@ static int ark_create(ark *s, tn_context *ctx, const tn_ode *ode, int kind, int 
     }
     if (f) {
         char *nm = flag_name(s, f);
-        int r = tn_error(ctx, TN_ERR_SOLVER, "%s: setting up ARKODE failed with %s: %s", s->name,
-                         nm ? nm : "?", s->g.msg);
+        r = tn_error(ctx, TN_ERR_SOLVER, "%s: setting up ARKODE failed with %s: %s", s->name,
+                     nm ? nm : "?", s->g.msg);
         free(nm);
         ark_release(s);
         return r;
     }
-    s->g.neq = ode->neq;
-    s->g.nquad = ode->nquad;
-    s->jac_kind = kind;
-    s->g.mu = mu;
-    s->g.ml = ml;
+    tn_sun_made(&s->g, ode, kind, mu, ml);
     return 0;
 }
 
@@ -221,18 +200,11 @@ static int ark_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, 
                      int nout, const double *tout, tn_ode_observer observe, void *obs_user,
                      tn_integ_stats *stats) {
     ark *s = self;
-    memset(stats, 0, sizeof *stats);
-    stats->t_reached = t0;
-    s->g.ode = ode;
-    s->g.rhs_status = 0;
-    s->g.msg[0] = 0;
-    int kind = s->implicit ? tn_sun_jac_kind(s->jacobian, ode) : -1;
-    int mu = ode->jac_mu, ml = ode->jac_ml;
-    if ((kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) && (mu < 0 || ml < 0))
-        mu = ml = ode->neq - 1;
+    tn_sun_begin(&s->g, ode, t0, stats);
+    int mu, ml, kind = s->implicit ? tn_sun_jac_kind(s->jacobian, ode) : -1;
+    tn_sun_band(kind, ode, &mu, &ml);
     int r;
-    if (s->mem && s->g.neq == ode->neq && s->g.nquad == ode->nquad && s->jac_kind == kind &&
-        ((kind != JAC_DQ_BAND && kind != JAC_ANALYTIC_BAND) || (s->g.mu == mu && s->g.ml == ml))) {
+    if (s->mem && tn_sun_reusable(&s->g, ode, kind, mu, ml)) {
         memcpy(NV_DATA_S(s->y), y, (size_t)ode->neq * sizeof(double));
         r = s->implicit ? ARKStepReInit(s->mem, NULL, tn_sun_rhs, t0, s->y)
                         : ERKStepReInit(s->mem, tn_sun_rhs, t0, s->y);
@@ -240,9 +212,7 @@ static int ark_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, 
     } else if ((r = ark_create(s, ctx, ode, kind, mu, ml, t0, y)) != 0) {
         return r;
     }
-    /* The smaller of the option and the model's cap; 0 is no limit for ARKODE. */
-    double hmax = s->max_step;
-    if (ode->max_step > 0 && (hmax <= 0 || ode->max_step < hmax)) hmax = ode->max_step;
+    double hmax = tn_sun_hmax(s->max_step, ode);
     if (s->implicit) ARKStepSetMaxStep(s->mem, hmax);
     else ERKStepSetMaxStep(s->mem, hmax);
     return tn_sun_march(s, &ark_stepper, ctx, s->name, s->max_steps, s->y, y, nout, tout, observe,

@@ -23,8 +23,6 @@
 
 #include "cvode_fast.h"
 
-
-
 typedef struct cv {
     tn_sun_glue g; /* first: the SUNDIALS user data is the state */
     /* options */
@@ -39,16 +37,10 @@ typedef struct cv {
     N_Vector y;
     SUNMatrix A;
     SUNLinearSolver LS;
-    int jac_kind;
 } cv;
 
 static const tn_option cv_opts[] = {
-    TN_OPT_DOUBLE_(cv, rtol, "rtol", "1e-4", 1e-14, 1, NULL, "relative tolerance"),
-    TN_OPT_DOUBLE_(cv, atol, "atol", "1e-6", 1e-300, 1e10, NULL, "absolute tolerance"),
-    TN_OPT_DOUBLE_(cv, atol_q, "atol_quadrature", "0", 0, 1e10, NULL, TN_SUN_ATOL_Q_HELP),
-    TN_OPT_DOUBLE_(cv, max_step, "max_step", "0", 0, INFINITY, "s", "largest step; 0: no limit"),
-    TN_OPT_INT_(cv, max_steps, "max_steps", "1000000", 1, 2000000000,
-                "budget of steps for one whole solve"),
+    TN_SUN_COMMON_OPTS(cv),
     TN_OPT_ENUM_(cv, jacobian, "jacobian", "auto", tn_sun_jac_choices,
                  TN_SUN_JAC_HELP),
     TN_OPT_INT_(cv, max_order, "max_order", "0", 0, 12,
@@ -85,24 +77,11 @@ static void cv_fini(void *self) {
     if (s->sun) SUNContext_Free(&s->sun);
 }
 
-
-
-
-
-/* Creates the CVODE memory for this ODE's size and Jacobian kind. */
-static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const double *y0) {
-    int kind = tn_sun_jac_kind(s->jacobian, ode);
-    int mu = ode->jac_mu, ml = ode->jac_ml;
-    if ((kind == JAC_ANALYTIC || kind == JAC_ANALYTIC_BAND) && !ode->jac)
-        return tn_error(ctx, TN_ERR_UNSUPPORTED,
-                        "%s: jacobian = analytic, but the model has no Jacobian; "
-                        "use jacobian = dq-dense or dq-band", s->name);
-    if (kind == JAC_ANALYTIC_BAND && (mu < 0 || ml < 0))
-        return tn_error(ctx, TN_ERR_UNSUPPORTED,
-                        "%s: jacobian = analytic-band, but the model declares no band; "
-                        "use jacobian = analytic", s->name);
-    if ((kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) && (mu < 0 || ml < 0))
-        mu = ml = ode->neq - 1;
+/* Creates the CVODE memory for this ODE's size and Newton matrix (kind, band mu and ml). */
+static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, int kind, int mu, int ml,
+                     double t0, const double *y0) {
+    int r = tn_sun_check_jac(ctx, s->name, kind, ode);
+    if (r) return r;
     cv_release(s);
     s->y = N_VNew_Serial(ode->neq, s->sun);
     if (!s->y) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for %d equations", s->name, ode->neq);
@@ -129,25 +108,21 @@ static int cv_create(cv *s, tn_context *ctx, const tn_ode *ode, double t0, const
     if (!s->LS) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the linear solver", s->name);
     if (!f) f = CVodeSetLinearSolver(s->mem, s->LS, s->A);
     if (!f && kind == JAC_ANALYTIC) f = CVodeSetJacFn(s->mem, tn_sun_jac_dense);
-        if (!f && kind == JAC_ANALYTIC_BAND) {
-            s->g.scratch = malloc((size_t)ode->neq * (size_t)ode->neq * sizeof(double));
-            if (!s->g.scratch) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the Jacobian", s->name);
-            f = CVodeSetJacFn(s->mem, tn_sun_jac_band);
-        }
+    if (!f && kind == JAC_ANALYTIC_BAND) {
+        s->g.scratch = malloc((size_t)ode->neq * (size_t)ode->neq * sizeof(double));
+        if (!s->g.scratch) return tn_error(ctx, TN_ERR_NOMEM, "%s: no memory for the Jacobian", s->name);
+        f = CVodeSetJacFn(s->mem, tn_sun_jac_band);
+    }
     if (!f && s->max_order > 0) f = CVodeSetMaxOrd(s->mem, s->max_order);
     if (f) {
         char *nm = CVodeGetReturnFlagName(f);
-        int r = tn_error(ctx, TN_ERR_SOLVER, "%s: setting up CVODE failed with %s: %s", s->name,
-                         nm ? nm : "?", s->g.msg);
+        r = tn_error(ctx, TN_ERR_SOLVER, "%s: setting up CVODE failed with %s: %s", s->name,
+                     nm ? nm : "?", s->g.msg);
         free(nm);
         cv_release(s);
         return r;
     }
-    s->g.nquad = ode->nquad;
-    s->g.neq = ode->neq;
-    s->jac_kind = kind;
-    s->g.mu = mu;
-    s->g.ml = ml;
+    tn_sun_made(&s->g, ode, kind, mu, ml);
     return 0;
 }
 
@@ -190,27 +165,18 @@ static int cv_solve(void *self, tn_context *ctx, const tn_ode *ode, double t0, d
                     int nout, const double *tout, tn_ode_observer observe, void *obs_user,
                     tn_integ_stats *stats) {
     cv *s = self;
-    memset(stats, 0, sizeof *stats);
-    stats->t_reached = t0;
-    s->g.ode = ode;
-    s->g.rhs_status = 0;
-    s->g.msg[0] = 0;
-    int mu = ode->jac_mu, ml = ode->jac_ml, kind = tn_sun_jac_kind(s->jacobian, ode);
-    if ((kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND) && (mu < 0 || ml < 0))
-        mu = ml = ode->neq - 1;
+    tn_sun_begin(&s->g, ode, t0, stats);
+    int mu, ml, kind = tn_sun_jac_kind(s->jacobian, ode);
+    tn_sun_band(kind, ode, &mu, &ml);
     int r;
-    if (s->mem && s->g.neq == ode->neq && s->g.nquad == ode->nquad && s->jac_kind == kind &&
-        ((kind != JAC_DQ_BAND && kind != JAC_ANALYTIC_BAND) || (s->g.mu == mu && s->g.ml == ml))) {
+    if (s->mem && tn_sun_reusable(&s->g, ode, kind, mu, ml)) {
         memcpy(NV_DATA_S(s->y), y, (size_t)ode->neq * sizeof(double));
         r = CVodeReInit(s->mem, t0, s->y);
         if (r) return tn_error(ctx, TN_ERR_SOLVER, "%s: CVodeReInit failed: %s", s->name, s->g.msg);
-    } else if ((r = cv_create(s, ctx, ode, t0, y)) != 0) {
+    } else if ((r = cv_create(s, ctx, ode, kind, mu, ml, t0, y)) != 0) {
         return r;
     }
-    /* The smaller of the option and the model's cap; 0 is no limit for CVODE. */
-    double hmax = s->max_step;
-    if (ode->max_step > 0 && (hmax <= 0 || ode->max_step < hmax)) hmax = ode->max_step;
-    CVodeSetMaxStep(s->mem, hmax);
+    CVodeSetMaxStep(s->mem, tn_sun_hmax(s->max_step, ode));
     return tn_sun_march(s, &cv_stepper, ctx, s->name, s->max_steps, s->y, y, nout, tout, observe,
                         obs_user, stats);
 }

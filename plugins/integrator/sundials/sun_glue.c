@@ -81,6 +81,53 @@ int tn_sun_fail(const tn_sun_glue *g, tn_context *ctx, const char *name, char *f
     return r;
 }
 
+void tn_sun_begin(tn_sun_glue *g, const tn_ode *ode, double t0, tn_integ_stats *stats) {
+    memset(stats, 0, sizeof *stats);
+    stats->t_reached = t0;
+    g->ode = ode;
+    g->rhs_status = 0;
+    g->msg[0] = 0;
+}
+
+static int banded(int kind) { return kind == JAC_DQ_BAND || kind == JAC_ANALYTIC_BAND; }
+
+void tn_sun_band(int kind, const tn_ode *ode, int *mu, int *ml) {
+    *mu = ode->jac_mu;
+    *ml = ode->jac_ml;
+    if (banded(kind) && (*mu < 0 || *ml < 0)) *mu = *ml = ode->neq - 1;
+}
+
+int tn_sun_check_jac(tn_context *ctx, const char *name, int kind, const tn_ode *ode) {
+    if ((kind == JAC_ANALYTIC || kind == JAC_ANALYTIC_BAND) && !ode->jac)
+        return tn_error(ctx, TN_ERR_UNSUPPORTED,
+                        "%s: jacobian = analytic, but the model has no Jacobian; "
+                        "use jacobian = dq-dense or dq-band", name);
+    if (kind == JAC_ANALYTIC_BAND && (ode->jac_mu < 0 || ode->jac_ml < 0))
+        return tn_error(ctx, TN_ERR_UNSUPPORTED,
+                        "%s: jacobian = analytic-band, but the model declares no band; "
+                        "use jacobian = analytic", name);
+    return 0;
+}
+
+int tn_sun_reusable(const tn_sun_glue *g, const tn_ode *ode, int kind, int mu, int ml) {
+    return g->neq == ode->neq && g->nquad == ode->nquad && g->kind == kind &&
+           (!banded(kind) || (g->mu == mu && g->ml == ml));
+}
+
+void tn_sun_made(tn_sun_glue *g, const tn_ode *ode, int kind, int mu, int ml) {
+    g->neq = ode->neq;
+    g->nquad = ode->nquad;
+    g->kind = kind;
+    g->mu = mu;
+    g->ml = ml;
+}
+
+double tn_sun_hmax(double option, const tn_ode *ode) {
+    double hmax = option;
+    if (ode->max_step > 0 && (hmax <= 0 || ode->max_step < hmax)) hmax = ode->max_step;
+    return hmax;
+}
+
 int tn_sun_march(void *self, const tn_sun_stepper *sp, tn_context *ctx, const char *name,
                  int max_steps, N_Vector y_vec, double *y, int nout, const double *tout,
                  tn_ode_observer observe, void *obs_user, tn_integ_stats *stats) {

@@ -5,6 +5,8 @@
 #ifndef TN_SUN_GLUE_H
 #define TN_SUN_GLUE_H
 
+#include <math.h>
+
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_matrix.h>
 
@@ -25,8 +27,8 @@ extern const char *const tn_sun_jac_choices[];
 typedef struct tn_sun_glue {
     const tn_ode *ode;  /* the current solve */
     int rhs_status;     /* a fatal status the model returned, for the message */
-    int neq, mu, ml;    /* size and band of the SUNDIALS objects kept across solves */
-    int nquad;          /* and the quadratures their tolerances were set for */
+    int neq, mu, ml;    /* size and band of the SUNDIALS objects kept across solves, */
+    int nquad, kind;    /* the quadratures their tolerances were set for, the Newton matrix */
     double *scratch;    /* analytic-band: the model's dense Jacobian, neq x neq */
     char msg[512];      /* SUNDIALS' last error message */
 } tn_sun_glue;
@@ -41,10 +43,39 @@ int tn_sun_jac_kind(int option, const tn_ode *ode);
     "(tentacle: Q_T in N s, Q_v in m); 0: atol. At atol 1e-6 a mean thrust under about "     \
     "0.1 mN is known to some ten per cent only"
 
+/* The options every integrator of the family has, for a state S with the fields rtol, atol,
+ * atol_q, max_step and max_steps. */
+#define TN_SUN_COMMON_OPTS(S)                                                               \
+    TN_OPT_DOUBLE_(S, rtol, "rtol", "1e-4", 1e-14, 1, NULL, "relative tolerance"),          \
+    TN_OPT_DOUBLE_(S, atol, "atol", "1e-6", 1e-300, 1e10, NULL, "absolute tolerance"),      \
+    TN_OPT_DOUBLE_(S, atol_q, "atol_quadrature", "0", 0, 1e10, NULL, TN_SUN_ATOL_Q_HELP),   \
+    TN_OPT_DOUBLE_(S, max_step, "max_step", "0", 0, INFINITY, "s", "largest step; 0: no limit"), \
+    TN_OPT_INT_(S, max_steps, "max_steps", "1000000", 1, 2000000000,                       \
+                "budget of steps for one whole solve")
+
 /* The absolute tolerances of a solve: NULL when the scalar atol serves (atol_q = 0 or no
  * quadratures), else a new vector like `like`: atol for the state, atol_q for the model's
  * last nquad components. The caller destroys it (SUNDIALS keeps its own copy). */
 N_Vector tn_sun_abstol(const tn_ode *ode, N_Vector like, double atol, double atol_q);
+
+/* The start of a solve: stats cleared, the glue pointed at the ODE and its messages reset. */
+void tn_sun_begin(tn_sun_glue *g, const tn_ode *ode, double t0, tn_integ_stats *stats);
+
+/* The band of the Newton matrix of kind (-1: none, an explicit method): the model's, or the full
+ * width when a banded kind meets a model that declares none. */
+void tn_sun_band(int kind, const tn_ode *ode, int *mu, int *ml);
+
+/* Refuses an analytic Newton matrix that the model cannot give (kind as tn_sun_jac_kind). */
+int tn_sun_check_jac(tn_context *ctx, const char *name, int kind, const tn_ode *ode);
+
+/* Whether the SUNDIALS objects made for the last solve (recorded in g) serve this one. */
+int tn_sun_reusable(const tn_sun_glue *g, const tn_ode *ode, int kind, int mu, int ml);
+
+/* Records what the SUNDIALS objects were made for, for tn_sun_reusable. */
+void tn_sun_made(tn_sun_glue *g, const tn_ode *ode, int kind, int mu, int ml);
+
+/* The largest step: the smaller of the option and the model's cap; 0 is no limit. */
+double tn_sun_hmax(double option, const tn_ode *ode);
 
 /* The SUNDIALS callbacks; user is the integrator's state, which starts with a tn_sun_glue. */
 int tn_sun_rhs(realtype t, N_Vector y, N_Vector ydot, void *user);
