@@ -19,9 +19,7 @@ static void setup(void)
 {
     ctx = tn_context_new(11);
     reg = tn_registry_new();
-    ck_assert_int_eq(tn_registry_load(reg, ctx, TN_TEST_PLUGIN_DIR "/gp.so"), 0);
-    desc = tn_registry_find(reg, TN_KIND_SURROGATE, "gp");
-    ck_assert_ptr_nonnull(desc);
+    desc = tt_plugin(reg, ctx, "gp.so", TN_KIND_SURROGATE, "gp");
 }
 
 static void teardown(void)
@@ -32,18 +30,9 @@ static void teardown(void)
 
 static tn_space space3(void)
 {
-    tn_space s;
-    memset(&s, 0, sizeof s);
-    s.dim = 3;
-    const char *names[] = { "p", "q", "r" };
+    const char *const names[] = { "p", "q", "r" };
     const double lo[] = { 0, -5, 100 }, hi[] = { 1, 5, 300 };
-    for (int i = 0; i < 3; i++) {
-        s.name[i] = names[i];
-        s.unit[i] = "-";
-        s.lo[i] = lo[i];
-        s.hi[i] = hi[i];
-    }
-    return s;
+    return tt_space(3, 0, names, lo, hi);
 }
 
 static void target(const tn_space *s, const double *x, double *y)

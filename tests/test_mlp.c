@@ -17,9 +17,7 @@ static void setup(void)
 {
     ctx = tn_context_new(7);
     reg = tn_registry_new();
-    ck_assert_int_eq(tn_registry_load(reg, ctx, TN_TEST_PLUGIN_DIR "/mlp.so"), 0);
-    desc = tn_registry_find(reg, TN_KIND_SURROGATE, "mlp");
-    ck_assert_ptr_nonnull(desc);
+    desc = tt_plugin(reg, ctx, "mlp.so", TN_KIND_SURROGATE, "mlp");
 }
 
 static void teardown(void)
@@ -31,19 +29,9 @@ static void teardown(void)
 /* Four variables with bounds unlike the unit cube, so that the wrapper's scaling matters. */
 static tn_space space4(void)
 {
-    tn_space s;
-    memset(&s, 0, sizeof s);
-    s.dim = 4;
-    s.nmodel = 2;
-    const char *names[] = { "a", "b", "c", "d" };
+    const char *const names[] = { "a", "b", "c", "d" };
     const double lo[] = { -1, 0.5, -2, 10 }, hi[] = { 2, 1.5, 1, 40 };
-    for (int i = 0; i < 4; i++) {
-        s.name[i] = names[i];
-        s.unit[i] = "-";
-        s.lo[i] = lo[i];
-        s.hi[i] = hi[i];
-    }
-    return s;
+    return tt_space(4, 2, names, lo, hi);
 }
 
 /* y = sin(x1) + x2 x3 - x4^2 on [-1, 1]^4 (variables of space4 mapped there), and a second

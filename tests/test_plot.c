@@ -16,19 +16,7 @@
 
 #include "testutil.h"
 
-#define STUDY TN_TEST_SOURCE_DIR "/data/study"
-
-static const char *copy_study(const char *tag) {
-    static char dir[1024];
-    const char *t = tt_tmpdir(tag);
-    ck_assert_ptr_nonnull(t);
-    snprintf(dir, sizeof dir, "%s", t);
-    char cmd[2400];
-    snprintf(cmd, sizeof cmd, "cp '%s'/*.csv '%s'/*.json '%s'/*.ini '%s'/", STUDY, STUDY, STUDY,
-             dir);
-    ck_assert_int_eq(tt_run(cmd, NULL, NULL), 0);
-    return dir;
-}
+#define STUDY TT_STUDY
 
 /* Checks the eight figures of dir and that figures/ holds nothing else. */
 static void check_figures(const char *dir) {
@@ -70,7 +58,7 @@ static void check_figures(const char *dir) {
 }
 
 START_TEST(test_eight_figures) {
-    const char *dir = copy_study("plot");
+    const char *dir = tt_copy_study("plot");
     tn_context *ctx = tn_context_new(1);
     int rc = tn_plot_folder(ctx, dir);
     ck_assert_msg(rc == 0, "tn_plot_folder: %d %s", rc, tn_errmsg(ctx));
@@ -85,7 +73,7 @@ END_TEST
 
 /* A front of one point, an empty history, NaN sweeps and no study.ini. */
 START_TEST(test_degenerate) {
-    const char *dir = copy_study("plot_edge");
+    const char *dir = tt_copy_study("plot_edge");
     char p[1200];
     snprintf(p, sizeof p, "%s/history.csv", dir);
     ck_assert_int_eq(tt_write_file(p, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,"
@@ -119,7 +107,7 @@ START_TEST(test_degenerate) {
 END_TEST
 
 START_TEST(test_refusals) {
-    const char *dir = copy_study("plot_bad");
+    const char *dir = tt_copy_study("plot_bad");
     char p[1200];
     snprintf(p, sizeof p, "%s/pareto.csv", dir);
     ck_assert_int_eq(unlink(p), 0);
@@ -149,7 +137,7 @@ START_TEST(test_refusals) {
 END_TEST
 
 START_TEST(test_cli) {
-    const char *dir = copy_study("plot_cli");
+    const char *dir = tt_copy_study("plot_cli");
     char cmd[2400];
     snprintf(cmd, sizeof cmd, "'%s' plot '%s'", TN_TEST_BIN, dir);
     ck_assert_int_eq(tt_run(cmd, NULL, NULL), 0);
@@ -176,7 +164,7 @@ static void *plot_thread(void *arg) {
 START_TEST(test_threads) {
     plot_job job[2];
     for (int i = 0; i < 2; i++) {
-        snprintf(job[i].dir, sizeof job[i].dir, "%s", copy_study(i ? "plot_t1" : "plot_t0"));
+        snprintf(job[i].dir, sizeof job[i].dir, "%s", tt_copy_study(i ? "plot_t1" : "plot_t0"));
         job[i].rc = -100;
     }
     pthread_t th[2];

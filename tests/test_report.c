@@ -13,20 +13,7 @@
 
 #include "testutil.h"
 
-#define STUDY TN_TEST_SOURCE_DIR "/data/study"
-
-/* A copy of the hand-built folder in a fresh temporary folder. */
-static const char *copy_study(const char *tag) {
-    static char dir[1024];
-    const char *t = tt_tmpdir(tag);
-    ck_assert_ptr_nonnull(t);
-    snprintf(dir, sizeof dir, "%s", t);
-    char cmd[2400];
-    snprintf(cmd, sizeof cmd, "cp '%s'/*.csv '%s'/*.json '%s'/*.ini '%s'/", STUDY, STUDY, STUDY,
-             dir);
-    ck_assert_int_eq(tt_run(cmd, NULL, NULL), 0);
-    return dir;
-}
+#define STUDY TT_STUDY
 
 static char *report(const char *dir, int flags, int *rc) {
     tn_context *ctx = tn_context_new(1);
@@ -185,7 +172,7 @@ END_TEST
 
 /* The library refuses a folder without summary.json, printing nothing. */
 START_TEST(test_missing_summary) {
-    const char *dir = copy_study("rep_missing");
+    const char *dir = tt_copy_study("rep_missing");
     char path[1200];
     snprintf(path, sizeof path, "%s/summary.json", dir);
     ck_assert_int_eq(unlink(path), 0);
@@ -204,7 +191,7 @@ END_TEST
 
 /* Malformed content: TN_ERR_INVALID naming the file and what is wrong. */
 START_TEST(test_malformed) {
-    const char *dir = copy_study("rep_bad");
+    const char *dir = tt_copy_study("rep_bad");
     char path[1200];
     int rc;
     snprintf(path, sizeof path, "%s/summary.json", dir);
@@ -249,7 +236,7 @@ START_TEST(test_cli) {
     free(out);
     free(err);
 
-    const char *dir = copy_study("rep_cli");
+    const char *dir = tt_copy_study("rep_cli");
     char path[1200];
     snprintf(path, sizeof path, "%s/summary.json", dir);
     ck_assert_int_eq(unlink(path), 0);

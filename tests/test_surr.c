@@ -125,18 +125,9 @@ static void teardown(void)
 
 static tn_space space(void)
 {
-    tn_space s;
-    memset(&s, 0, sizeof s);
-    s.dim = 3;
-    const char *names[] = { "l", "f", "A" };
+    const char *const names[] = { "l", "f", "A" };
     const double lo[] = { 0.1, 0.2, 10 }, hi[] = { 1.0, 2.0, 90 };
-    for (int i = 0; i < 3; i++) {
-        s.name[i] = names[i];
-        s.unit[i] = "-";
-        s.lo[i] = lo[i];
-        s.hi[i] = hi[i];
-    }
-    return s;
+    return tt_space(3, 0, names, lo, hi);
 }
 
 enum { N = 30 };

@@ -61,3 +61,39 @@ const char *tt_tmpdir(const char *tag) {
     if (system(cmd) != 0) return NULL;
     return path;
 }
+
+const char *tt_copy_study(const char *tag) {
+    static char dir[1024];
+    const char *t = tt_tmpdir(tag);
+    ck_assert_ptr_nonnull(t);
+    snprintf(dir, sizeof dir, "%s", t);
+    char cmd[2400];
+    snprintf(cmd, sizeof cmd, "cp '%s'/*.csv '%s'/*.json '%s'/*.ini '%s'/", TT_STUDY, TT_STUDY,
+             TT_STUDY, dir);
+    ck_assert_int_eq(tt_run(cmd, NULL, NULL), 0);
+    return dir;
+}
+
+tn_space tt_space(int dim, int nmodel, const char *const *names, const double *lo, const double *hi) {
+    tn_space s;
+    memset(&s, 0, sizeof s);
+    s.dim = dim;
+    s.nmodel = nmodel;
+    for (int i = 0; i < dim; i++) {
+        s.name[i] = names[i];
+        s.unit[i] = "-";
+        s.lo[i] = lo[i];
+        s.hi[i] = hi[i];
+    }
+    return s;
+}
+
+const tn_plugin_desc *tt_plugin(tn_registry *reg, tn_context *ctx, const char *file, tn_kind kind,
+                                const char *name) {
+    char path[2048];
+    snprintf(path, sizeof path, "%s/%s", TN_TEST_PLUGIN_DIR, file);
+    ck_assert_msg(tn_registry_load(reg, ctx, path) == 0, "%s: %s", path, tn_errmsg(ctx));
+    const tn_plugin_desc *d = tn_registry_find(reg, kind, name);
+    ck_assert_msg(d != NULL, "%s: no %s", path, name);
+    return d;
+}

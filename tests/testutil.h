@@ -6,6 +6,8 @@
 #include <math.h>
 
 #include <tentacle/context.h>
+#include <tentacle/registry.h>
+#include <tentacle/runtime.h>
 
 /** Runs a shell command; captures stdout and stderr (malloc'd, may be NULL) and returns the
  * exit status (or -1). */
@@ -14,6 +16,21 @@ int tt_run(const char *cmd, char **out, char **err);
 /** A fresh empty folder under the build's tests/tmp, named after tag; returns a static path
  * valid until the next call. */
 const char *tt_tmpdir(const char *tag);
+
+/** The hand-built study folder tests/data/study, for the report and plot tests. */
+#define TT_STUDY TN_TEST_SOURCE_DIR "/data/study"
+
+/** A copy of TT_STUDY in a fresh temporary folder named after tag; a static path, as tt_tmpdir. */
+const char *tt_copy_study(const char *tag);
+
+/** A design space of dim variables (the first nmodel the model's), unit "-", with these names
+ * and bounds. */
+tn_space tt_space(int dim, int nmodel, const char *const *names, const double *lo, const double *hi);
+
+/** Loads the build tree's plugin file (e.g. "gp.so") into reg and returns its descriptor of
+ * this kind and name; asserts both. */
+const tn_plugin_desc *tt_plugin(tn_registry *reg, tn_context *ctx, const char *file, tn_kind kind,
+                                const char *name);
 
 /** Writes text to a file; returns 0 on success. */
 int tt_write_file(const char *path, const char *text);

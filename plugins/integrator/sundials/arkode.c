@@ -22,8 +22,6 @@
 
 #include "sun_glue.h"
 
-
-
 typedef struct ark {
     tn_sun_glue g; /* first: the SUNDIALS user data is the state */
     double rtol, atol, atol_q, max_step;
@@ -81,10 +79,6 @@ static void ark_fini(void *self) {
     ark_release(s);
     if (s->sun) SUNContext_Free(&s->sun);
 }
-
-
-
-
 
 static char *flag_name(const ark *s, int f) {
     return s->implicit ? ARKStepGetReturnFlagName(f) : ERKStepGetReturnFlagName(f);
