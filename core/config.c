@@ -3,11 +3,13 @@
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <ini.h>
+#include <jansson.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <tentacle/config.h>
+#include <tentacle/fileguard.h>
 
 struct tn_config {
     tn_config_entry *e;
@@ -84,7 +86,18 @@ typedef struct reader {
     int line;
     int status;         /* first error */
     int first_of_file;  /* entries before this index came from earlier files */
+    json_t *seen;       /* "section\x1fkey" -> line, this file's keys (a hash table) */
 } reader;
+
+/* A section line with something after its ']' other than a comment: "[model] junk". */
+static int section_junk(const char *line) {
+    while (*line == ' ' || *line == '\t') line++;
+    if (*line != '[') return 0;
+    const char *e = strchr(line, ']');
+    if (!e) return 0;
+    for (e++; *e == ' ' || *e == '\t' || *e == '\r'; e++) {}
+    return *e && *e != '\n' && *e != ';' && *e != '#';
+}
 
 static char *read_line(char *str, int num, void *stream) {
     reader *r = stream;
@@ -103,6 +116,15 @@ static char *read_line(char *str, int num, void *stream) {
     }
     if (!got) return NULL;
     r->line++;
+    if (tn_interrupted()) {
+        r->status = tn_error(r->ctx, TN_ERR_INTERRUPTED, "%s:%d: interrupted while reading the configuration", r->name, r->line);
+        return NULL;
+    }
+    if (section_junk(str)) {
+        r->status = tn_error(r->ctx, TN_ERR_INVALID, "%s:%d: text after the section's ']': expected '[section]' alone on its line",
+                             r->name, r->line);
+        return NULL;
+    }
     size_t len = strlen(str);
     int at_eof = r->f ? feof(r->f) : !*r->text;
     if ((int)len == num - 1 && str[len - 1] != '\n' && !at_eof) {
@@ -122,14 +144,22 @@ static int handle(void *user, const char *section, const char *key, const char *
                              r->name, r->line, key);
         return 1;
     }
-    for (int i = r->first_of_file; i < r->cfg->n; i++) {
-        tn_config_entry *e = &r->cfg->e[i];
-        if (strcmp(e->section, section) == 0 && strcmp(e->key, key) == 0) {
-            r->status = tn_error(r->ctx, TN_ERR_INVALID,
-                                 "%s:%d: [%s] %s = %s: the key is given twice (first at line %d)",
-                                 r->name, r->line, section, key, value ? value : "", e->line);
-            return 1;
-        }
+    if (!value) {
+        r->status = tn_error(r->ctx, TN_ERR_INVALID, "%s:%d: [%s] '%s' has no '=': expected 'key = value'", r->name,
+                             r->line, section, key);
+        return 1;
+    }
+    char id[600];
+    snprintf(id, sizeof id, "%s\x1f%s", section, key);
+    json_t *first = json_object_get(r->seen, id);
+    if (first) {
+        r->status = tn_error(r->ctx, TN_ERR_INVALID, "%s:%d: [%s] %s = %s: the key is given twice (first at line %d)",
+                             r->name, r->line, section, key, value, (int)json_integer_value(first));
+        return 1;
+    }
+    if (json_object_set_new(r->seen, id, json_integer(r->line)) != 0) {
+        r->status = tn_error(r->ctx, TN_ERR_NOMEM, "out of memory reading %s", r->name);
+        return 1;
     }
     int rc = append(r->cfg, section, key, value ? value : "", r->name, r->line);
     if (rc) r->status = tn_error(r->ctx, rc, "out of memory reading %s", r->name);
@@ -138,7 +168,11 @@ static int handle(void *user, const char *section, const char *key, const char *
 
 static int parse(reader *r) {
     r->first_of_file = r->cfg->n;
+    r->seen = json_object();
+    if (!r->seen) return tn_error(r->ctx, TN_ERR_NOMEM, "out of memory reading %s", r->name);
     int rc = ini_parse_stream(read_line, r, handle, r);
+    json_decref(r->seen);
+    r->seen = NULL;
     /* inih reports the first syntax error after the whole file: it wins if it comes first. */
     if (r->status && !(rc > 0 && rc < r->line)) return r->status;
     if (rc > 0)
@@ -149,21 +183,42 @@ static int parse(reader *r) {
     return 0;
 }
 
+/* The line (1-based) of text[at]. */
+static int line_of(const char *text, size_t at) {
+    int line = 1;
+    for (size_t i = 0; i < at; i++) line += text[i] == '\n';
+    return line;
+}
+
 int tn_config_read_file(tn_config *cfg, tn_context *ctx, const char *path) {
-    FILE *f = fopen(path, "r");
-    if (!f) return tn_error(ctx, TN_ERR_IO, "cannot read configuration '%s': %s", path, strerror(errno));
-    reader r = { cfg, ctx, path, f, NULL, 0, 0, 0 };
-    int rc = parse(&r);
-    if (!rc && ferror(f))
-        rc = tn_error(ctx, TN_ERR_IO, "cannot read configuration '%s': %s", path, strerror(errno));
-    fclose(f);
+    size_t len;
+    int rc;
+    char *text = tn_file_read(ctx, path, TN_MAX_CONFIG_BYTES, &len, &rc);
+    if (!text && rc == TN_ERR_IO)
+        return tn_error(ctx, rc, "cannot read configuration '%s': %s", path, strerror(errno));
+    if (!text) {
+        char why[1200];
+        snprintf(why, sizeof why, "%s", tn_errmsg(ctx));
+        return tn_error(ctx, rc, "configuration %s", why);
+    }
+    const char *nul = memchr(text, 0, len);
+    if (nul) {
+        rc = tn_error(ctx, TN_ERR_INVALID, "%s:%d: a NUL byte: a configuration is text", path,
+                      line_of(text, (size_t)(nul - text)));
+    } else {
+        reader r = { cfg, ctx, path, NULL, text, 0, 0, 0, NULL };
+        rc = parse(&r);
+    }
+    free(text);
     return rc;
 }
 
 int tn_config_read_string(tn_config *cfg, tn_context *ctx, const char *name, const char *text) {
-    reader r = { cfg, ctx, name, NULL, text, 0, 0, 0 };
+    reader r = { cfg, ctx, name, NULL, text, 0, 0, 0, NULL };
     return parse(&r);
 }
+
+static int set_value(tn_config *cfg, const char *section, const char *key, const char *value, int index);
 
 int tn_config_set(tn_config *cfg, tn_context *ctx, const char *assignment, int index) {
     const char *eq = strchr(assignment, '=');
@@ -180,8 +235,24 @@ int tn_config_set(tn_config *cfg, tn_context *ctx, const char *assignment, int i
     section[ls] = 0;
     memcpy(key, dot + 1, lk);
     key[lk] = 0;
+    for (const char *c = assignment; *c; c++)
+        if ((unsigned char)*c < 0x20 || *c == 0x7f)
+            return tn_error(ctx, TN_ERR_INVALID,
+                            "--set #%d [%s] %s: the value holds a control character (code %d at offset %d): values are one line of text",
+                            index, section, key, (unsigned char)*c, (int)(c - assignment));
+    /* Blanks around the value are dropped, as in a file. */
     const char *value = eq + 1;
-    while (*value == ' ') value++;
+    while (*value == ' ' || *value == '\t') value++;
+    char *trimmed = strdup(value);
+    if (!trimmed) return TN_ERR_NOMEM;
+    size_t tl = strlen(trimmed);
+    while (tl && (trimmed[tl - 1] == ' ' || trimmed[tl - 1] == '\t')) trimmed[--tl] = 0;
+    int rc = set_value(cfg, section, key, trimmed, index);
+    free(trimmed);
+    return rc;
+}
+
+static int set_value(tn_config *cfg, const char *section, const char *key, const char *value, int index) {
     tn_config_entry *e = find_mut(cfg, section, key);
     if (e) {
         char *v = strdup(value), *f = strdup("--set");

@@ -1,8 +1,12 @@
 /* The design of experiments: the configured sampler's points in the design box. */
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include <tentacle/sampler.h>
 #include <tentacle/study.h>
+
+#define TN_DOE_MAX_POINTS 100000000L
 
 int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n) {
     *x = NULL;
@@ -11,17 +15,29 @@ int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n) {
     tn_instance *in;
     int rc = tn_runtime_instance(rt, ctx, TN_KIND_SAMPLER, &in);
     if (rc) return rc;
+    char name[128];
+    snprintf(name, sizeof name, "%s", in->desc->name);
     const tn_sampler_ops *ops = in->ops;
     long count = ops->count(in->state, sp->dim);
-    if (count <= 0 || count > 100000000L) {
+    if (count <= 0 || count > TN_DOE_MAX_POINTS) {
         tn_instance_free(in);
+        if (count <= 0)
+            return tn_error(ctx, TN_ERR_INVALID,
+                            "[sampler] %s: its count is %ld for %d design variables: out of range, expected 1 to 1e8 points (too many for its options, or none)",
+                            name, count, sp->dim);
         return tn_error(ctx, TN_ERR_INVALID, "[sampler] %s: %ld points in %d dimensions is out of range (1 to 1e8)",
-                        in->desc->name, count, sp->dim);
+                        name, count, sp->dim);
     }
     double *u = malloc((size_t)count * (size_t)sp->dim * sizeof *u);
     gsl_rng *rng = tn_rng_new(ctx, "sampler", 0);
     if (!u || !rng) rc = tn_error(ctx, TN_ERR_NOMEM, "out of memory for %ld points", count);
     if (!rc) rc = ops->sample(in->state, ctx, sp->dim, count, rng, u);
+    /* A plugin's points must lie in the unit cube: outside it, the design box is not kept. */
+    for (long i = 0; !rc && i < count * sp->dim; i++)
+        if (!(u[i] >= 0 && u[i] <= 1))
+            rc = tn_error(ctx, TN_ERR_PLUGIN,
+                          "[sampler] %s placed point %ld outside the unit cube (%s = %.17g, expected 0 to 1): the plugin is faulty",
+                          name, i / sp->dim + 1, sp->name[i % sp->dim], u[i]);
     if (!rc)
         for (long i = 0; i < count; i++) tn_space_from_unit(sp, u + i * sp->dim, u + i * sp->dim);
     gsl_rng_free(rng);

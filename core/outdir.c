@@ -1,12 +1,15 @@
 /* The output folder: its creation, the check that it holds this configuration, study.ini. */
 #define _POSIX_C_SOURCE 200809L
+#include <dirent.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <tentacle/fileguard.h>
 #include <tentacle/study.h>
 
 int tn_write_file_atomic(tn_context *ctx, const char *dir, const char *name, const char *text) {
@@ -37,17 +40,23 @@ static char *resolved_ini(const tn_runtime *rt) {
     return buf;
 }
 
-static char *read_all(const char *path) {
-    FILE *f = fopen(path, "r");
-    if (!f) return NULL;
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *m = open_memstream(&buf, &len);
-    char line[4096];
-    while (fgets(line, sizeof line, f)) fputs(line, m);
-    fclose(m);
-    fclose(f);
-    return buf;
+/* Removes the NAME.tmp.PID files a killed process left in folder (PID not alive). */
+static void remove_stale_tmp(const char *folder) {
+    DIR *d = opendir(folder);
+    if (!d) return;
+    struct dirent *e;
+    while ((e = readdir(d))) {
+        const char *t = strstr(e->d_name, ".tmp.");
+        if (!t || t == e->d_name) continue;
+        char *end;
+        long pid = strtol(t + 5, &end, 10);
+        if (*end || pid <= 0 || end == t + 5) continue;
+        if (pid != (long)getpid() && kill((pid_t)pid, 0) == 0) continue;
+        char path[4400];
+        snprintf(path, sizeof path, "%s/%s", folder, e->d_name);
+        unlink(path);
+    }
+    closedir(d);
 }
 
 /* Whether a line of study.ini takes part in the comparison: not comments, and not the [study]
@@ -99,11 +108,30 @@ int tn_outdir_open(const tn_runtime *rt, tn_context *ctx, const char *dir, int r
         return tn_error(ctx, TN_ERR_IO, "cannot create output folder '%s': %s", dir, strerror(errno));
     if (access(dir, W_OK) != 0)
         return tn_error(ctx, TN_ERR_IO, "output folder '%s' cannot be written: %s", dir, strerror(errno));
-    char path[2048];
-    snprintf(path, sizeof path, "%s/study.ini", dir);
+    char path[2048], db[2048];
+    if ((size_t)snprintf(path, sizeof path, "%s/study.ini", dir) >= sizeof path)
+        return tn_error(ctx, TN_ERR_INVALID, "the output folder's path is %zu characters long, more than 1000: '%.200s...'",
+                        strlen(dir), dir);
+    snprintf(db, sizeof db, "%s/samples.db", dir);
     char *now = resolved_ini(rt);
     if (!now) return tn_error(ctx, TN_ERR_NOMEM, "out of memory");
-    char *before = read_all(path);
+    struct stat ib;
+    int has_ini = lstat(path, &ib) == 0, has_db = access(db, F_OK) == 0;
+    char *before = NULL;
+    if (has_ini) {
+        size_t len;
+        int rc;
+        before = tn_file_read(ctx, path, TN_MAX_CONFIG_BYTES, &len, &rc);
+        if (!before) {
+            free(now);
+            return rc;
+        }
+        if (strlen(before) != len) {
+            free(before);
+            free(now);
+            return tn_error(ctx, TN_ERR_INVALID, "%s holds a NUL byte: not a study.ini this tentacle wrote", path);
+        }
+    }
     if (before) {
         char diff[9000];
         if (!same_config(before, now, diff, sizeof diff)) {
@@ -113,14 +141,22 @@ int tn_outdir_open(const tn_runtime *rt, tn_context *ctx, const char *dir, int r
                             "%s holds another configuration (%s); it is left untouched: choose another output folder (-o DIR)",
                             path, diff);
         }
-        char hist[2048];
-        snprintf(hist, sizeof hist, "%s/history.csv", dir);
-        if (require_new && !resume && access(hist, F_OK) == 0) {
-            free(before);
-            free(now);
-            return tn_error(ctx, TN_ERR_INVALID,
-                            "%s already holds a study; add --resume to continue it, or choose another output folder (-o DIR)", dir);
-        }
+    }
+    /* A folder holding a study (a store, or the history) is continued only with --resume; the
+     * store's own configuration hash decides whether it is this study's (tn_store_open). */
+    char hist[2048];
+    snprintf(hist, sizeof hist, "%s/history.csv", dir);
+    if (require_new && !resume && (has_db || access(hist, F_OK) == 0)) {
+        free(before);
+        free(now);
+        return tn_error(ctx, TN_ERR_INVALID,
+                        "%s already holds a study; add --resume to continue it, or choose another output folder (-o DIR)", dir);
+    }
+    if (resume) {
+        char figs[2100];
+        snprintf(figs, sizeof figs, "%s/figures", dir);
+        remove_stale_tmp(dir);
+        remove_stale_tmp(figs);
     }
     int rc = tn_store_open(ctx, dir, resume ? TN_STORE_RESUME : TN_STORE_CREATE, rt, outputs, nout, st);
     if (!rc && !before) rc = tn_write_file_atomic(ctx, dir, "study.ini", now);

@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <tentacle/fileguard.h>
 #include <tentacle/store.h>
 
 #define TN_STORE_FORMAT "1"
@@ -25,6 +26,7 @@ struct tn_store {
     char hash[32];
     char plugins[3][128];
     sqlite3_stmt *lookup, *insert;
+    int lock;       /* the output folder's lock (a descriptor), or -1 */
 };
 
 static int db_error(tn_context *ctx, tn_store *st, const char *what) {
@@ -114,7 +116,8 @@ static int prepare(tn_context *ctx, tn_store *st) {
     if (sqlite3_prepare_v2(st->db,
                            "SELECT status, message, steps, rhs_evals, jac_evals, wall_s, * FROM samples WHERE config_hash = ? AND x = ?",
                            -1, &st->lookup, NULL) != SQLITE_OK)
-        return db_error(ctx, st, "not a tentacle store of these design variables");
+        return tn_error(ctx, TN_ERR_STORE, "%s: not a tentacle store of these design variables: %s", st->path,
+                        sqlite3_errmsg(st->db));
     size_t k = (size_t)snprintf(sql, sizeof sql, "INSERT OR IGNORE INTO samples(iteration, config_hash, x");
     for (int i = 0; i < st->dim; i++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", st->names[i]);
     for (int i = 0; i < st->nout; i++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", \"%s\"", st->outnames[i]);
@@ -123,7 +126,8 @@ static int prepare(tn_context *ctx, tn_store *st) {
     for (int i = 0; i < st->dim + st->nout + 9; i++) k += (size_t)snprintf(sql + k, sizeof sql - k, ", ?");
     snprintf(sql + k, sizeof sql - k, ")");
     if (sqlite3_prepare_v2(st->db, sql, -1, &st->insert, NULL) != SQLITE_OK)
-        return db_error(ctx, st, "not a tentacle store of these design variables and outputs");
+        return tn_error(ctx, TN_ERR_STORE, "%s: not a tentacle store of these design variables and outputs: %s",
+                        st->path, sqlite3_errmsg(st->db));
     return 0;
 }
 
@@ -132,6 +136,7 @@ void tn_store_close(tn_store *st) {
     sqlite3_finalize(st->lookup);
     sqlite3_finalize(st->insert);
     sqlite3_close(st->db);
+    if (st->lock >= 0) close(st->lock);
     for (int i = 0; i < st->dim; i++) free(st->names[i]);
     for (int i = 0; i < st->nout; i++) free(st->outnames[i]);
     free(st);
@@ -153,69 +158,135 @@ static int read_meta(tn_context *ctx, tn_store *st) {
     return 0;
 }
 
+/* PRAGMA quick_check on an existing store: 0 when it says "ok", else TN_ERR_STORE. */
+static int check_integrity(tn_context *ctx, tn_store *st) {
+    sqlite3_stmt *s;
+    if (sqlite3_prepare_v2(st->db, "PRAGMA quick_check(1)", -1, &s, NULL) != SQLITE_OK)
+        return tn_error(ctx, TN_ERR_STORE, "%s: %s (%s); it is left untouched", st->path,
+                        sqlite3_errcode(st->db) == SQLITE_NOTADB ? "not a tentacle store" : "damaged, or not a tentacle store",
+                        sqlite3_errmsg(st->db));
+    int r = sqlite3_step(s);
+    const unsigned char *v = r == SQLITE_ROW ? sqlite3_column_text(s, 0) : NULL;
+    char what[512];
+    snprintf(what, sizeof what, "%s", v ? (const char *)v : sqlite3_errmsg(st->db));
+    sqlite3_finalize(s);
+    if (r == SQLITE_ROW && strcmp(what, "ok") == 0) return 0;
+    return tn_error(ctx, TN_ERR_STORE, "%s is damaged (quick_check: %s); it is left untouched: restore it from a copy or choose another output folder (-o DIR)",
+                    st->path, what);
+}
+
+/* A new store: its schema is committed in DIR/samples.db.tmp.PID, which is then renamed into
+ * place, so that a kill at any moment leaves either no store or a complete empty one. */
+static int create_store(tn_context *ctx, tn_store *st, const tn_runtime *rt, const tn_output_desc *outputs, int nout,
+                        const char *hash) {
+    char tmp[1100];
+    snprintf(tmp, sizeof tmp, "%s.tmp.%d", st->path, (int)getpid());
+    unlink(tmp);
+    const tn_space *sp = tn_runtime_space(rt);
+    st->dim = sp->dim;
+    st->nout = nout;
+    for (int i = 0; i < sp->dim; i++) st->names[i] = strdup(sp->name[i]);
+    for (int i = 0; i < nout; i++) st->outnames[i] = strdup(outputs[i].name);
+    snprintf(st->hash, sizeof st->hash, "%s", hash);
+    if (sqlite3_open_v2(tmp, &st->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK)
+        return tn_error(ctx, TN_ERR_STORE, "%s: cannot create: %s", st->path, st->db ? sqlite3_errmsg(st->db) : "out of memory");
+    char list[4096];
+    int rc = exec(ctx, st, "PRAGMA journal_mode=DELETE; BEGIN;");
+    if (!rc) rc = create_schema(ctx, st);
+    if (!rc) rc = tn_store_meta_set(st, ctx, "format", TN_STORE_FORMAT);
+    join_names(list, sizeof list, st->names, st->dim);
+    if (!rc) rc = tn_store_meta_set(st, ctx, "design", list);
+    join_names(list, sizeof list, st->outnames, st->nout);
+    if (!rc) rc = tn_store_meta_set(st, ctx, "outputs", list);
+    if (!rc) rc = tn_store_meta_set(st, ctx, "sim_hash", st->hash);
+    if (!rc) rc = exec(ctx, st, "COMMIT;");
+    sqlite3_close(st->db);
+    st->db = NULL;
+    if (!rc && rename(tmp, st->path) != 0)
+        rc = tn_error(ctx, TN_ERR_STORE, "%s: cannot create: %s", st->path, strerror(errno));
+    if (rc) unlink(tmp);
+    return rc;
+}
+
 int tn_store_open(tn_context *ctx, const char *dir, tn_store_mode mode, const tn_runtime *rt,
                   const tn_output_desc *outputs, int nout, tn_store **out) {
     *out = NULL;
     tn_store *st = calloc(1, sizeof *st);
     if (!st) return tn_error(ctx, TN_ERR_NOMEM, "out of memory");
-    snprintf(st->path, sizeof st->path, "%s/samples.db", dir);
+    st->lock = -1;
+    int n = snprintf(st->path, sizeof st->path, "%s/samples.db", dir);
+    int rc = 0;
+    if (n >= (int)sizeof st->path) {
+        rc = tn_error(ctx, TN_ERR_INVALID, "the output folder's path is %zu characters long, more than %zu: '%.200s...'",
+                      strlen(dir), sizeof st->path - 12, dir);
+        goto fail;
+    }
+    if (mode != TN_STORE_READ && mkdir(dir, 0777) != 0 && errno != EEXIST) {
+        rc = tn_error(ctx, TN_ERR_IO, "cannot create output folder '%s': %s", dir, strerror(errno));
+        goto fail;
+    }
+    if (mode != TN_STORE_READ && (st->lock = tn_dir_lock(ctx, dir)) < 0) {
+        rc = TN_ERR_STORE;
+        goto fail;
+    }
     struct stat sb;
     int exists = stat(st->path, &sb) == 0;
-    int rc = 0;
+    if (exists && !S_ISREG(sb.st_mode)) {
+        rc = tn_error(ctx, TN_ERR_STORE, "%s is not a regular file, not a tentacle store", st->path);
+        goto fail;
+    }
+    /* An empty file is what an older tentacle killed while creating the store left: no data. */
+    if (mode != TN_STORE_READ && exists && sb.st_size == 0 && unlink(st->path) == 0) exists = 0;
     if (mode == TN_STORE_READ && !exists) {
         rc = tn_error(ctx, TN_ERR_IO, "%s: no such store (run `tentacle doe` or `tentacle run` first)", st->path);
         goto fail;
     }
-    if (mode != TN_STORE_READ && !exists && mkdir(dir, 0777) != 0 && errno != EEXIST) {
-        rc = tn_error(ctx, TN_ERR_IO, "cannot create output folder '%s': %s", dir, strerror(errno));
+    if (mode != TN_STORE_READ && exists && access(st->path, W_OK) != 0) {
+        rc = tn_error(ctx, TN_ERR_STORE, "%s cannot be written (%s); nothing was simulated", st->path, strerror(errno));
         goto fail;
     }
-    int flags = mode == TN_STORE_READ ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    char hash[32] = "";
+    if (mode != TN_STORE_READ) snprintf(hash, sizeof hash, "%016" PRIx64, tn_runtime_sim_hash(rt));
+    if (mode != TN_STORE_READ && !exists && (rc = create_store(ctx, st, rt, outputs, nout, hash))) goto fail;
+    if (!exists) {
+        for (int i = 0; i < st->dim; i++) free(st->names[i]);
+        for (int i = 0; i < st->nout; i++) free(st->outnames[i]);
+        st->dim = st->nout = 0;
+    }
+    int flags = mode == TN_STORE_READ ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
     if (sqlite3_open_v2(st->path, &st->db, flags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
-        rc = tn_error(ctx, mode == TN_STORE_READ ? TN_ERR_STORE : TN_ERR_IO, "%s: cannot open: %s", st->path,
-                      st->db ? sqlite3_errmsg(st->db) : "out of memory");
+        rc = tn_error(ctx, TN_ERR_STORE, "%s: cannot open: %s", st->path, st->db ? sqlite3_errmsg(st->db) : "out of memory");
         goto fail;
     }
     sqlite3_busy_timeout(st->db, 10000);
-    if (exists) {
-        if ((rc = read_meta(ctx, st))) goto fail;
-        if (mode != TN_STORE_READ && (rc = exec(ctx, st, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;"))) goto fail;
-    }
+    /* Every check reads only: a refused store keeps its bytes. */
+    if ((rc = check_integrity(ctx, st))) goto fail;
+    if ((rc = read_meta(ctx, st))) goto fail;
     if (mode != TN_STORE_READ) {
-        char hash[32];
-        snprintf(hash, sizeof hash, "%016" PRIx64, tn_runtime_sim_hash(rt));
         const tn_space *sp = tn_runtime_space(rt);
-        if (exists) {
-            int same = st->dim == sp->dim && st->nout == nout && strcmp(st->hash, hash) == 0;
-            for (int i = 0; same && i < sp->dim; i++) same = strcmp(st->names[i], sp->name[i]) == 0;
-            if (!same) {
-                rc = tn_error(ctx, TN_ERR_STORE,
-                              "%s holds samples of another configuration (hash %s, this one %s); choose another output folder (-o) or the configuration in %s/study.ini",
-                              st->path, st->hash, hash, dir);
-                goto fail;
-            }
-        } else {
-            st->dim = sp->dim;
-            st->nout = nout;
-            for (int i = 0; i < sp->dim; i++) st->names[i] = strdup(sp->name[i]);
-            for (int i = 0; i < nout; i++) st->outnames[i] = strdup(outputs[i].name);
-            snprintf(st->hash, sizeof st->hash, "%s", hash);
-            char list[4096];
-            if ((rc = exec(ctx, st, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; BEGIN;"))) goto fail;
-            if ((rc = create_schema(ctx, st))) goto fail;
-            rc = tn_store_meta_set(st, ctx, "format", TN_STORE_FORMAT);
-            join_names(list, sizeof list, st->names, st->dim);
-            if (!rc) rc = tn_store_meta_set(st, ctx, "design", list);
-            join_names(list, sizeof list, st->outnames, st->nout);
-            if (!rc) rc = tn_store_meta_set(st, ctx, "outputs", list);
-            if (!rc) rc = tn_store_meta_set(st, ctx, "sim_hash", st->hash);
-            if (!rc) rc = exec(ctx, st, "COMMIT;");
-            if (rc) goto fail;
+        int same = st->dim == sp->dim && st->nout == nout && strcmp(st->hash, hash) == 0;
+        for (int i = 0; same && i < sp->dim; i++) same = strcmp(st->names[i], sp->name[i]) == 0;
+        if (!same) {
+            rc = tn_error(ctx, TN_ERR_STORE,
+                          "%s holds samples of another configuration (hash %s, this one %s); choose another output folder (-o) or the configuration in %s/study.ini",
+                          st->path, st->hash, hash, dir);
+            goto fail;
         }
+    }
+    if ((rc = prepare(ctx, st))) goto fail;
+    if (mode != TN_STORE_READ) {
+        sqlite3_finalize(st->lookup);
+        sqlite3_finalize(st->insert);
+        st->lookup = st->insert = NULL;
+        if ((rc = exec(ctx, st, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;"))) goto fail;
+        if (sqlite3_db_readonly(st->db, "main") == 1) {
+            rc = tn_error(ctx, TN_ERR_STORE, "%s cannot be written (read-only); nothing was simulated", st->path);
+            goto fail;
+        }
+        if ((rc = prepare(ctx, st))) goto fail;
         const int kinds[3] = { TN_KIND_MODEL, TN_KIND_WAVEFORM, TN_KIND_INTEGRATOR };
         for (int i = 0; i < 3; i++) snprintf(st->plugins[i], sizeof st->plugins[i], "%s", tn_runtime_plugin(rt, kinds[i])->name);
     }
-    if ((rc = prepare(ctx, st))) goto fail;
     *out = st;
     return 0;
 fail:

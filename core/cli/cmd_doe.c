@@ -31,17 +31,27 @@ int tn_cmd_doe(int argc, char **argv) {
     rc = tn_evaluator_new(cli.rt, cli.ctx, &ev);
     int nout = 0;
     const tn_output_desc *outs = rc ? NULL : tn_evaluator_outputs(ev, &nout);
-    if (!rc) rc = tn_outdir_open(cli.rt, cli.ctx, dir, cli.resume, 0, outs, nout, &st);
+    /* The points first: a sampler refused leaves the folder as it was. */
     if (!rc) rc = tn_doe_points(cli.rt, cli.ctx, &x, &n);
+    if (!rc && tn_interrupted()) rc = tn_error(cli.ctx, TN_ERR_INTERRUPTED, "interrupted");
+    if (!rc) rc = tn_outdir_open(cli.rt, cli.ctx, dir, cli.resume, 0, outs, nout, &st);
     tn_eval_stats s = { 0, 0, 0, 0, 0 };
     if (!rc) rc = tn_evaluate(ev, cli.ctx, st, n, x, 0, NULL, cli.quiet ? NULL : "doe", &s);
+    int export_failed = 0;
     if (st && (!rc || rc == TN_ERR_INTERRUPTED)) {
         char csv[2048];
         snprintf(csv, sizeof csv, "%s/samples.csv", dir);
         int erc = tn_store_export_csv(st, cli.ctx, csv);
-        if (!rc) rc = erc;
+        if (!rc && erc) {
+            rc = erc;
+            export_failed = 1;
+        }
     }
-    if (rc == TN_ERR_INTERRUPTED) {
+    if (export_failed) {
+        /* a failure while running, whatever its kind: the samples are safe in the store */
+        fprintf(stderr, "tentacle: doe: %s\n", tn_errmsg(cli.ctx));
+        status = 1;
+    } else if (rc == TN_ERR_INTERRUPTED) {
         fprintf(stderr, "tentacle: doe: %s; run the same command with --resume to finish\n", tn_errmsg(cli.ctx));
         status = 1;
     } else if (rc) {

@@ -1,5 +1,6 @@
 /* tentacle run: the whole study, with the built-in configuration (the paper's) by default. */
 #include <stdio.h>
+#include <stdlib.h>
 
 #include <tentacle/report.h>
 #include <tentacle/study.h>
@@ -25,7 +26,13 @@ int tn_cmd_run(int argc, char **argv) {
     }
     const char *dir = cli.output ? cli.output : tn_runtime_study(cli.rt)->output;
     double t0 = tn_now();
-    rc = tn_study_run(cli.rt, cli.ctx, dir, cli.resume);
+    /* The sampler's size is checked before the folder is touched. */
+    double *x = NULL;
+    int n = 0;
+    rc = tn_doe_points(cli.rt, cli.ctx, &x, &n);
+    free(x);
+    if (!rc && tn_interrupted()) rc = tn_error(cli.ctx, TN_ERR_INTERRUPTED, "interrupted");
+    if (!rc) rc = tn_study_run(cli.rt, cli.ctx, dir, cli.resume);
     if (rc == TN_ERR_INTERRUPTED) {
         fprintf(stderr, "tentacle: run: %s; run the same command with --resume to continue\n", tn_errmsg(cli.ctx));
         status = 1;
@@ -33,8 +40,16 @@ int tn_cmd_run(int argc, char **argv) {
         status = tn_cli_fail(&cli, rc);
     } else {
         int prc = tn_plot_folder(cli.ctx, dir);
-        if (prc) fprintf(stderr, "tentacle: run: no figures: %s\n", tn_errmsg(cli.ctx));
-        printf("run: the study is in %s (%.1f s); `tentacle report %s` prints its tables\n", dir, tn_now() - t0, dir);
+        if (!prc && tn_interrupted()) prc = tn_error(cli.ctx, TN_ERR_INTERRUPTED, "interrupted while plotting");
+        if (prc == TN_ERR_INTERRUPTED) {
+            fprintf(stderr, "tentacle: run: %s; the study is complete in %s, `tentacle plot %s` draws its figures\n",
+                    tn_errmsg(cli.ctx), dir, dir);
+            status = 1;
+        } else if (prc) {
+            fprintf(stderr, "tentacle: run: no figures: %s\n", tn_errmsg(cli.ctx));
+            status = 1;
+        }
+        if (!prc) printf("run: the study is in %s (%.1f s); `tentacle report %s` prints its tables\n", dir, tn_now() - t0, dir);
     }
     tn_cli_close(&cli);
     tn_mpi_finalize();

@@ -13,7 +13,6 @@ int tn_cli_exit_code(int status) {
     case TN_ERR_INVALID:
     case TN_ERR_PLUGIN:
     case TN_ERR_VERSION:
-    case TN_ERR_STORE:
     case TN_ERR_IO:
         return 2;
     default:
@@ -61,6 +60,11 @@ int tn_cli_parse(tn_cli *cli, int argc, char **argv, const char *usage, const ch
             exit(0);
         } else if (strcmp(a, "-c") == 0 || (strncmp(a, "--config", 8) == 0 && (a[8] == 0 || a[8] == '='))) {
             NEEDS_VALUE(a[1] == 'c' ? "-c" : "--config");
+            if (cli->config_file) {
+                fprintf(stderr, "tentacle: -c '%s': a configuration file is already given (-c '%s'); give one, and change its keys with --set\n",
+                        val, cli->config_file);
+                return 2;
+            }
             cli->config_file = val;
         } else if (strncmp(a, "--set", 5) == 0 && (a[5] == 0 || a[5] == '=')) {
             NEEDS_VALUE("--set");
