@@ -202,7 +202,9 @@ int tn_config_read_file(tn_config *cfg, tn_context *ctx, const char *path) {
         return tn_error(ctx, rc, "configuration %s", why);
     }
     const char *nul = memchr(text, 0, len);
-    if (nul) {
+    if (strspn(text, " \t\r\n") == len) {
+        rc = tn_error(ctx, TN_ERR_INVALID, "%s:1: the file is empty: expected '[section]' and 'key = value' lines", path);
+    } else if (nul) {
         rc = tn_error(ctx, TN_ERR_INVALID, "%s:%d: a NUL byte: a configuration is text", path,
                       line_of(text, (size_t)(nul - text)));
     } else {

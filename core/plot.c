@@ -706,7 +706,8 @@ int tn_plot_folder(tn_context *ctx, const char *dir) {
         for (int j = 0; j < 2 && !rc; j++) {
             char path[4200];
             snprintf(path, sizeof path, "%s/%s.%s", figdir, figs[i].name, dev[j][1]);
-            rc = draw_one(ctx, &d, &figs[i], dev[j][0], path);
+            if (tn_interrupted()) rc = tn_error(ctx, TN_ERR_INTERRUPTED, "interrupted while plotting");
+            else rc = draw_one(ctx, &d, &figs[i], dev[j][0], path);
         }
     free_data(&d);
     return rc;

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <tentacle/fileguard.h>
 #include <tentacle/report.h>
 
 typedef struct csv_fields {
@@ -35,37 +36,6 @@ static void fields_free(csv_fields *f) {
         for (int i = 0; i < f->n; i++) free(f->v[i]);
     free(f->v);
     memset(f, 0, sizeof *f);
-}
-
-static char *read_whole(const char *path, size_t *len) {
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return NULL;
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        if (n + 4096 + 1 > cap) {
-            char *b = realloc(buf, cap * 2);
-            if (!b) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = b;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n - 1, fp);
-        n += got;
-        if (got == 0) break;
-    }
-    int err = ferror(fp);
-    fclose(fp);
-    if (!buf || err) {
-        free(buf);
-        return NULL;
-    }
-    buf[n] = 0;
-    *len = n;
-    return buf;
 }
 
 /* Parses one record starting at *pos into rec (cleared first); advances *pos and *line.
@@ -135,8 +105,9 @@ static int next_record(const char *s, size_t len, size_t *pos, int *line, csv_fi
 int tn_csv_read(tn_context *ctx, const char *path, tn_csv *t) {
     memset(t, 0, sizeof *t);
     size_t len = 0;
-    char *s = read_whole(path, &len);
-    if (!s) return tn_error(ctx, TN_ERR_IO, "cannot read '%s': %s", path, strerror(errno));
+    int frc;
+    char *s = tn_file_read(ctx, path, TN_MAX_TABLE_BYTES, &len, &frc);
+    if (!s) return frc;
     csv_fields rec = { 0 }, cells = { 0 };
     char *tmp = NULL;
     size_t tmpcap = 0, pos = 0;

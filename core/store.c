@@ -442,6 +442,26 @@ static void csv_text(FILE *f, const char *t) {
     fputc('"', f);
 }
 
+/* The records of an existing CSV file after its header (quoted newlines inside a field do not
+ * count), or -1 when there is none. */
+static long csv_rows(tn_context *ctx, const char *path) {
+    size_t len;
+    int rc;
+    tn_context *quiet = tn_context_new(1);
+    char *text = quiet ? tn_file_read(quiet, path, TN_MAX_TABLE_BYTES, &len, &rc) : NULL;
+    tn_context_free(quiet);
+    (void)ctx;
+    if (!text) return -1;
+    long lines = 0;
+    int quoted = 0;
+    for (size_t i = 0; i < len; i++) {
+        if (text[i] == '"') quoted = !quoted;
+        else if (text[i] == '\n' && !quoted) lines++;
+    }
+    free(text);
+    return lines > 0 ? lines - 1 : 0;
+}
+
 int tn_store_export_csv(tn_store *st, tn_context *ctx, const char *path) {
     char tmp[1100];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
@@ -477,11 +497,25 @@ int tn_store_export_csv(tn_store *st, tn_context *ctx, const char *path) {
         fprintf(f, ",%lld,%lld,%.6g,%d\n", (long long)sqlite3_column_int64(s, 3), (long long)sqlite3_column_int64(s, 4),
                 sqlite3_column_double(s, 5), sqlite3_column_int(s, 0));
     }
+    int step = sqlite3_errcode(st->db);
     sqlite3_finalize(s);
     int bad = ferror(f);
+    bad |= fflush(f) != 0;
+    bad |= fsync(fileno(f)) != 0;
     if (fclose(f) != 0 || bad) {
         unlink(tmp);
         return tn_error(ctx, TN_ERR_IO, "cannot write '%s'", tmp);
+    }
+    if (step != SQLITE_DONE && step != SQLITE_OK && step != SQLITE_ROW) {
+        unlink(tmp);
+        return db_error(ctx, st, "cannot read its samples; samples.csv is left as it was");
+    }
+    /* Never fewer rows than the table the user already has, without a word. */
+    long before = csv_rows(ctx, path);
+    if (before > id) {
+        unlink(tmp);
+        return tn_error(ctx, TN_ERR_STORE, "%s holds %ld samples and the store %s only %ld: %s is left as it was",
+                        path, before, st->path, id, path);
     }
     if (rename(tmp, path) != 0) return tn_error(ctx, TN_ERR_IO, "cannot write '%s': %s", path, strerror(errno));
     return 0;
