@@ -120,6 +120,14 @@ static char *read_line(char *str, int num, void *stream) {
         r->status = tn_error(r->ctx, TN_ERR_INTERRUPTED, "%s:%d: interrupted while reading the configuration", r->name, r->line);
         return NULL;
     }
+    /* inih reports a syntax error only after the whole file: stop at the first one instead. */
+    char c0 = str[0];
+    if (c0 != ' ' && c0 != '\t' && c0 != '\r' && c0 != '\n' && c0 != 0 && c0 != '[' && c0 != ';' && c0 != '#' &&
+        !strpbrk(str, "=:") && !(r->line == 1 && (unsigned char)c0 == 0xEF)) {
+        r->status = tn_error(r->ctx, TN_ERR_INVALID, "%s:%d: syntax error: expected '[section]', 'key = value' or a comment",
+                             r->name, r->line);
+        return NULL;
+    }
     if (section_junk(str)) {
         r->status = tn_error(r->ctx, TN_ERR_INVALID, "%s:%d: text after the section's ']': expected '[section]' alone on its line",
                              r->name, r->line);
