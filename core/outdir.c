@@ -12,6 +12,8 @@
 #include <tentacle/fileguard.h>
 #include <tentacle/study.h>
 
+#define TN_MAX_OUTDIR_PATH 480
+
 int tn_write_file_atomic(tn_context *ctx, const char *dir, const char *name, const char *text) {
     char path[2048], tmp[2100];
     snprintf(path, sizeof path, "%s/%s", dir, name);
@@ -101,6 +103,11 @@ static int same_config(const char *a, const char *b, char *diff, size_t size) {
 int tn_outdir_open(const tn_runtime *rt, tn_context *ctx, const char *dir, int resume, int require_new,
                    const tn_output_desc *outputs, int nout, tn_store **st) {
     *st = NULL;
+    /* SQLite's file names (samples.db-wal) are at most 512 bytes: say so before it fails. */
+    if (strlen(dir) > TN_MAX_OUTDIR_PATH)
+        return tn_error(ctx, TN_ERR_INVALID,
+                        "the output folder's path is %zu characters long, more than %d (SQLite's limit for its files): '%.200s...': choose a shorter -o DIR",
+                        strlen(dir), TN_MAX_OUTDIR_PATH, dir);
     struct stat sb;
     if (stat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode))
         return tn_error(ctx, TN_ERR_IO, "output folder '%s' exists and is not a folder", dir);
@@ -109,9 +116,7 @@ int tn_outdir_open(const tn_runtime *rt, tn_context *ctx, const char *dir, int r
     if (access(dir, W_OK) != 0)
         return tn_error(ctx, TN_ERR_IO, "output folder '%s' cannot be written: %s", dir, strerror(errno));
     char path[2048], db[2048];
-    if ((size_t)snprintf(path, sizeof path, "%s/study.ini", dir) >= sizeof path)
-        return tn_error(ctx, TN_ERR_INVALID, "the output folder's path is %zu characters long, more than 1000: '%.200s...'",
-                        strlen(dir), dir);
+    snprintf(path, sizeof path, "%s/study.ini", dir);
     snprintf(db, sizeof db, "%s/samples.db", dir);
     char *now = resolved_ini(rt);
     if (!now) return tn_error(ctx, TN_ERR_NOMEM, "out of memory");

@@ -254,7 +254,27 @@ int tn_store_open(tn_context *ctx, const char *dir, tn_store_mode mode, const tn
         st->dim = st->nout = 0;
     }
     int flags = mode == TN_STORE_READ ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
-    if (sqlite3_open_v2(st->path, &st->db, flags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
+    char name[3200];
+    snprintf(name, sizeof name, "%s", st->path);
+    if (mode == TN_STORE_READ && access(dir, W_OK) != 0) {
+        /* SQLite writes a WAL index next to the store even to read it: in a folder one cannot
+         * write, a store closed cleanly (no samples.db-wal with data) is read as immutable. */
+        char wal[1100];
+        snprintf(wal, sizeof wal, "%s-wal", st->path);
+        if (stat(wal, &sb) == 0 && sb.st_size > 0) {
+            rc = tn_error(ctx, TN_ERR_STORE,
+                          "%s cannot be read: its folder cannot be written and it has results in %s that SQLite must merge; make the folder writable, or copy it",
+                          st->path, wal);
+            goto fail;
+        }
+        size_t k = (size_t)snprintf(name, sizeof name, "file:");
+        for (const char *c = st->path; *c && k + 4 < sizeof name; c++)
+            k += *c == '%' || *c == '?' || *c == '#' ? (size_t)snprintf(name + k, sizeof name - k, "%%%02X", (unsigned char)*c)
+                                                     : (size_t)snprintf(name + k, sizeof name - k, "%c", *c);
+        snprintf(name + k, sizeof name - k, "?immutable=1");
+        flags |= SQLITE_OPEN_URI;
+    }
+    if (sqlite3_open_v2(name, &st->db, flags | SQLITE_OPEN_NOMUTEX, NULL) != SQLITE_OK) {
         rc = tn_error(ctx, TN_ERR_STORE, "%s: cannot open: %s", st->path, st->db ? sqlite3_errmsg(st->db) : "out of memory");
         goto fail;
     }

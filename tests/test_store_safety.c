@@ -240,6 +240,41 @@ START_TEST(full_disk_exits_1) {
 }
 END_TEST
 
+/* 10, 16: a read-only store is found before simulating (exit 1), and fit reads a store in a
+ * folder it cannot write, then fails to write its model with exit 1. Run as another user
+ * (nobody) when the test runs as root, whom permissions do not stop. */
+START_TEST(read_only_store_and_folder) {
+    const char *as = getuid() == 0 ? "runuser -u nobody -- " : "";
+    if (getuid() == 0 && tt_run("runuser -u nobody -- true", NULL, NULL) != 0) return; /* no other user here */
+    const char *dir = fresh("safe_ro");
+    char d[1024], cmd[8192], db[1200], csv[1200], *err = NULL, *out = NULL;
+    snprintf(d, sizeof d, "%s", dir);
+    doe(d);
+    snprintf(db, sizeof db, "%s/samples.db", d);
+    snprintf(csv, sizeof csv, "%s/samples.csv", d);
+    snprintf(cmd, sizeof cmd, "chmod 777 '%s' && chmod 666 '%s' '%s/study.ini' '%s/.lock' && chmod 444 '%s'", d, csv, d, d, db);
+    ck_assert_int_eq(tt_run(cmd, NULL, NULL), 0);
+    char h[80];
+    snprintf(h, sizeof h, "%s", sha(csv, 1));
+    snprintf(cmd, sizeof cmd, "%s%s doe " FX " -o %s", as, TN_TEST_BIN, d);
+    int rc = tt_run(cmd, NULL, &err);
+    if (rc == 126 || rc == 127) { free(err); return; } /* nobody cannot reach the build tree */
+    ck_assert_msg(rc == 1, "%d: %s", rc, err);
+    ck_assert_msg(strstr(err, "/samples.db cannot be written (Permission denied); nothing was simulated"), "%s", err);
+    free(err);
+    ck_assert_str_eq(sha(csv, 1), h);
+    snprintf(cmd, sizeof cmd, "chmod 755 '%s' && chmod 644 '%s'", d, db);
+    ck_assert_int_eq(tt_run(cmd, NULL, NULL), 0);
+    snprintf(cmd, sizeof cmd, "%s%s fit %s --plugin-path %s/faults", as, TN_TEST_BIN, d, TN_TEST_FIXTURE_DIR);
+    rc = tt_run(cmd, &out, &err);
+    ck_assert_msg(rc == 1, "%d: %s", rc, err);
+    ck_assert_msg(strstr(err, "fit: fitting on ") && strstr(err, "surrogate.mlp.model: cannot create a temporary file"),
+                  "%s", err);
+    free(out);
+    free(err);
+}
+END_TEST
+
 /* 10: run exits 1 when its figures cannot be written (DIR/figures a regular file). */
 START_TEST(figures_unwritable_exits_1) {
     const char *dir = fresh("safe_figs");
@@ -293,6 +328,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, second_process_refused);
     tcase_add_test(tc, full_disk_exits_1);
     tcase_add_test(tc, figures_unwritable_exits_1);
+    tcase_add_test(tc, read_only_store_and_folder);
     tcase_add_test(tc, resume_removes_stale_tmp);
     suite_add_tcase(s, tc);
     return s;

@@ -453,11 +453,13 @@ int tn_cmd_fit(int argc, char **argv)
         name = tn_surr_plugin_name(model);
         snprintf(path, sizeof path, "%s/surrogate.%s.model", dir, name);
         rc = tn_surr_save(model, cli.ctx, path);
+        if (rc) status = 1; /* a failure while running, not bad input */
     }
     if (!rc && tn_cli_flag(&cli, "--bench"))
         rc = bench_predict(&cli, model, &ft.predict_s, &ft.predict_cpu_s);
     if (rc) {
-        status = tn_cli_fail(&cli, rc);
+        int code = tn_cli_fail(&cli, rc);
+        status = status ? status : code;
     } else if (cli.json) {
         print_json(name, &d, &m, &ft, d.n - ntest, ntest, folds, path, &rep);
     } else {

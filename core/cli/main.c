@@ -34,11 +34,13 @@ static void usage(FILE *out) {
                  "exit status: 0 success, 1 a failure while running, 2 bad usage or configuration\n");
 }
 
+/* The first SIGINT or SIGTERM sets the flag every phase polls (the command then stops with
+ * exit status 1, keeping what finished); a second one ends the process at once. */
 static void on_signal(int sig) {
-    (void)sig;
     if (tn_interrupted()) {
-        signal(SIGINT, SIG_DFL);
-        signal(SIGTERM, SIG_DFL);
+        signal(sig, SIG_DFL);
+        raise(sig);
+        return;
     }
     tn_set_interrupted(1);
 }
