@@ -227,6 +227,35 @@ START_TEST(second_process_refused) {
 }
 END_TEST
 
+/* 5: two processes started together on a new folder, five times: never exit 2, never a
+ * damaged store; the one that finds the folder held is refused with exit 1 and the PID. */
+START_TEST(two_at_once) {
+    for (int k = 0; k < 5; k++) {
+        const char *dir = fresh("safe_two");
+        char d[1024], cmd[8192], *out = NULL;
+        snprintf(d, sizeof d, "%s", dir);
+        snprintf(cmd, sizeof cmd,
+                 "%s doe " FX " -o %s/o >/dev/null 2>%s/e1 & p1=$!; %s doe " FX " -o %s/o >/dev/null 2>%s/e2 & p2=$!; "
+                 "wait $p1; r1=$?; wait $p2; r2=$?; echo $r1 $r2",
+                 TN_TEST_BIN, d, d, TN_TEST_BIN, d, d);
+        ck_assert_int_eq(tt_run(cmd, &out, NULL), 0);
+        ck_assert_msg(strcmp(out, "0 0\n") == 0 || strcmp(out, "0 1\n") == 0 || strcmp(out, "1 0\n") == 0, "%s", out);
+        if (strcmp(out, "0 0\n") != 0) {
+            char e[1200];
+            snprintf(e, sizeof e, "%s/e%d", d, out[0] == '1' ? 1 : 2);
+            char *text = tt_read_file(e);
+            ck_assert_msg(strstr(text, "/o' is in use by process "), "%s", text);
+            free(text);
+        }
+        free(out);
+        char db[1200];
+        snprintf(db, sizeof db, "%s/o/samples.db", d);
+        integrity_ok(db);
+        ck_assert_int_eq(sql_long(db, "SELECT count(*) FROM samples"), 81);
+    }
+}
+END_TEST
+
 /* 10: a store that cannot grow (a file-size limit stands for a full disk) is a failure while
  * running: exit 1, not 2. */
 START_TEST(full_disk_exits_1) {
@@ -326,6 +355,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, refused_store_keeps_bytes);
     tcase_add_test(tc, empty_store_rebuilt);
     tcase_add_test(tc, second_process_refused);
+    tcase_add_test(tc, two_at_once);
     tcase_add_test(tc, full_disk_exits_1);
     tcase_add_test(tc, figures_unwritable_exits_1);
     tcase_add_test(tc, read_only_store_and_folder);
