@@ -122,6 +122,12 @@ static int fit_and_optimise(study *S, int k, hist_row *h) {
     free(x);
     free(y);
     if (rc) return tn_error_prefix(S->ctx, "iteration %d: fitting the surrogate", k);
+    for (int j = 0; j < S->nobj; j++) {
+        double c;
+        if (tn_surr_constant(S->surr, j, &c))
+            fprintf(stderr, "run: iteration %d: %s is %.10g in all %d samples: the surrogate predicts that constant exactly\n",
+                    k, S->objname[j], c, n);
+    }
     tn_instance *opt;
     if ((rc = tn_runtime_instance(S->rt, S->ctx, TN_KIND_OPTIMIZER, &opt))) return rc;
     double ref[TN_MAX_OUTPUTS] = { 0 };

@@ -20,7 +20,7 @@ struct tn_surr {
     char vname[TN_MAX_DIM][SURR_NAME_MAX];
     int nout;
     char (*oname)[SURR_NAME_MAX]; /* nout names */
-    double *ymean, *ysd;          /* nout each */
+    double *ymean, *ysd;          /* nout each; ysd 0: the output was constant in the fit */
 };
 
 /* --- helpers --- */
@@ -236,9 +236,17 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
             snprintf(s->oname[o], SURR_NAME_MAX, "%s", outnames[o]);
         else
             snprintf(s->oname[o], SURR_NAME_MAX, "y%d", o);
-        double m = 0, q = 0;
-        for (int i = 0; i < n; i++)
+        double m = 0, q = 0, lo = y[o], hi = y[o];
+        for (int i = 0; i < n; i++) {
             m += y[(long)i * nout + o];
+            lo = fmin(lo, y[(long)i * nout + o]);
+            hi = fmax(hi, y[(long)i * nout + o]);
+        }
+        if (lo == hi) { /* constant: predicted exactly, whatever the plugin fits to zeros */
+            s->ymean[o] = lo;
+            s->ysd[o] = 0;
+            continue;
+        }
         m /= n;
         for (int i = 0; i < n; i++) {
             double e = y[(long)i * nout + o] - m;
@@ -262,7 +270,9 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
     for (int i = 0; i < n; i++) {
         tn_space_to_unit(&s->space, x + (long)i * dim, u + (long)i * dim);
         for (int o = 0; o < nout; o++)
-            ys[(long)i * nout + o] = (y[(long)i * nout + o] - s->ymean[o]) / s->ysd[o];
+            ys[(long)i * nout + o] = s->ysd[o] > 0
+                                         ? (y[(long)i * nout + o] - s->ymean[o]) / s->ysd[o]
+                                         : 0.0;
     }
     tn_fit_report rep;
     memset(&rep, 0, sizeof rep);
@@ -279,6 +289,15 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
     if (report)
         *report = rep;
     return 0;
+}
+
+int tn_surr_constant(const tn_surr *s, int o, double *value)
+{
+    if (!s || o < 0 || o >= s->nout || s->ysd[o] != 0)
+        return 0;
+    if (value)
+        *value = s->ymean[o];
+    return 1;
 }
 
 #define SURR_CHUNK 16384
@@ -312,6 +331,15 @@ int tn_surr_predict(const tn_surr *s, tn_context *ctx, int n, const double *x, d
         for (int i = 0; !rc && i < B; i++) {
             for (int o = 0; o < nout; o++) {
                 long k = (long)i * nout + o;
+                if (s->ysd[o] == 0) { /* a constant output */
+                    bm[k] = s->ymean[o];
+                    if (bv)
+                        bv[k] = 0;
+                    if (bg)
+                        for (int d = 0; d < dim; d++)
+                            bg[k * dim + d] = 0;
+                    continue;
+                }
                 bm[k] = s->ymean[o] + s->ysd[o] * bm[k];
                 if (bv)
                     bv[k] *= s->ysd[o] * s->ysd[o];
@@ -488,7 +516,7 @@ static int read_model(const load_src *src, tn_context *ctx, FILE *f, tn_surr **o
         rc = tn_surr_read_word(f, ctx, "output", s->oname[o], SURR_NAME_MAX);
         if (!rc && fscanf(f, "%lf %lf", &s->ymean[o], &s->ysd[o]) != 2)
             rc = tn_error(ctx, TN_ERR_IO, "truncated: the scaling of output %s", s->oname[o]);
-        if (!rc && (!isfinite(s->ymean[o]) || !(s->ysd[o] > 0) || !isfinite(s->ysd[o])))
+        if (!rc && (!isfinite(s->ymean[o]) || !(s->ysd[o] >= 0) || !isfinite(s->ysd[o])))
             rc = tn_error(ctx, TN_ERR_IO, "output %s has the scaling %g, %g", s->oname[o],
                           s->ymean[o], s->ysd[o]);
     }

@@ -24,9 +24,9 @@ static const char *const fit_usage =
     "  DIR/study.ini as the configuration; measures R^2, RMSE and max |error| per output on a\n"
     "  seeded held-out tenth (the model written, DIR/surrogate.<plugin>.model, is the one\n"
     "  measured, fitted on the other nine tenths) or, with --folds K, by K-fold cross-validation\n"
-    "  (means over the folds; the model written is then fitted on all samples). --targets: the\n"
-    "  outputs to fit (default: the model's objectives). --bench: also times predicting 100,000\n"
-    "  points.";
+    "  (R^2, RMSE and the maximum over the pooled out-of-fold predictions, K <= the samples;\n"
+    "  the model written is then fitted on all samples). --targets: the outputs to fit, each\n"
+    "  once (default: the model's objectives). --bench: also times predicting 100,000 points.";
 
 #define FIT_MAX_OUT 16
 
@@ -61,6 +61,10 @@ static int select_outputs(tn_cli *cli, const tn_samples *smp, const char *list, 
             if (j < 0)
                 return tn_error(cli->ctx, TN_ERR_INVALID, "--targets: the store has no output "
                                 "'%s'", tok);
+            for (int q = 0; q < *nsel; q++)
+                if (col[q] == j)
+                    return tn_error(cli->ctx, TN_ERR_INVALID, "--targets: '%s' is listed twice",
+                                    tok);
             if (*nsel == FIT_MAX_OUT)
                 return tn_error(cli->ctx, TN_ERR_INVALID, "--targets: at most %d", FIT_MAX_OUT);
             col[(*nsel)++] = j;
@@ -183,18 +187,18 @@ static void take_surrogate_sets(tn_cli *cli, fit_data *d)
     d->kv[2 * k] = NULL;
 }
 
-/* Fits on the rows of perm outside [t0, t1) and measures on those inside. */
+/* Fits on the rows of perm outside [t0, t1) and predicts those inside, into pred (n x nout,
+ * row i holding the prediction of sample perm[i]). */
 static int fit_fold(tn_cli *cli, const fit_data *d, const int *perm, int t0, int t1,
-                    uint64_t seed, tn_surr **out, fit_metrics *m, double *train_s,
+                    uint64_t seed, tn_surr **out, double *pred, double *train_s,
                     double *train_cpu, tn_fit_report *rep)
 {
     const int n = d->n, dim = d->dim, nout = d->nout, ntest = t1 - t0, ntrain = n - ntest;
     double *xt = malloc(sizeof(double) * (size_t)ntrain * dim);
     double *yt = malloc(sizeof(double) * (size_t)ntrain * nout);
     double *xv = malloc(sizeof(double) * (size_t)(ntest ? ntest : 1) * dim);
-    double *pv = malloc(sizeof(double) * (size_t)(ntest ? ntest : 1) * nout);
     int rc = 0;
-    if (!xt || !yt || !xv || !pv)
+    if (!xt || !yt || !xv)
         rc = tn_error(cli->ctx, TN_ERR_NOMEM, "no memory");
     for (int i = 0, a = 0, b = 0; !rc && i < n; i++) {
         int r = perm[i];
@@ -214,13 +218,31 @@ static int fit_fold(tn_cli *cli, const fit_data *d, const int *perm, int t0, int
     *train_s = tn_now() - t;
     *train_cpu = cpu_now() - c;
     if (!rc && ntest > 0)
-        rc = tn_surr_predict(s, cli->ctx, ntest, xv, pv, NULL, NULL);
-    for (int o = 0; !rc && ntest > 0 && o < nout; o++) {
+        rc = tn_surr_predict(s, cli->ctx, ntest, xv, pred + (long)t0 * nout, NULL, NULL);
+    free(xt);
+    free(yt);
+    free(xv);
+    if (rc) {
+        tn_surr_free(s);
+        return rc;
+    }
+    *out = s;
+    return 0;
+}
+
+/* R^2, RMSE and max |error| of each output, computed once over the held-out rows [t0, t1) of
+ * perm (pred in perm's order): R^2 is NaN when the measured values do not vary. */
+static void measure(const fit_data *d, const int *perm, int t0, int t1, const double *pred,
+                    fit_metrics *m)
+{
+    const int nout = d->nout, ntest = t1 - t0;
+    for (int o = 0; o < nout && ntest > 0; o++) {
         double mean = 0, sst = 0, sse = 0, mx = 0;
-        for (int i = 0; i < ntest; i++)
-            mean += d->y[(long)perm[t0 + i] * nout + o] / ntest;
-        for (int i = 0; i < ntest; i++) {
-            double yv = d->y[(long)perm[t0 + i] * nout + o], e = pv[(long)i * nout + o] - yv;
+        for (int i = t0; i < t1; i++)
+            mean += d->y[(long)perm[i] * nout + o];
+        mean /= ntest;
+        for (int i = t0; i < t1; i++) {
+            double yv = d->y[(long)perm[i] * nout + o], e = pred[(long)i * nout + o] - yv;
             sst += (yv - mean) * (yv - mean);
             sse += e * e;
             if (fabs(e) > mx)
@@ -230,16 +252,6 @@ static int fit_fold(tn_cli *cli, const fit_data *d, const int *perm, int t0, int
         m->rmse[o] = sqrt(sse / ntest);
         m->maxerr[o] = mx;
     }
-    free(xt);
-    free(yt);
-    free(xv);
-    free(pv);
-    if (rc) {
-        tn_surr_free(s);
-        return rc;
-    }
-    *out = s;
-    return 0;
 }
 
 /* Times predicting 100,000 uniform points of the box (means only). */
@@ -275,7 +287,7 @@ typedef struct fit_times {
 
 static void print_json(const char *name, const fit_data *d, const fit_metrics *m,
                        const fit_times *ft, int ntrain, int ntest, int folds, const char *model,
-                       const tn_fit_report *rep)
+                       const tn_fit_report *rep, const tn_surr *s)
 {
     json_t *root = json_object(), *outs = json_object();
     json_object_set_new(root, "surrogate", json_string(name));
@@ -286,6 +298,9 @@ static void print_json(const char *name, const fit_data *d, const fit_metrics *m
         json_object_set_new(e, "r2", isfinite(m->r2[o]) ? json_real(m->r2[o]) : json_null());
         json_object_set_new(e, "rmse", json_real(m->rmse[o]));
         json_object_set_new(e, "max_error", json_real(m->maxerr[o]));
+        double c;
+        if (tn_surr_constant(s, o, &c))
+            json_object_set_new(e, "constant", json_real(c));
         json_object_set_new(outs, d->names[o], e);
     }
     json_object_set_new(root, "outputs", outs);
@@ -309,10 +324,11 @@ static void print_json(const char *name, const fit_data *d, const fit_metrics *m
 
 static void print_text(const char *name, const fit_data *d, const fit_metrics *m,
                        const fit_times *ft, int ntrain, int ntest, int folds, const char *model,
-                       const tn_fit_report *rep)
+                       const tn_fit_report *rep, const tn_surr *s)
 {
     if (folds > 1)
-        printf("surrogate %s: %d samples, %d-fold cross-validation (means over the folds), "
+        printf("surrogate %s: %d samples, %d-fold cross-validation (metrics over the pooled "
+               "out-of-fold predictions), "
                "%.2f s of training per fold (%.2f s CPU)\n", name, d->n, folds, ft->train_s,
                ft->train_cpu_s);
     else
@@ -325,9 +341,23 @@ static void print_text(const char *name, const fit_data *d, const fit_metrics *m
         printf("  %d likelihood evaluations, log-likelihood %.6g\n", rep->epochs,
                rep->log_likelihood);
     printf("  %-16s %10s %12s %12s\n", "output", "R^2", "RMSE", "max|error|");
-    for (int o = 0; o < d->nout; o++)
-        printf("  %-16s %10.5f %12.5g %12.5g\n", d->names[o], m->r2[o], m->rmse[o],
-               m->maxerr[o]);
+    for (int o = 0; o < d->nout; o++) {
+        char r2[32];
+        if (isfinite(m->r2[o]))
+            snprintf(r2, sizeof r2, "%10.5f", m->r2[o]);
+        else
+            snprintf(r2, sizeof r2, "%10s", "-");
+        printf("  %-16s %s %12.5g %12.5g\n", d->names[o], r2, m->rmse[o], m->maxerr[o]);
+    }
+    for (int o = 0; o < d->nout; o++) {
+        double c;
+        if (tn_surr_constant(s, o, &c))
+            printf("  %s is %.10g in every sample: the model predicts that constant exactly "
+                   "(R^2 undefined)\n", d->names[o], c);
+        else if (!isfinite(m->r2[o]))
+            printf("  %s does not vary over the held-out samples: R^2 undefined\n",
+                   d->names[o]);
+    }
     if (ft->predict_s >= 0)
         printf("  predicting 100,000 points: %.4f s (%.4f s CPU)\n", ft->predict_s,
                ft->predict_cpu_s);
@@ -390,8 +420,8 @@ int tn_cmd_fit(int argc, char **argv)
     if (!rc)
         rc = read_data(&cli, dir, tn_cli_flag(&cli, "--targets"), &d, &smp);
     if (!rc && folds > d.n)
-        rc = tn_error(cli.ctx, TN_ERR_INVALID, "--folds %d: more folds than the %d samples",
-                      folds, d.n);
+        rc = tn_error(cli.ctx, TN_ERR_INVALID, "--folds %d: more folds than the %d successful "
+                      "samples: a fold would hold out no sample", folds, d.n);
     if (!rc && !(perm = malloc(sizeof(int) * (size_t)d.n)))
         rc = tn_error(cli.ctx, TN_ERR_NOMEM, "no memory");
     const uint64_t seed = (uint64_t)tn_runtime_study(cli.rt)->seed;
@@ -415,39 +445,41 @@ int tn_cmd_fit(int argc, char **argv)
     fit_times ft = { 0, 0, -1, -1 };
     int ntest = 0;
     const char *name = NULL;
+    double *pred = NULL;
+    if (!rc && !(pred = calloc((size_t)d.n * (size_t)d.nout, sizeof(double))))
+        rc = tn_error(cli.ctx, TN_ERR_NOMEM, "no memory");
     if (!rc && !folds) {
         ntest = d.n / 10;
         if (!cli.quiet && !cli.json)
             fprintf(stderr, "fit: fitting on %d samples...\n", d.n - ntest);
-        rc = fit_fold(&cli, &d, perm, 0, ntest, seed, &model, &m, &ft.train_s, &ft.train_cpu_s,
-                      &rep);
+        rc = fit_fold(&cli, &d, perm, 0, ntest, seed, &model, pred, &ft.train_s,
+                      &ft.train_cpu_s, &rep);
+        if (!rc)
+            measure(&d, perm, 0, ntest, pred, &m);
     } else if (!rc) {
-        fit_metrics fm;
+        /* every sample is held out once; the metrics are computed once over all of them */
         for (int f = 0; !rc && f < folds; f++) {
             int t0 = (int)((long)f * d.n / folds), t1 = (int)((long)(f + 1) * d.n / folds);
             double ts = 0, tc = 0;
             tn_surr *s = NULL;
             if (!cli.quiet && !cli.json)
                 fprintf(stderr, "fit: fold %d of %d...\n", f + 1, folds);
-            rc = fit_fold(&cli, &d, perm, t0, t1, seed, &s, &fm, &ts, &tc, &rep);
+            rc = fit_fold(&cli, &d, perm, t0, t1, seed, &s, pred, &ts, &tc, &rep);
             tn_surr_free(s);
             ft.train_s += ts / folds;
             ft.train_cpu_s += tc / folds;
-            for (int o = 0; !rc && o < d.nout; o++) {
-                m.r2[o] += fm.r2[o] / folds;
-                m.rmse[o] += fm.rmse[o] / folds;
-                m.maxerr[o] += fm.maxerr[o] / folds;
-            }
         }
+        if (!rc)
+            measure(&d, perm, 0, d.n, pred, &m);
         if (!rc) {
             double ts = 0, tc = 0;
-            fit_metrics unused;
             if (!cli.quiet && !cli.json)
                 fprintf(stderr, "fit: the final model on all %d samples...\n", d.n);
-            rc = fit_fold(&cli, &d, perm, 0, 0, seed, &model, &unused, &ts, &tc, &rep);
+            rc = fit_fold(&cli, &d, perm, 0, 0, seed, &model, pred, &ts, &tc, &rep);
         }
         ntest = d.n / folds;
     }
+    free(pred);
     char path[4200];
     if (!rc) {
         name = tn_surr_plugin_name(model);
@@ -459,9 +491,9 @@ int tn_cmd_fit(int argc, char **argv)
     if (rc) {
         status = tn_cli_fail(&cli, rc);
     } else if (cli.json) {
-        print_json(name, &d, &m, &ft, d.n - ntest, ntest, folds, path, &rep);
+        print_json(name, &d, &m, &ft, d.n - ntest, ntest, folds, path, &rep, model);
     } else {
-        print_text(name, &d, &m, &ft, d.n - ntest, ntest, folds, path, &rep);
+        print_text(name, &d, &m, &ft, d.n - ntest, ntest, folds, path, &rep, model);
     }
     tn_surr_free(model);
     free(perm);

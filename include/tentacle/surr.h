@@ -73,6 +73,11 @@ TN_API int tn_surr_load(const tn_runtime *rt, tn_context *ctx, const char *path,
 TN_API int tn_surr_load_registry(const tn_registry *reg, tn_context *ctx, const char *path,
                                  const char *plugin, tn_surr **out);
 
+/** 1 when output o had one value in every sample of the last fit (or of the model file): the
+ * surrogate then predicts that value (stored in *value unless NULL) exactly, with zero variance
+ * and gradient; else 0. */
+TN_API int tn_surr_constant(const tn_surr *s, int o, double *value);
+
 /** The plugin's name ("mlp", "gp"). */
 TN_API const char *tn_surr_plugin_name(const tn_surr *s);
 
