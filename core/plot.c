@@ -176,6 +176,21 @@ static void free_data(plot_data *d) {
 
 /* ---- drawing helpers ---- */
 
+/* Widens [*lo, *hi] about its middle when it is too narrow for ticks: a span below 1e-9 of its
+ * magnitude (a range one ulp wide, or none) would give a tick step PLplot cannot step by. */
+static void ensure_span(double *lo, double *hi) {
+    double a = *lo, b = *hi;
+    if (!isfinite(a) || !isfinite(b)) {
+        *lo = 0;
+        *hi = 1;
+        return;
+    }
+    if (b - a > 1e-9 * fmax(fabs(a), fabs(b))) return;
+    double mid = 0.5 * a + 0.5 * b, w = fabs(mid) > 0 ? 0.1 * fabs(mid) : 1;
+    *lo = mid - w;
+    *hi = mid + w;
+}
+
 /* The padded range of the finite values of x (log10 of the positive ones when logscale), or
  * 0..1 when there is none; returns the number of values counted. */
 static int range_of(int n, const double *x, int logscale, double *lo, double *hi) {
@@ -193,7 +208,7 @@ static int range_of(int n, const double *x, int logscale, double *lo, double *hi
         a = 0;
         b = 1;
     }
-    if (b - a < 1e-12 * (fabs(a) + fabs(b)) || b == a) {
+    if (b - a <= 1e-9 * fmax(fabs(a), fabs(b))) {
         double w = logscale ? 0.5 : (fabs(a) > 0 ? 0.1 * fabs(a) : 1);
         a -= w;
         b += w;
@@ -232,6 +247,8 @@ static void snap_decades(double *lo, double *hi) {
  * grid, box and labels. */
 static void frame(const double *vp, double x0, double x1, double y0, double y1, int logy,
                   const char *xl, const char *yl, const char *title) {
+    ensure_span(&x0, &x1);
+    ensure_span(&y0, &y1);
     plvpor(vp[0], vp[1], vp[2], vp[3]);
     plwind(x0, x1, y0, y1);
     double xt = nice_step(x1 - x0, 4), yt = logy ? 0 : nice_step(y1 - y0, 5);
@@ -514,13 +531,16 @@ done:
     free(pw);
 }
 
-/* The configured bounds of a design variable, padded, when [design] gives them. */
+/* The configured bounds of a design variable, padded (and widened when too narrow for ticks),
+ * when [design] gives them. */
 static int bounds_of(const plot_data *d, const char *name, double *x0, double *x1) {
     for (int k = 0; k < d->nv; k++)
         if (strcmp(d->front.names[d->f_var[k]], name) == 0 && isfinite(d->lo[k])) {
-            double p = 0.04 * (d->hi[k] - d->lo[k]);
-            *x0 = d->lo[k] - p;
-            *x1 = d->hi[k] + p;
+            double lo = d->lo[k], hi = d->hi[k];
+            ensure_span(&lo, &hi);
+            double p = 0.04 * (hi - lo);
+            *x0 = lo - p;
+            *x1 = hi + p;
             return 1;
         }
     return 0;

@@ -314,7 +314,8 @@ static int table4(tn_context *ctx, FILE *f, const rep_summary *s, int flags) {
 }
 
 static const char *history_format(const char *name) {
-    if (!strcmp(name, "iteration") || !strcmp(name, "samples") || !strcmp(name, "epochs"))
+    if (!strcmp(name, "iteration") || !strcmp(name, "samples") || !strcmp(name, "epochs") ||
+        !strcmp(name, "new_designs"))
         return "%.0f";
     if (!strcmp(name, "hv_mW")) return "%.4f";
     if (!strcmp(name, "delta_hv_mW")) return "%.4g";

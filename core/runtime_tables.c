@@ -30,5 +30,7 @@ const tn_option tn_active_table[] = {
                    "factor from the product of the objectives' units to mW (mN x cm/s x 0.01 = mW)"),
     TN_OPT_INT_(tn_active_opts, sweep_points, "sweep_points", "61", 2, 100000,
                 "points per variable in the one-at-a-time sweeps of the surrogate (figure 7)"),
+    TN_OPT_BOOL_(tn_active_opts, redraw_stored, "redraw_stored", "false",
+                 "redraw (up to 100 times) each perturbation of a batch that falls on a stored design or repeats one of the batch"),
     TN_OPT_END
 };

@@ -32,11 +32,13 @@ static char *history_text(const study *S, int prec) {
     size_t cap = 200 + (size_t)S->niter * 300, len = 0;
     char *buf = malloc(cap);
     if (!buf) return NULL;
-    len += (size_t)snprintf(buf, cap, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,epochs,wall_s\n");
+    len += (size_t)snprintf(buf, cap, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,epochs,wall_s,new_designs\n");
     for (int i = 0; i < S->niter; i++) {
         const hist_row *h = &S->hist[i];
-        len += (size_t)snprintf(buf + len, cap - len, "%d,%d,%.*g,%.*g,%.*g,%.*g,%d,%.4f\n", h->iteration, h->samples,
-                                prec, h->hv, prec, h->delta, prec, h->train_loss, prec, h->val_loss, h->epochs, h->wall_s);
+        char added[16] = "";
+        if (h->added >= 0) snprintf(added, sizeof added, "%d", h->added);
+        len += (size_t)snprintf(buf + len, cap - len, "%d,%d,%.*g,%.*g,%.*g,%.*g,%d,%.4f,%s\n", h->iteration, h->samples,
+                                prec, h->hv, prec, h->delta, prec, h->train_loss, prec, h->val_loss, h->epochs, h->wall_s, added);
     }
     return buf;
 }
@@ -65,9 +67,13 @@ static int read_history(study *S) {
                 S->hist = realloc(S->hist, (size_t)S->caphist * sizeof *S->hist);
             }
             hist_row *h = &S->hist[S->niter];
-            if (sscanf(line, "%d,%d,%lf,%lf,%lf,%lf,%d,%lf", &h->iteration, &h->samples, &h->hv, &h->delta,
-                       &h->train_loss, &h->val_loss, &h->epochs, &h->wall_s) == 8)
+            int used = 0;
+            if (sscanf(line, "%d,%d,%lf,%lf,%lf,%lf,%d,%lf%n", &h->iteration, &h->samples, &h->hv, &h->delta,
+                       &h->train_loss, &h->val_loss, &h->epochs, &h->wall_s, &used) == 8) {
+                /* new_designs: empty for an iteration without a batch (and in older stores) */
+                if (sscanf(line + used, ",%d", &h->added) != 1) h->added = -1;
                 S->niter++;
+            }
         }
     }
     free(buf);
@@ -94,6 +100,43 @@ static int training_set(study *S, int k, double **x, double **y, int *n) {
         m++;
     }
     *n = m;
+    tn_samples_free(&all);
+    return 0;
+}
+
+/* [active] redraw_stored: redraws (up to REDRAW_TRIES times, from the same stream) each design of
+ * the batch that the store already holds or that an earlier design of the batch repeats. */
+#define REDRAW_TRIES 100
+static void redraw_stored(study *S, int k, double *batch, const int *from, gsl_rng *rng) {
+    const int dim = S->sp->dim;
+    long redrawn = 0, kept = 0;
+    for (int b = 0; b < S->ao->batch; b++) {
+        double *x = batch + (size_t)b * dim;
+        for (int t = 0;; t++) {
+            tn_sim_result r;
+            int dup = tn_store_lookup(S->st, x, &r);
+            for (int e = 0; !dup && e < b; e++) dup = memcmp(batch + (size_t)e * dim, x, (size_t)dim * sizeof *x) == 0;
+            if (!dup) break;
+            if (t == REDRAW_TRIES) {
+                kept++;
+                break;
+            }
+            if (t == 0) redrawn++;
+            tn_study_perturb(S->sp, S->front.x + (size_t)from[b] * dim, S->ao->sigma.v, rng, x);
+        }
+    }
+    if (redrawn)
+        fprintf(stderr, "run: iteration %d: redrew %ld designs of the batch that were already stored (%ld still were after %d tries)\n", k,
+                redrawn, kept, REDRAW_TRIES);
+}
+
+/* The designs the store holds from iteration k's batch: those it did not hold before. */
+static int count_added(study *S, int k, int *added) {
+    tn_samples all;
+    int rc = tn_store_read(S->st, S->ctx, &all);
+    if (rc) return rc;
+    *added = 0;
+    for (int i = 0; i < all.n; i++) *added += all.iteration[i] == k;
     tn_samples_free(&all);
     return 0;
 }
@@ -145,6 +188,9 @@ static int fit_and_optimise(study *S, int k, hist_row *h) {
     h->iteration = k;
     h->samples = n;
     h->hv = tn_pareto_hv(S->front.n, S->nobj, S->front.f, ref) * S->ao->hv_scale;
+    if (!isfinite(h->hv))
+        return tn_error(S->ctx, TN_ERR_SOLVER, "iteration %d: the hypervolume is %g mW, not a finite figure (active.hv_scale = %g)",
+                        k, h->hv, S->ao->hv_scale);
     h->delta = S->niter ? fabs(h->hv - S->hist[S->niter - 1].hv) : NAN;
     h->train_loss = rep.final_train_loss;
     h->val_loss = rep.final_val_loss;
@@ -171,13 +217,19 @@ static int run_loop(study *S, int resume) {
             S->hist = realloc(S->hist, (size_t)S->caphist * sizeof *S->hist);
         }
         S->hist[S->niter++] = h;
+        S->hist[S->niter - 1].added = -1;
         double hv[1024];
+        int added[1024];
         int nh = S->niter < 1024 ? S->niter : 1024;
-        for (int i = 0; i < nh; i++) hv[i] = S->hist[S->niter - nh + i].hv;
+        for (int i = 0; i < nh; i++) {
+            hv[i] = S->hist[S->niter - nh + i].hv;
+            added[i] = S->hist[S->niter - nh + i].added;
+        }
         int stop = 0;
-        if (tn_study_should_stop(nh, hv, ao->hv_tolerance, ao->patience)) {
+        if (tn_study_stalled(nh, hv, added, ao->hv_tolerance, ao->patience)) {
             snprintf(S->stop_reason, sizeof S->stop_reason,
-                     "the hypervolume changed by less than %g mW for %d consecutive iterations", ao->hv_tolerance, ao->patience);
+                     "the hypervolume changed by less than %g mW, or the batch before brought no new design, for %d consecutive "
+                     "iterations", ao->hv_tolerance, ao->patience);
             stop = 1;
         } else if (k >= ao->max_iterations) {
             snprintf(S->stop_reason, sizeof S->stop_reason, "max_iterations (%d) reached", ao->max_iterations);
@@ -188,20 +240,31 @@ static int run_loop(study *S, int resume) {
         if (!stop) {
             batch = malloc((size_t)ao->batch * S->sp->dim * sizeof *batch);
             gsl_rng *rng = tn_rng_new(S->ctx, "perturb", (uint64_t)k);
-            rc = tn_study_select(S->sp, S->front.n, S->front.x, S->front.f, S->nobj, ao->batch, ao->sigma.v, rng, batch);
-            gsl_rng_free(rng);
+            int *from = malloc((size_t)ao->batch * sizeof *from);
+            rc = !batch || !from ? TN_ERR_NOMEM
+                                 : tn_study_select_from(S->sp, S->front.n, S->front.x, S->front.f, S->nobj, ao->batch, ao->sigma.v,
+                                                        rng, batch, from);
             if (rc) rc = tn_error(S->ctx, rc, "iteration %d: choosing the batch from a front of %d points", k, S->front.n);
+            if (!rc && ao->redraw_stored) redraw_stored(S, k, batch, from, rng);
+            free(from);
+            gsl_rng_free(rng);
             if (!rc) rc = tn_evaluate(S->ev, S->ctx, S->st, ao->batch, batch, k, NULL, NULL, &es);
             free(batch);
+            if (!rc) rc = count_added(S, k, &S->hist[S->niter - 1].added);
             if (rc) return rc;
             S->hist[S->niter - 1].wall_s += es.wall_s;
+        }
+        char news[48] = "";
+        if (!stop) {
+            int a = S->hist[S->niter - 1].added;
+            snprintf(news, sizeof news, " | %3d new design%s", a, a == 1 ? "" : "s");
         }
         char clock[32], d[32];
         fmt_clock(tn_now() - S->t0, clock, sizeof clock);
         if (isnan(h.delta)) snprintf(d, sizeof d, "%s", "-");
         else snprintf(d, sizeof d, "%.4g", h.delta);
-        fprintf(stderr, "iter %3d | %5d samples | hv %.5g mW | dHV %s mW | train %.3g val %.3g | %4d epochs | front %3d | %5.1f s | %s\n",
-                k, h.samples, h.hv, d, h.train_loss, h.val_loss, h.epochs, S->front.n, S->hist[S->niter - 1].wall_s, clock);
+        fprintf(stderr, "iter %3d | %5d samples | hv %.5g mW | dHV %s mW | train %.3g val %.3g | %4d epochs | front %3d%s | %5.1f s | %s\n",
+                k, h.samples, h.hv, d, h.train_loss, h.val_loss, h.epochs, S->front.n, news, S->hist[S->niter - 1].wall_s, clock);
         if ((rc = write_history(S))) return rc;
         if (stop) return tn_store_meta_set(S->st, S->ctx, "stopped", "1");
         if (tn_interrupted()) return tn_error(S->ctx, TN_ERR_INTERRUPTED, "interrupted after iteration %d", k);
@@ -241,9 +304,9 @@ int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int res
                 es.total, es.simulated, es.cached, es.failed, es.wall_s);
     if (!rc) rc = run_loop(&S, resume);
     if (!rc) rc = tn_study_finish(&S);
-    if (S.st && !rc && tn_store_print_failures(S.st, stderr, "run: "))
+    if (S.st && (!rc || rc == TN_ERR_SOLVER) && tn_store_print_failures(S.st, stderr, "run: "))
         fprintf(stderr, "run: failed simulations are stored with their reasons (samples.csv) and kept out of every fit\n");
-    if (S.st && (!rc || rc == TN_ERR_INTERRUPTED)) {
+    if (S.st && (!rc || rc == TN_ERR_INTERRUPTED || rc == TN_ERR_SOLVER)) {
         char csv[2048];
         snprintf(csv, sizeof csv, "%s/samples.csv", dir);
         int erc = tn_store_export_csv(S.st, ctx, csv);

@@ -145,6 +145,9 @@ int tn_study_finish(study *S) {
             }
         }
         if (ok) nstat++;
+        if (!isfinite(power * S->ao->hv_scale))
+            rc = tn_error(S->ctx, TN_ERR_SOLVER, "pareto.csv: the power of front design %d is %g mW, not a finite figure (active.hv_scale = %g)",
+                          r + 1, power * S->ao->hv_scale, S->ao->hv_scale);
         sb_printf(&b, "%.10g\n", power * S->ao->hv_scale);
     }
     if (!rc) rc = tn_write_file_atomic(S->ctx, S->dir, "pareto.csv", b.s);
@@ -190,7 +193,7 @@ int tn_study_finish(study *S) {
     }
     json_object_set_new(root, "samples", json_integer(nsamples));
     json_object_set_new(root, "failed", json_integer(nfailed));
-    json_object_set_new(root, "hv_mW", json_real(S->niter ? S->hist[S->niter - 1].hv : NAN));
+    json_object_set_new(root, "hv_mW", S->niter ? json_real(S->hist[S->niter - 1].hv) : json_null());
     json_object_set_new(root, "stop_reason", json_string(S->stop_reason[0] ? S->stop_reason : "resumed after the stop"));
     json_object_set_new(root, "surrogate", json_string(tn_surr_plugin_name(S->surr)));
     json_object_set_new(root, "seed", json_integer(tn_runtime_study(S->rt)->seed));
@@ -237,6 +240,9 @@ int tn_study_finish(study *S) {
         snprintf(path, sizeof path, "%s/surrogate.model", S->dir);
         rc = tn_surr_save(S->surr, S->ctx, path);
     }
+    if (!rc && nv + polished > 0 && es.failed == nv + polished)
+        rc = tn_error(S->ctx, TN_ERR_SOLVER, "all %d verification simulations failed: no simulated design to stand on "
+                      "(the files are written, summary.json has no best design)", nv + polished);
     json_decref(root);
     free(sx);
     free(sy);

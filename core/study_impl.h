@@ -12,6 +12,7 @@ typedef struct hist_row {
     double hv, delta, train_loss, val_loss;
     int epochs;
     double wall_s;
+    int added;                        /* designs new to the store in this iteration's batch; -1: no batch */
 } hist_row;
 
 typedef struct study {

@@ -52,6 +52,11 @@ int tn_cmd_doe(int argc, char **argv) {
                tn_evaluator_threads(ev) > 1 ? "s" : "", tn_mpi_size(), tn_mpi_size() > 1 ? "s" : "", dir);
         if (s.failed && tn_store_print_failures(st, stdout, "doe: "))
             printf("doe: the reasons of every failure are in %s/samples.csv (status, message); failed designs are kept out of every fit\n", dir);
+        if (s.total > 0 && s.failed == s.total) {
+            fflush(stdout);
+            fprintf(stderr, "tentacle: doe: all %ld simulations failed: no successful sample to stand on\n", s.total);
+            status = 1;
+        }
     }
     free(x);
     tn_store_close(st);

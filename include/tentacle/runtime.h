@@ -45,6 +45,7 @@ typedef struct tn_active_opts {
     int polish;           /* polish the two ends with the nlopt optimizer */
     double hv_scale;      /* from the product of the objectives' units to mW */
     int sweep_points;     /* points per variable in the one-at-a-time sweeps (figure 7) */
+    int redraw_stored;    /* redraw the batch's perturbations that fall on stored designs */
 } tn_active_opts;
 
 typedef struct tn_runtime_args {
