@@ -1,8 +1,8 @@
 /* Degenerate studies (issue 21): design ranges one ulp wide drawn without a hang, an infinite
  * hypervolume refused by name, studies in which every simulation failed exiting 1, batches
  * that bring no new design counted and stopping the study, K-fold metrics on the pooled
- * out-of-fold predictions, a constant output predicted exactly, a target listed twice refused;
- * and a sweep of the studies' files and logs for NaN or infinite figures. */
+ * out-of-fold predictions, a constant output predicted exactly, a target listed twice refused,
+ * an absurd length refused with its value, bench optimizers refusing -c and --set; and a sweep of the studies' files and logs for NaN or infinite figures. */
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
 #include <stdio.h>
@@ -214,7 +214,8 @@ START_TEST(nothing_new) {
     ck_assert_str_eq(json_string_value(json_object_get(s, "stop_reason")),
                      "the hypervolume changed by less than 0.01 mW, or the batch before brought no new design, for 2 "
                      "consecutive iterations");
-    ck_assert_int_eq(json_integer_value(json_object_get(s, "samples")), 16 + 22);
+    /* the DoE and the verification's 21 new designs: no batch added any */
+    ck_assert_int_eq(json_integer_value(json_object_get(s, "samples")), 37);
     json_decref(s);
     free(err);
 }
@@ -331,6 +332,39 @@ START_TEST(constant_output) {
 }
 END_TEST
 
+/* Item 3: l = 1e9 reported "no memory for 1345294336 segments" (an int overflow). */
+START_TEST(absurd_length) {
+    static const char *const models[2] = { "tentacle", "tentacle-legacy" };
+    for (int i = 0; i < 2; i++) {
+        char cmd[2048], *out = NULL, *err = NULL, want[512];
+        snprintf(cmd, sizeof cmd, BIN " simulate --set model.plugin=%s --set design.l=\"0.1 1e308\" --set model.t_end=1 "
+                 "l=1e9 c=0.5 f=1 A=50", models[i]);
+        ck_assert_int_eq(tt_run(cmd, &out, &err), 1);
+        snprintf(want, sizeof want, "tentacle: simulate: the simulation failed (invalid): %s: length l = 1e+09 m in segments "
+                 "of 0.025 m makes 4e+10 segments, at most 100000", models[i]);
+        ck_assert_str_eq(last_line(err), want);
+        free(out);
+        free(err);
+    }
+}
+END_TEST
+
+/* Item 12: bench optimizers took -c and --set and ignored them. */
+START_TEST(bench_refuses_config) {
+    char *out = NULL, *err = NULL;
+    ck_assert_int_eq(tt_run(BIN " bench optimizers -c /nonexistent.ini --csv /nonexistent/x.csv", &out, &err), 2);
+    ck_assert_ptr_nonnull(strstr(err, "tentacle: bench optimizers: -c does not apply: the benchmark runs each optimizer at "
+                                      "fixed settings on the test problems\n"));
+    free(out);
+    free(err);
+    ck_assert_int_eq(tt_run(BIN " bench optimizers --set optimizer.population=4", &out, &err), 2);
+    ck_assert_ptr_nonnull(strstr(err, "tentacle: bench optimizers: --set does not apply"));
+    ck_assert_ptr_null(strstr(out, "optimizer"));
+    free(out);
+    free(err);
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("degenerate");
     TCase *tc = tcase_create("degenerate");
@@ -343,6 +377,8 @@ static Suite *suite(void) {
     tcase_add_test(tc, kfold_pooled);
     tcase_add_test(tc, targets_twice);
     tcase_add_test(tc, constant_output);
+    tcase_add_test(tc, absurd_length);
+    tcase_add_test(tc, bench_refuses_config);
     suite_add_tcase(s, tc);
     return s;
 }

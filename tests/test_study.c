@@ -32,6 +32,16 @@ START_TEST(stopping_rule) {
     ck_assert_int_eq(tn_study_should_stop(4, edge, 0.5000001, 3), 1);
     /* Not enough iterations yet: never stops. */
     ck_assert_int_eq(tn_study_should_stop(3, edge, 10, 3), 0);
+    /* A batch with no new design makes the next iteration count as no progress, whatever its
+     * change; an unknown count (-1) does not. */
+    const double swing[] = { 30, 23, 228, 100, 444 };
+    const int none[] = { 0, 0, 0, 0, -1 }, some[] = { 0, 5, 0, 0, -1 }, unknown[] = { -1, -1, -1, -1, -1 };
+    ck_assert_int_eq(tn_study_stalled(5, swing, NULL, 0.01, 3), 0);
+    ck_assert_int_eq(tn_study_stalled(5, swing, none, 0.01, 3), 1);
+    ck_assert_int_eq(tn_study_stalled(3, swing, none, 0.01, 2), 1);
+    ck_assert_int_eq(tn_study_stalled(5, swing, some, 0.01, 3), 0);
+    ck_assert_int_eq(tn_study_stalled(5, swing, unknown, 0.01, 3), 0);
+    ck_assert_int_eq(tn_study_stalled(4, edge, none, 0.5, 3), 1);
 }
 END_TEST
 
@@ -147,7 +157,7 @@ START_TEST(quick_study_files) {
         ck_assert_msg(access(p, R_OK) == 0, "missing %s", p);
     }
     char *hist = file_without(dir, "history.csv", 0);
-    ck_assert_ptr_nonnull(strstr(hist, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,epochs,wall_s\n1,81,"));
+    ck_assert_ptr_nonnull(strstr(hist, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,epochs,wall_s,new_designs\n1,81,"));
     int rows = 0;
     for (char *p = hist; *p; p++) rows += *p == '\n';
     ck_assert_msg(rows >= 3 && rows <= 5, "history rows: %d", rows);

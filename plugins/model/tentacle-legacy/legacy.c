@@ -80,6 +80,10 @@ static int legacy_setup(void *self, tn_context *ctx, const double *vars, tn_wave
         return tn_error(ctx, TN_ERR_INVALID, "tentacle-legacy: length l = %g m, expected > 0", l);
     if (!(c >= 0 && c <= 1))
         return tn_error(ctx, TN_ERR_INVALID, "tentacle-legacy: composition c = %g, expected in [0, 1]", c);
+    double nseg = nearbyint(l / m->p.segment);
+    if (!(nseg <= 100000))
+        return tn_error(ctx, TN_ERR_INVALID, "tentacle-legacy: length l = %g m in segments of %g m makes %.4g "
+                        "segments, at most 100000", l, m->p.segment, nseg);
     if (leg_build(&m->e, &m->p, l, c))
         return tn_error(ctx, TN_ERR_NOMEM, "tentacle-legacy: no memory");
     int N = m->samples;

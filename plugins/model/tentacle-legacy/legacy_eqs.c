@@ -10,7 +10,7 @@
 
 int leg_segments(double l, double segment) {
     double n = nearbyint(l / segment); /* the default rounding mode: halves to even */
-    return n < 1 ? 1 : (int)n;
+    return n < 1 ? 1 : n < 1e9 ? (int)n : 1000000000; /* refused by the caller */
 }
 
 int leg_build(leg_eqs *e, const leg_params *p, double l, double c) {

@@ -7,6 +7,8 @@
 
 #include "tentacle_eqs.h"
 
+#define TENT_MAX_SEGMENTS 100000 /* 2.5 km at the default segment: far beyond any tentacle */
+
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
@@ -81,6 +83,11 @@ static int model_setup(void *self, tn_context *ctx, const double *vars, tn_wavef
         return tn_error(ctx, TN_ERR_INVALID, "tentacle: length l = %g m, expected > 0", l);
     if (!(c >= 0 && c <= 1))
         return tn_error(ctx, TN_ERR_INVALID, "tentacle: composition c = %g, expected in [0, 1]", c);
+    /* the number of segments from the user's values, checked before it is made an int */
+    double nseg = nearbyint(l / m->p.segment);
+    if (!(nseg <= TENT_MAX_SEGMENTS))
+        return tn_error(ctx, TN_ERR_INVALID, "tentacle: length l = %g m in segments of %g m makes %.4g segments, at "
+                        "most %d", l, m->p.segment, nseg, TENT_MAX_SEGMENTS);
     if (tent_build(&m->e, &m->p, l, c))
         return tn_error(ctx, TN_ERR_NOMEM, "tentacle: no memory for %d segments",
                         tent_segments(l, m->p.segment));

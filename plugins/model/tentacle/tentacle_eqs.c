@@ -2,6 +2,7 @@
  * the added-mass impulse and the Jacobian. */
 #include "tentacle_eqs.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -12,7 +13,9 @@
 #endif
 
 int tent_segments(double l, double segment) {
-    long n = lround(l / segment);
+    double r = l / segment;
+    if (!(r < 1e9)) return INT_MAX; /* refused by the caller before any allocation */
+    long n = lround(r);
     return n < 1 ? 1 : (int)n;
 }
 
