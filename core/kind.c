@@ -1,4 +1,5 @@
 /* The plugin kinds: names and the ops-table sizes the core reads. */
+#include <stddef.h>
 #include <string.h>
 
 #include <tentacle/integrator.h>
@@ -28,7 +29,7 @@ size_t tn_kind_ops_min_size(int kind) {
     case TN_KIND_INTEGRATOR: return sizeof(tn_integrator_ops);
     case TN_KIND_SAMPLER: return sizeof(tn_sampler_ops);
     case TN_KIND_SURROGATE: return sizeof(tn_surrogate_ops);
-    case TN_KIND_OPTIMIZER: return sizeof(tn_optimizer_ops);
+    case TN_KIND_OPTIMIZER: return offsetof(tn_optimizer_ops, check); /* check is optional */
     default: return 0;
     }
 }

@@ -291,6 +291,14 @@ int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int res
             }
         if (S.nobj < 1) rc = tn_error(ctx, TN_ERR_INVALID, "the model has no objective outputs");
     }
+    if (!rc) { /* the optimizer's settings against the study's shape, before any simulation */
+        tn_instance *opt = NULL;
+        tn_problem shape = { S.sp->dim, S.nobj, S.sp->lo, S.sp->hi, NULL, NULL, -1, NULL };
+        rc = tn_runtime_instance(rt, ctx, TN_KIND_OPTIMIZER, &opt);
+        if (!rc) rc = tn_optimizer_check(opt, ctx, &shape);
+        if (rc) rc = tn_error_prefix(ctx, "[optimizer]");
+        tn_instance_free(opt);
+    }
     if (!rc) rc = tn_outdir_open(rt, ctx, dir, resume, 1, S.outs, S.nout, &S.st);
     if (!rc) rc = tn_surr_new(rt, ctx, NULL, &S.surr);
     double *x = NULL;

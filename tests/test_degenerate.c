@@ -2,7 +2,8 @@
  * hypervolume refused by name, studies in which every simulation failed exiting 1, batches
  * that bring no new design counted and stopping the study, K-fold metrics on the pooled
  * out-of-fold predictions, a constant output predicted exactly, a target listed twice refused,
- * an absurd length refused with its value, bench optimizers refusing -c and --set; and a sweep of the studies' files and logs for NaN or infinite figures. */
+ * an absurd length refused with its value, bench optimizers refusing -c and --set, nlopt settings
+ * checked against the study's objectives before any simulation; and a sweep of the studies' files and logs for NaN or infinite figures. */
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
 #include <stdio.h>
@@ -365,6 +366,28 @@ START_TEST(bench_refuses_config) {
 }
 END_TEST
 
+/* Item 10: nlopt settings the study's two objectives cannot meet surfaced after the DoE. */
+START_TEST(optimizer_checked_first) {
+    static const char *const sets[3] = { "--set optimizer.mode=epsilon", "--set optimizer.objective=5",
+                                         "--set optimizer.mode=weighted --set optimizer.weights=1,2,3" };
+    static const char *const want[3] = {
+        "tentacle: [optimizer]: nlopt: mode = epsilon needs epsilon with 2 values (one per objective) or 1 (one per other "
+        "objective), got 0",
+        "tentacle: [optimizer]: nlopt: objective = 5, but the problem has 2 objectives (0 to 1)",
+        "tentacle: [optimizer]: nlopt: weights has 3 values, expected one per objective (2)" };
+    for (int i = 0; i < 3; i++) {
+        char dir[1200], args[1024], *out = NULL, *err = NULL, p[1400];
+        snprintf(args, sizeof args, "run --set study.progress=false --set optimizer.plugin=nlopt %s", sets[i]);
+        ck_assert_int_eq(run_in("nlopt_shape", args, dir, sizeof dir, &out, &err), 2);
+        ck_assert_str_eq(last_line(err), want[i]);
+        snprintf(p, sizeof p, "%s/samples.db", dir);
+        ck_assert_int_ne(access(p, F_OK), 0); /* nothing simulated */
+        free(out);
+        free(err);
+    }
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("degenerate");
     TCase *tc = tcase_create("degenerate");
@@ -379,6 +402,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, constant_output);
     tcase_add_test(tc, absurd_length);
     tcase_add_test(tc, bench_refuses_config);
+    tcase_add_test(tc, optimizer_checked_first);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -128,7 +128,7 @@ static char *file_without(const char *dir, const char *name, int col_from_end) {
 /* Two studies wrote the same samples and history (but for their wall times), front and sweeps. */
 static void same_results(const char *ref, const char *dir, const char *what) {
     const char *names[] = { "samples.csv", "history.csv", "pareto.csv", "sweeps.csv" };
-    const int wall[] = { 2, 1, 0, 0 }; /* the wall-time column, from the end */
+    const int wall[] = { 2, 2, 0, 0 }; /* the wall-time column, from the end */
     for (int i = 0; i < 4; i++) {
         char *a = file_without(ref, names[i], wall[i]), *b = file_without(dir, names[i], wall[i]);
         ck_assert_msg(strcmp(a, b) == 0, "%s differs %s", names[i], what);

@@ -3,6 +3,7 @@
 #ifndef TENTACLE_OPTIMIZER_H
 #define TENTACLE_OPTIMIZER_H
 
+#include "tentacle/instance.h"
 #include "tentacle/plugin.h"
 
 #ifdef __cplusplus
@@ -39,7 +40,16 @@ typedef struct tn_optimizer_ops {
      * malloc, freed by tn_opt_result_free). */
     int (*minimize)(void *self, tn_context *ctx, const tn_problem *p, gsl_rng *rng,
                     tn_opt_result *res);
+    /** Optional (NULL, or beyond the struct_size of a plugin built before it): checks the
+     * options against the problem's shape before the study simulates anything, so that a
+     * setting the study's objectives or variables cannot meet is refused at once
+     * (TN_ERR_INVALID, naming the option). shape has dim, nobj and the bounds; eval is NULL
+     * and has_grad is -1 (not known before the surrogate is fitted). */
+    int (*check)(void *self, tn_context *ctx, const tn_problem *shape);
 } tn_optimizer_ops;
+
+/** Calls the optimizer instance's check (see tn_optimizer_ops) when it has one; else 0. */
+TN_API int tn_optimizer_check(const tn_instance *inst, tn_context *ctx, const tn_problem *shape);
 
 /** Frees the arrays of a result and zeroes it. */
 TN_API void tn_opt_result_free(tn_opt_result *res);

@@ -128,7 +128,7 @@ static int check_settings(const nlo_state *o, tn_context *ctx, const tn_problem 
     }
     int constrained;
     nlopt_algorithm la = local_algorithm(o, p->has_grad, &constrained);
-    if (o->local != L_NONE && is_gradient_based(la) && !p->has_grad)
+    if (o->local != L_NONE && is_gradient_based(la) && p->has_grad == 0)
         return tn_error(ctx, TN_ERR_INVALID, "nlopt: local = %s needs gradients, and the problem "
                         "has none (use bobyqa, sbplx, cobyla or auto)", local_names[o->local]);
     return 0;
@@ -251,9 +251,20 @@ done:
     return rc;
 }
 
+/* The settings against the study's objectives, before any simulation. */
+static int nlo_check(void *self, tn_context *ctx, const tn_problem *shape) {
+    const int m = shape->nobj > 0 ? shape->nobj : 1;
+    double *w = malloc((size_t)m * sizeof *w), *eps = malloc((size_t)m * sizeof *eps);
+    int rc = !w || !eps ? tn_error(ctx, TN_ERR_NOMEM, "nlopt: out of memory") : check_settings(self, ctx, shape, w, eps);
+    free(w);
+    free(eps);
+    return rc;
+}
+
 static const tn_optimizer_ops nlo_ops = {
     .struct_size = sizeof(tn_optimizer_ops),
     .minimize = nlo_minimize,
+    .check = nlo_check,
 };
 
 static const tn_plugin_desc nlo_desc = {
