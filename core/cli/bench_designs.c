@@ -142,7 +142,7 @@ static int read_designs(const char *path, const tn_space *sp, double x[][TN_MAX_
                 tn_csv_free(&t);
                 return outside(where, sp, k, v);
             }
-            x[*n][k] = v;
+            x[*n + r][k] = v;
         }
     *n += t.nrows;
     tn_csv_free(&t);
