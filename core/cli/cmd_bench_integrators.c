@@ -283,10 +283,9 @@ static int plots(bench *b, const char *dir, const int *ms, int nm) {
     int per = b->nd <= 11 ? b->nd : 0, np = per + 1, rc = 0;
     size_t cells = (size_t)np * (size_t)nm * (size_t)b->nt;
     double *cost = calloc(cells, sizeof *cost), *err = calloc(cells, sizeof *err);
-    double *md = malloc((size_t)b->nd * sizeof *md);
     char (*lab)[48] = calloc((size_t)nm, sizeof *lab), (*pt)[160] = calloc((size_t)np, sizeof *pt);
     const char **labp = calloc((size_t)nm, sizeof *labp), **ptp = calloc((size_t)np, sizeof *ptp);
-    if (!cost || !err || !md || !lab || !pt || !labp || !ptp) {
+    if (!cost || !err || !lab || !pt || !labp || !ptp) {
         fprintf(stderr, "tentacle: bench integrators: no memory for the figures\n");
         rc = 1;
     }
@@ -341,7 +340,7 @@ static int plots(bench *b, const char *dir, const int *ms, int nm) {
                 rc = 1;
             }
         }
-    free(cost); free(err); free(md); free(lab); free(pt); free(labp); free(ptp);
+    free(cost); free(err); free(lab); free(pt); free(labp); free(ptp);
     return rc;
 }
 
