@@ -206,8 +206,9 @@ static double row_num(json_t *row, const char *key, const char *sub) {
 
 static json_t *num_or_null(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
-/* One row: method m at tolerance t on design d, run b->repeat times. */
-static void run_row(bench *b, tn_sim *sim, int create_rc, const char *create_msg, int m, int t, int d) {
+/* One row: method m at tolerance t on design d, run b->repeat times. Returns the run's status
+ * (TN_ERR_INTERRUPTED stops the bench). */
+static int run_row(bench *b, tn_sim *sim, int create_rc, const char *create_msg, int m, int t, int d) {
     tn_sim_result r;
     double walls[100], cpus[100];
     int reps = 0;
@@ -271,9 +272,10 @@ static void run_row(bench *b, tn_sim *sim, int create_rc, const char *create_msg
         else
             printf("  %s\n", r.message);
     }
+    return r.status;
 }
 
-/* The work-precision diagrams: for each output, error against wall time and against
+/* The work-precision diagrams: for each output, error against wall time, CPU time and
  * right-hand-side evaluations; a panel per design (up to 11) and the median over designs. */
 static int plots(bench *b, const char *dir, const int *ms, int nm) {
     if (mkdir(dir, 0777) != 0 && errno != EEXIST) {
@@ -305,11 +307,12 @@ static int plots(bench *b, const char *dir, const int *ms, int nm) {
         }
         ptp[p] = pt[p];
     }
-    static const char *const xk[2] = { "wall_s", "rhs_evals" };
-    static const char *const xl[2] = { "wall time per simulation [s]", "right-hand-side evaluations" };
-    static const char *const xf[2] = { "wall", "rhs" };
+    static const char *const xk[3] = { "wall_s", "cpu_s", "rhs_evals" };
+    static const char *const xl[3] = { "wall time per simulation [s]", "CPU time per simulation [s]",
+                                       "right-hand-side evaluations" };
+    static const char *const xf[3] = { "wall", "cpu", "rhs" };
     for (int q = 0; !rc && q < b->nout; q++)
-        for (int a = 0; !rc && a < 2; a++) {
+        for (int a = 0; !rc && a < 3; a++) {
             /* rows are in order method, tolerance, design */
             for (int s = 0; s < nm; s++)
                 for (int t = 0; t < b->nt; t++) {
@@ -370,8 +373,14 @@ static int bench_run(bench *b, const char *only, const char *csv_path, const cha
             char cmsg[512] = "";
             if (crc) snprintf(cmsg, sizeof cmsg, "%s", tn_errmsg(b->cli->ctx));
             size_t first = json_array_size(b->rows);
-            for (int d = 0; d < b->nd; d++) run_row(b, sim, crc, cmsg, m, t, d);
+            int stop = 0;
+            for (int d = 0; d < b->nd && !stop; d++) stop = run_row(b, sim, crc, cmsg, m, t, d) == TN_ERR_INTERRUPTED;
             tn_sim_free(sim);
+            if (stop) {
+                fprintf(stderr, "tentacle: bench integrators: interrupted; %s and the figures are left as they were\n",
+                        csv_path);
+                return 1;
+            }
             double w[TN_BENCH_MAX_DESIGNS];
             for (int d = 0; d < b->nd; d++) {
                 json_t *row = json_array_get(b->rows, first + (size_t)d);
