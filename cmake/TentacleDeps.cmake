@@ -9,6 +9,7 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 pkg_check_modules(OPENBLAS REQUIRED IMPORTED_TARGET openblas)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
+pkg_check_modules(GIFLIB IMPORTED_TARGET libgif)
 pkg_check_modules(CHECK IMPORTED_TARGET check)
 
 # GSL's pkg-config links gslcblas; the surrogates use OpenBLAS's CBLAS instead.
@@ -39,4 +40,4 @@ if(NOT TN_MPI STREQUAL "OFF")
     set(TN_HAVE_MPI ON)
   endif()
 endif()
-message(STATUS "tentacle: MPI ${TN_HAVE_MPI}, PLplot ${PLPLOT_FOUND}, Check ${CHECK_FOUND}")
+message(STATUS "tentacle: MPI ${TN_HAVE_MPI}, PLplot ${PLPLOT_FOUND}, giflib ${GIFLIB_FOUND}, Check ${CHECK_FOUND}")

@@ -1,4 +1,5 @@
 /* The plugin kinds: names and the ops-table sizes the core reads. */
+#include <stddef.h>
 #include <string.h>
 
 #include <tentacle/integrator.h>
@@ -23,7 +24,8 @@ int tn_kind_from_name(const char *name) {
 
 size_t tn_kind_ops_min_size(int kind) {
     switch (kind) {
-    case TN_KIND_MODEL: return sizeof(tn_model_ops);
+    /* ABI 1.2 added the optional shape members at the end: older models stop before them */
+    case TN_KIND_MODEL: return offsetof(tn_model_ops, shape_materials);
     case TN_KIND_WAVEFORM: return sizeof(tn_waveform_ops);
     case TN_KIND_INTEGRATOR: return sizeof(tn_integrator_ops);
     case TN_KIND_SAMPLER: return sizeof(tn_sampler_ops);

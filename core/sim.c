@@ -1,6 +1,7 @@
 /* One simulation: a model, a waveform and an integrator instantiated from the runtime, run on
  * design points (sim.h). */
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -63,6 +64,9 @@ struct tn_sim {
     char *tm_row;
     int tm_cap;
     FILE *csv;
+    tn_sim_trace_fn trace;
+    void *trace_user;
+    double t0, t1, mean_from; /* of the last setup */
     double row[64];
     int ncols;
     int series_err;
@@ -109,12 +113,20 @@ static int sim_observe(void *user, int k, double t, const double *y) {
 }
 
 static int write_row(tn_sim *s, double t, const double *y) {
-    int r = s->mops->series(s->model->state, t, y, s->row);
+    int r = s->ncols > 0 ? s->mops->series(s->model->state, t, y, s->row) : 0;
     if (r) return r;
+    if (s->trace) return s->trace(s->trace_user, t, y, s->row) ? TN_ERR_INTERRUPTED : 0;
     fprintf(s->csv, "%.9g", t);
     for (int i = 0; i < s->ncols; i++) fprintf(s->csv, ",%.9g", s->row[i]);
     fputc('\n', s->csv);
     return 0;
+}
+
+/* The model's shape op when its ops table has it (ABI 1.2), else NULL: the one place that
+ * reads it, for the ABI 2.0 rework to switch to its macro. */
+static const tn_model_ops *shape_ops(const tn_sim *s) {
+    const tn_model_ops *o = s->mops;
+    return o->struct_size >= offsetof(tn_model_ops, shape) + sizeof o->shape && o->shape ? o : NULL;
 }
 
 static int series_observe(void *user, int k, double t, const double *y) {
@@ -248,8 +260,12 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
     tn_ode_shape sh;
     memset(&sh, 0, sizeof sh);
     sh.jac_mu = sh.jac_ml = -1;
+    sh.mean_from = NAN;
     r = s->mops->setup(s->model->state, s->ctx, design, wref, &sh);
     if (r) return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
+    s->t0 = sh.t0;
+    s->t1 = sh.t1;
+    s->mean_from = sh.mean_from >= sh.t0 && sh.mean_from < sh.t1 ? sh.mean_from : sh.t0;
     if (sh.neq < 1 || sh.nobs < 1 || !sh.tobs || !(sh.t1 > sh.t0) || sh.nquad < 0 || sh.nquad > sh.neq) {
         tn_error(s->ctx, TN_ERR_PLUGIN, "model %s: setup gave neq = %d, nobs = %d, span [%g, %g], nquad = %d",
                  s->model->desc->name, sh.neq, sh.nobs, sh.t0, sh.t1, sh.nquad);
@@ -273,8 +289,8 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
     tn_ode ode = { sh.neq, s, sim_rhs, s->mops->jac ? sim_jac : NULL, sh.jac_mu, sh.jac_ml, sh.max_step, sh.nquad };
     tn_integ_stats st;
     memset(&st, 0, sizeof st);
-    if (csv) {
-        if (!s->mops->series || !s->mops->series_columns) {
+    if (csv || s->trace) {
+        if (!s->trace && (!s->mops->series || !s->mops->series_columns)) {
             tn_error(s->ctx, TN_ERR_UNSUPPORTED, "model %s has no time series", s->model->desc->name);
             return fail(s, res, TN_ERR_UNSUPPORTED);
         }
@@ -282,10 +298,11 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         if (npoints < 2) npoints = 2;
         s->csv = csv;
         s->ncols = 0;
-        fputs("t", csv);
-        for (const char *const *c = s->mops->series_columns; *c && s->ncols < 64; c++, s->ncols++)
-            fprintf(csv, ",%s", *c);
-        fputc('\n', csv);
+        if (csv) fputs("t", csv);
+        for (const char *const *c = s->mops->series ? s->mops->series_columns : NULL; c && *c && s->ncols < 64;
+             c++, s->ncols++)
+            if (csv) fprintf(csv, ",%s", *c);
+        if (csv) fputc('\n', csv);
         r = write_row(s, sh.t0, s->y);
         int m = r ? r : build_schedule(s, &sh, npoints);
         if (m < 0) return fail(s, res, m);
@@ -310,6 +327,8 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
             r = tn_error(s->ctx, TN_ERR_NONFINITE,
                          "model %s: the right-hand side gave a NaN or infinite value (state component %d) at t = %g s",
                          s->model->desc->name, s->bad_i, s->bad_t);
+        } else if (s->trace && tn_errcode(s->ctx) == TN_ERR_INTERRUPTED) {
+            r = TN_ERR_INTERRUPTED; /* the trace's own message */
         } else if (r > 0) {
             r = tn_error(s->ctx, TN_ERR_SOLVER, "the observer stopped the integration at t = %g s",
                          st.t_reached);
@@ -342,4 +361,67 @@ int tn_sim_series(tn_sim *s, const double *design, int npoints, FILE *csv, tn_si
         return fail(s, res, TN_ERR_INVALID);
     }
     return run(s, design, npoints, csv, res);
+}
+
+int tn_sim_trace(tn_sim *s, const double *design, int npoints, tn_sim_trace_fn fn, void *user,
+                 tn_sim_result *res) {
+    if (!fn) {
+        memset(res, 0, sizeof *res);
+        tn_error(s->ctx, TN_ERR_INVALID, "no function for the trace");
+        return fail(s, res, TN_ERR_INVALID);
+    }
+    s->trace = fn;
+    s->trace_user = user;
+    int r = run(s, design, npoints, NULL, res);
+    s->trace = NULL;
+    s->trace_user = NULL;
+    return r;
+}
+
+const char *const *tn_sim_series_columns(const tn_sim *s, int *n) {
+    int k = 0;
+    const char *const *c = s->mops->series ? s->mops->series_columns : NULL;
+    while (c && c[k] && k < 64) k++;
+    if (n) *n = k;
+    return k ? c : NULL;
+}
+
+const char *const *tn_sim_shape_materials(const tn_sim *s) {
+    const tn_model_ops *o = shape_ops(s);
+    return o ? o->shape_materials : NULL;
+}
+
+int tn_sim_shape(tn_sim *s, double t, const double *y, int max_points, double *xy, int *material) {
+    const tn_model_ops *o = shape_ops(s);
+    if (!o)
+        return tn_error(s->ctx, TN_ERR_UNSUPPORTED, "model %s has no shape op (ABI 1.2)",
+                        s->model->desc->name);
+    int n = o->shape(s->model->state, t, y, max_points, xy, material);
+    if (n < 0) return n;
+    if (n < 2)
+        return tn_error(s->ctx, TN_ERR_PLUGIN, "model %s: its shape has %d points, expected >= 2",
+                        s->model->desc->name, n);
+    return n;
+}
+
+void tn_sim_span(const tn_sim *s, double *t0, double *t1, double *mean_from) {
+    if (t0) *t0 = s->t0;
+    if (t1) *t1 = s->t1;
+    if (mean_from) *mean_from = s->mean_from;
+}
+
+int tn_sim_waveform(tn_sim *s, const double *design, int n, const double *t, double *out) {
+    int r = s->wops->setup(s->wave->state, s->ctx, design + s->nmodel);
+    if (r) {
+        tn_error_prefix(s->ctx, "waveform %s", s->wave->desc->name);
+        return r < 0 ? r : TN_ERR_INVALID;
+    }
+    for (int i = 0; i < n; i++) s->wops->eval(s->wave->state, t[i], out + 3 * i);
+    return 0;
+}
+
+const char *tn_sim_plugin_name(const tn_sim *s, int kind) {
+    const tn_instance *in = kind == TN_KIND_MODEL ? s->model : kind == TN_KIND_WAVEFORM ? s->wave
+                            : kind == TN_KIND_INTEGRATOR ? s->integ : NULL;
+    return in ? in->desc->name : NULL;
 }

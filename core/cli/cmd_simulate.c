@@ -1,7 +1,9 @@
 /* tentacle simulate [-c FILE] [--set S.K=V]... l=0.4 c=0.4 f=0.5 A=60 [--json]
- *                   [--timeseries F.csv]
+ *                   [--timeseries F.csv] [--plot DIR] [--animate FILE.gif [--frames N]
+ *                   [--fps R] [--size WxH] [--span FROM:TO]]
  * Simulates one design with the configured model, waveform and integrator. Every design
- * variable must be given, inside its bounds. */
+ * variable must be given, inside its bounds. --plot draws figures 1 and 2 and the shapes,
+ * --animate the motion (simplot.h). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -11,13 +13,68 @@
 #include <jansson.h>
 
 #include <tentacle/sim.h>
+#include <tentacle/simplot.h>
 
 #include "commands.h"
 #include "common.h"
 
 static const char *const usage =
     "tentacle simulate [-c FILE] [--set S.K=V]... l=0.4 c=0.4 f=0.5 A=60 [--json] "
-    "[--timeseries F.csv]";
+    "[--timeseries F.csv] [--plot DIR] [--animate FILE.gif [--frames N] [--fps R] [--size WxH] "
+    "[--span FROM:TO]]";
+
+/* Reads the animation's flags; prints the error and returns 2 on bad input. */
+static int read_anim(const tn_cli *cli, tn_context *ctx, tn_anim_opts *a) {
+    *a = tn_anim_defaults();
+    const char *v;
+    char *end;
+    if ((v = tn_cli_flag(cli, "--frames")) != NULL) {
+        errno = 0;
+        long n = strtol(v, &end, 10);
+        if (!*v || *end || errno || n < 1 || n > 10000) {
+            fprintf(stderr, "tentacle: simulate: --frames '%s' is not a whole number from 1 to 10000\n", v);
+            return 2;
+        }
+        a->frames = (int)n;
+    }
+    if ((v = tn_cli_flag(cli, "--fps")) != NULL) {
+        errno = 0;
+        a->fps = strtod(v, &end);
+        if (!*v || *end || errno || !(a->fps > 0 && a->fps <= 100)) {
+            fprintf(stderr, "tentacle: simulate: --fps '%s' is not a number in (0, 100]\n", v);
+            return 2;
+        }
+    }
+    if ((v = tn_cli_flag(cli, "--size")) != NULL) {
+        int w = 0, h = 0, used = 0;
+        if (sscanf(v, "%dx%d%n", &w, &h, &used) != 2 || v[used] || w < 32 || h < 32 || w > 4096 ||
+            h > 4096) {
+            fprintf(stderr, "tentacle: simulate: --size '%s' is not WIDTHxHEIGHT in pixels, each 32 to 4096\n", v);
+            return 2;
+        }
+        a->width = w;
+        a->height = h;
+    }
+    if ((v = tn_cli_flag(cli, "--span")) != NULL) {
+        const char *colon = strchr(v, ':');
+        errno = 0;
+        a->from = colon ? strtod(v, &end) : NAN;
+        int ok = colon && end == colon && colon > v;
+        if (ok) {
+            a->to = strtod(colon + 1, &end);
+            ok = colon[1] && !*end && !errno && isfinite(a->from) && isfinite(a->to) && a->from < a->to;
+        }
+        if (!ok) {
+            fprintf(stderr, "tentacle: simulate: --span '%s' is not FROM:TO in seconds with FROM < TO\n", v);
+            return 2;
+        }
+    }
+    if (tn_anim_check(ctx, a)) {
+        fprintf(stderr, "tentacle: simulate: %s\n", tn_errmsg(ctx));
+        return 2;
+    }
+    return 0;
+}
 
 /* Reads NAME=VALUE words into x (space order); prints the error and returns 2 on bad input. */
 static int read_design(const tn_space *sp, char **words, int n, double *x) {
@@ -113,7 +170,8 @@ static void print_plain(const tn_cli *cli, const tn_sim *sim, const tn_sim_resul
 
 int tn_cmd_simulate(int argc, char **argv) {
     tn_cli cli;
-    static const char *const extra[] = { "--timeseries=", NULL };
+    static const char *const extra[] = { "--timeseries=", "--plot=", "--animate=", "--frames=",
+                                         "--fps=", "--size=", "--span=", NULL };
     int rc = tn_cli_parse(&cli, argc, argv, usage, extra);
     if (rc) return rc;
     if ((rc = tn_cli_open(&cli)) != 0) return rc;
@@ -122,6 +180,24 @@ int tn_cmd_simulate(int argc, char **argv) {
     if ((rc = read_design(sp, cli.rest, cli.nrest, x)) != 0) {
         tn_cli_close(&cli);
         return rc;
+    }
+    const char *plot_dir = tn_cli_flag(&cli, "--plot"), *gif = tn_cli_flag(&cli, "--animate");
+    tn_anim_opts anim;
+    if ((rc = read_anim(&cli, cli.ctx, &anim)) != 0) {
+        tn_cli_close(&cli);
+        return rc;
+    }
+    if (!gif && (tn_cli_flag(&cli, "--frames") || tn_cli_flag(&cli, "--fps") ||
+                 tn_cli_flag(&cli, "--size") || tn_cli_flag(&cli, "--span"))) {
+        fprintf(stderr, "tentacle: simulate: --frames, --fps, --size and --span set the animation: "
+                "give --animate FILE.gif\nusage: %s\n", usage);
+        tn_cli_close(&cli);
+        return 2;
+    }
+    if ((plot_dir && !*plot_dir) || (gif && !*gif)) {
+        fprintf(stderr, "tentacle: simulate: --%s needs a path\n", plot_dir && !*plot_dir ? "plot" : "animate");
+        tn_cli_close(&cli);
+        return 2;
     }
     tn_sim *sim = NULL;
     if ((rc = tn_sim_new(cli.rt, cli.ctx, &sim)) != 0) {
@@ -145,7 +221,20 @@ int tn_cmd_simulate(int argc, char **argv) {
             fprintf(stderr, "tentacle: simulate: writing '%s' failed: %s\n", ts, strerror(errno));
             res.status = TN_ERR_IO;
         }
-    } else {
+    }
+    if (plot_dir || gif) {
+        rc = tn_plot_sim(cli.ctx, cli.rt, sim, x, plot_dir, "", gif, &anim, cli.quiet || cli.json,
+                         &res);
+        if (rc && res.status == 0) { /* not the simulation: the figures or their input */
+            rc = tn_cli_fail(&cli, rc);
+            tn_sim_free(sim);
+            tn_cli_close(&cli);
+            return rc;
+        }
+        rc = 0;
+        /* the figures' run stops at every row time; the printed numbers are a plain run's */
+        if (res.status == 0 && !ts) tn_sim_run(sim, x, &res);
+    } else if (!ts) {
         tn_sim_run(sim, x, &res);
     }
     if (cli.json) print_json(&cli, sp, x, sim, &res);

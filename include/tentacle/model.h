@@ -31,6 +31,9 @@ typedef struct tn_ode_shape {
                           * legacy model reproduces a code that capped it at 1 ms) */
     int nquad;           /* ABI 1.1: the last nquad components are quadratures (integrals the
                           * outputs come from), for an integrator's own absolute tolerance */
+    double mean_from;    /* ABI 1.2: the start [s] of the window the outputs average over (its
+                          * end is t1). The core presets NaN before setup; a model that leaves
+                          * it says nothing (the figures then take the whole run). */
 } tn_ode_shape;
 
 typedef struct tn_model_ops {
@@ -56,6 +59,21 @@ typedef struct tn_model_ops {
     /** Optional: the columns of a time-series row (ends with NULL) and a row at (t, y). */
     const char *const *series_columns;
     int (*series)(void *self, double t, const double *y, double *row);
+    /* ---- ABI 1.2: the body's shape, for figures and animations (optional) ---- */
+    /** Optional (NULL): the names of the body's materials, NULL-terminated (at most 8); the
+     * shape op's material codes index it. Static storage, owned by the plugin. */
+    const char *const *shape_materials;
+    /** Optional (NULL): the body's points in the plane for the state y at time t, for drawing:
+     * writes min(count, max_points) points as x, y pairs [m] into xy (2 max_points doubles)
+     * from the base, which is at the origin, and into material (max_points ints; may be NULL)
+     * the material of the stretch ending at each point (material[0]: the first stretch's),
+     * an index into shape_materials. Returns count (>= 2, the same for every state of one
+     * design), or a negative status. max_points = 0 (xy and material NULL) asks for the
+     * count only. The caller owns the buffers. Called between setup and the next setup, from
+     * the simulation's thread, possibly inside a solve (an observer's call): it reads self
+     * and y only and changes nothing the simulation uses. */
+    int (*shape)(void *self, double t, const double *y, int max_points, double *xy,
+                 int *material);
 } tn_model_ops;
 
 #ifdef __cplusplus

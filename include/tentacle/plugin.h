@@ -25,7 +25,8 @@ extern "C" {
 #endif
 
 #define TN_ABI_MAJOR 1
-#define TN_ABI_MINOR 1 /* 1: tn_ode_shape.nquad, tn_ode.nquad */
+#define TN_ABI_MINOR 2 /* 1: tn_ode_shape.nquad, tn_ode.nquad; 2: tn_ode_shape.mean_from,
+                        * tn_model_ops.shape_materials and shape */
 
 typedef enum tn_kind {
     TN_KIND_MODEL = 1,

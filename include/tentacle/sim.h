@@ -53,6 +53,41 @@ TN_API int tn_sim_run(tn_sim *sim, const double *design, tn_sim_result *res);
 TN_API int tn_sim_series(tn_sim *sim, const double *design, int npoints, FILE *csv,
                          tn_sim_result *res);
 
+/** What tn_sim_trace calls at each row time: t [s], the state y and the model's series row
+ * (tn_sim_series_columns; none when the model has no series op). Nonzero stops the
+ * simulation, which then fails with TN_ERR_INTERRUPTED (set the reason with tn_error). */
+typedef int (*tn_sim_trace_fn)(void *user, double t, const double *y, const double *row);
+
+/** As tn_sim_series, calling fn at each of the npoints row times instead of writing a file;
+ * for figures and animations. A model without a series op gives empty rows. */
+TN_API int tn_sim_trace(tn_sim *sim, const double *design, int npoints, tn_sim_trace_fn fn,
+                        void *user, tn_sim_result *res);
+
+/** The model's series columns and their count (NULL and 0 without a series op). */
+TN_API const char *const *tn_sim_series_columns(const tn_sim *sim, int *n);
+
+/** The names of the model's materials (NULL-terminated) that tn_sim_shape's codes index, or
+ * NULL when the model has no shape op. */
+TN_API const char *const *tn_sim_shape_materials(const tn_sim *sim);
+
+/** The body's points for a state of the current design (model.h, the shape op): the count,
+ * with min(count, max_points) points in xy [m] and material; TN_ERR_UNSUPPORTED when the
+ * model has no shape op (ABI 1.2). Call it from a trace function or after a run. */
+TN_API int tn_sim_shape(tn_sim *sim, double t, const double *y, int max_points, double *xy,
+                        int *material);
+
+/** The last run's span [t0, t1] and the start of its averaging window (t0 when the model
+ * does not say: tn_ode_shape.mean_from). */
+TN_API void tn_sim_span(const tn_sim *sim, double *t0, double *t1, double *mean_from);
+
+/** Sets the waveform up for the design and evaluates it at n times: angle [rad], rate
+ * [rad/s] and acceleration [rad/s^2] into out[3i..3i+2]. 0 or the setup's status. */
+TN_API int tn_sim_waveform(tn_sim *sim, const double *design, int n, const double *t,
+                           double *out);
+
+/** The name of the simulator's model, waveform or integrator plugin (a tn_kind), or NULL. */
+TN_API const char *tn_sim_plugin_name(const tn_sim *sim, int kind);
+
 #ifdef __cplusplus
 }
 #endif

@@ -100,6 +100,7 @@ static int legacy_setup(void *self, tn_context *ctx, const double *vars, tn_wave
     shape->jac_mu = 2; /* exact: the Jacobian is this band */
     shape->jac_ml = 3;
     shape->max_step = m->max_step;
+    shape->mean_from = m->average_from;
     return 0;
 }
 
@@ -176,6 +177,34 @@ static int legacy_series(void *self, double t, const double *y, double *row) {
     return 0;
 }
 
+static const char *const shape_mats[] = { "stiff", "soft", "blended (one joint between)", NULL };
+
+/* The n segments of length L = l / (n + 1) (the code's slip) from the base at the origin:
+ * x -= L cos(theta_i), y += L sin(theta_i), as the series' tip. Segment i is stiff below
+ * floor(c l / L), soft above, and the one at it has the blended spring of leg_build (when the
+ * stiff length does not end on a joint). */
+static int legacy_shape(void *self, double t, const double *y, int max_points, double *xy,
+                        int *material) {
+    const legacy *m = self;
+    int n = m->e.n;
+    double L = m->e.L, px = 0, py = 0;
+    double x = m->e.c * m->e.l / L, ifull = floor(x), w = x - ifull;
+    (void)t;
+    for (int i = 0; i <= n && i < max_points; i++) {
+        if (i > 0) {
+            px -= L * cos(y[2 * (i - 1)]);
+            py += L * sin(y[2 * (i - 1)]);
+        }
+        xy[2 * i] = px;
+        xy[2 * i + 1] = py;
+        if (material) {
+            int seg = i > 0 ? i - 1 : 0;
+            material[i] = seg < ifull ? 0 : (seg == ifull && w > 0) ? 2 : 1;
+        }
+    }
+    return n + 1;
+}
+
 static const tn_model_ops legacy_ops = {
     .struct_size = sizeof(tn_model_ops),
     .outputs = legacy_outputs,
@@ -188,6 +217,8 @@ static const tn_model_ops legacy_ops = {
     .finish = legacy_finish,
     .series_columns = series_cols,
     .series = legacy_series,
+    .shape_materials = shape_mats,
+    .shape = legacy_shape,
 };
 
 static const tn_plugin_desc legacy_desc = {

@@ -107,6 +107,7 @@ static int model_setup(void *self, tn_context *ctx, const double *vars, tn_wavef
     shape->jac_mu = 2;
     shape->jac_ml = 3;
     shape->nquad = 2; /* Q_T [N s], Q_v [m] */
+    shape->mean_from = m->nobs == 2 ? m->average_from : 0.0;
     return 0;
 }
 
@@ -181,6 +182,32 @@ static int model_series(void *self, double t, const double *y, double *row) {
     return 0;
 }
 
+static const char *const shape_mats[] = { "stiff", "soft", NULL };
+
+/* The joints from the base (the origin) to the tip: x -= L cos(theta_i), y += L sin(theta_i),
+ * as the series' tip; a segment is stiff when its middle lies in the stiff fraction c l, as
+ * tent_build decides. */
+static int model_shape(void *self, double t, const double *y, int max_points, double *xy,
+                       int *material) {
+    const model *m = self;
+    int n = m->e.n;
+    double L = m->e.L, px = 0, py = 0;
+    (void)t;
+    for (int i = 0; i <= n && i < max_points; i++) {
+        if (i > 0) {
+            px -= L * cos(y[2 * (i - 1)]);
+            py += L * sin(y[2 * (i - 1)]);
+        }
+        xy[2 * i] = px;
+        xy[2 * i + 1] = py;
+        if (material) {
+            int seg = i > 0 ? i - 1 : 0;
+            material[i] = (seg + 0.5) * L < m->e.c * m->e.l ? 0 : 1;
+        }
+    }
+    return n + 1;
+}
+
 static const tn_model_ops model_ops = {
     .struct_size = sizeof(tn_model_ops),
     .outputs = model_outputs,
@@ -193,6 +220,8 @@ static const tn_model_ops model_ops = {
     .finish = model_finish,
     .series_columns = series_cols,
     .series = model_series,
+    .shape_materials = shape_mats,
+    .shape = model_shape,
 };
 
 static const tn_plugin_desc model_desc = {
