@@ -1,7 +1,9 @@
-/* tentacle plot DIR: figures 4 to 7 of an output folder, as PNG and SVG in DIR/figures/. */
+/* tentacle plot DIR: figures 4 to 7 of an output folder, as PNG and SVG in DIR/figures/, and
+ * figures 1 and 2 and the shapes of its best-thrust and best-velocity designs. */
 #include <stdio.h>
 
 #include <tentacle/report.h>
+#include <tentacle/simplot.h>
 
 #include "commands.h"
 #include "common.h"
@@ -10,7 +12,9 @@ static const char *const plot_usage =
     "tentacle plot DIR\n"
     "  draws DIR/figures/fig4 to fig7 (.png and .svg) from the output folder DIR: the surrogate's\n"
     "  losses and |delta HV| per iteration, the final front coloured by power, each design\n"
-    "  variable along the front, and the surrogate's sweeps around each optimum.";
+    "  variable along the front, and the surrogate's sweeps around each optimum; and\n"
+    "  best_thrust_fig1, _fig2, _shapes and best_velocity_... (figures 1 and 2 and the shapes\n"
+    "  of the two best designs, simulated with DIR/study.ini; --plugin-path for its plugins).";
 
 int tn_cmd_plot(int argc, char **argv) {
     tn_cli cli;
@@ -26,6 +30,15 @@ int tn_cmd_plot(int argc, char **argv) {
         return 1;
     }
     rc = tn_plot_folder(cli.ctx, cli.rest[0]);
+    if (!rc) {
+        char ini[4200];
+        snprintf(ini, sizeof ini, "%s/study.ini", cli.rest[0]);
+        tn_runtime_args a = { ini, cli.sets, cli.nsets, cli.paths, cli.npaths };
+        tn_runtime *rt = NULL;
+        rc = tn_runtime_open(cli.ctx, &a, &rt);
+        if (!rc) rc = tn_plot_best(cli.ctx, rt, cli.rest[0]);
+        tn_runtime_free(rt);
+    }
     int code = rc ? tn_cli_fail(&cli, rc) : 0;
     if (!rc && !cli.quiet) printf("figures written to %s/figures\n", cli.rest[0]);
     tn_context_free(cli.ctx);

@@ -2,6 +2,7 @@
 #include <stdio.h>
 
 #include <tentacle/report.h>
+#include <tentacle/simplot.h>
 #include <tentacle/study.h>
 
 #include "commands.h"
@@ -33,6 +34,7 @@ int tn_cmd_run(int argc, char **argv) {
         status = tn_cli_fail(&cli, rc);
     } else {
         int prc = tn_plot_folder(cli.ctx, dir);
+        if (!prc) prc = tn_plot_best(cli.ctx, cli.rt, dir);
         if (prc) fprintf(stderr, "tentacle: run: no figures: %s\n", tn_errmsg(cli.ctx));
         printf("run: the study is in %s (%.1f s); `tentacle report %s` prints its tables\n", dir, tn_now() - t0, dir);
     }
