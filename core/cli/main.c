@@ -15,7 +15,7 @@ typedef struct subcommand {
 } subcommand;
 
 static const subcommand commands[] = {
-    { "simulate", tn_cmd_simulate, "simulate [-c FILE] [--set S.K=V]... l=0.4 c=0.4 f=0.5 A=60 [--json] [--timeseries F.csv]" },
+    { "simulate", tn_cmd_simulate, "simulate [-c FILE] [--set S.K=V]... l=0.4 c=0.4 f=0.5 A=60 [--json] [--timeseries F.csv]\n                   [--plot DIR] [--animate FILE.gif [--frames N] [--fps R] [--size WxH] [--span FROM:TO]]" },
     { "doe", tn_cmd_doe, "doe [-c FILE] [--set ...] [-o DIR] [--resume]   the design of experiments only" },
     { "run", tn_cmd_run, "run [-c FILE] [--set ...] [-o DIR] [--resume]   the whole study" },
     { "fit", tn_cmd_fit, "fit DIR [--set surrogate.plugin=gp] [--folds K] [--json]" },
