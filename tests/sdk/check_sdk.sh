@@ -96,7 +96,15 @@ grep -q "$W/pc/pulse.so" "$W/plugins-path.log" ||
 run check-plugins.log "$W/pc/check_plugins" "$W/pc" "$W/quadratic-surrogate" ||
     fail "check_plugins: the example plugins' values (log: $W/check-plugins.log)"
 
-# 6. a short study with each
+# 6. figures 1 and 2 of one simulation with the out-of-tree waveform, and the shapes
+run plot-pulse.log "$P/bin/tentacle" simulate --set waveform.plugin=pulse --set model.t_end=4 \
+    l=0.4 c=0.4 f=0.5 A=60 width=0.5 --plot "$W/plot-pulse" ||
+    fail "tentacle simulate --set waveform.plugin=pulse ... --plot (log: $W/plot-pulse.log)"
+for fig in fig1.png fig1.svg fig2.png fig2.svg shapes.png shapes.svg; do
+    [ -s "$W/plot-pulse/$fig" ] || fail "simulate --plot with pulse wrote no $fig (in $W/plot-pulse)"
+done
+
+# 7. a short study with each
 CHEAP="--set sampler.levels=2 --set model.t_end=2 --set active.max_iterations=2
        --set active.batch=4 --set active.verify=4 --set optimizer.population=16
        --set optimizer.generations=10 --set study.progress=false"
@@ -105,6 +113,8 @@ run run-pulse.log "$P/bin/tentacle" run --set waveform.plugin=pulse $CHEAP -o "$
     fail "tentacle run --set waveform.plugin=pulse (log: $W/run-pulse.log)"
 [ -f "$W/study-pulse/summary.json" ] || fail "the pulse study wrote no summary.json (in $W/study-pulse)"
 [ -f "$W/study-pulse/samples.csv" ] || fail "the pulse study wrote no samples.csv (in $W/study-pulse)"
+[ -s "$W/study-pulse/figures/best_thrust_fig1.png" ] && [ -s "$W/study-pulse/figures/best_velocity_fig2.png" ] ||
+    fail "the pulse study drew no figures 1 and 2 of its best designs (in $W/study-pulse/figures)"
 head -n 1 "$W/study-pulse/samples.csv" | tr ',' '\n' | grep -qx width ||
     fail "the pulse study's samples.csv has no width column: $(head -n 1 "$W/study-pulse/samples.csv")"
 # shellcheck disable=SC2086
