@@ -79,8 +79,7 @@ typedef struct trace {
     int err;
 } trace;
 
-static int grow(void **p, int *cap, int need, size_t elem) {
-    (void)cap;
+static int grow(void **p, int need, size_t elem) {
     void *q = realloc(*p, (size_t)need * elem);
     if (!q) return -1;
     *p = q;
@@ -106,8 +105,8 @@ static int trace_fn(void *user, double t, const double *y, const double *row) {
     }
     if (d->n == d->cap) {
         int c = d->cap ? 2 * d->cap : 4096;
-        if (grow((void **)&d->t, NULL, c, sizeof(double)) ||
-            grow((void **)&d->rows, NULL, c * (d->ncols ? d->ncols : 1), sizeof(double))) {
+        if (grow((void **)&d->t, c, sizeof(double)) ||
+            grow((void **)&d->rows, c * (d->ncols ? d->ncols : 1), sizeof(double))) {
             d->err = tn_error(d->ctx, TN_ERR_NOMEM, "no memory for %d rows", c);
             return 1;
         }
@@ -119,9 +118,9 @@ static int trace_fn(void *user, double t, const double *y, const double *row) {
     if (d->npts && t >= d->lo) {
         if (d->ns == d->scap) {
             int c = d->scap ? 2 * d->scap : 1024;
-            if (grow((void **)&d->st, NULL, c, sizeof(double)) ||
-                grow((void **)&d->sxy, NULL, c * 2 * d->npts, sizeof(double)) ||
-                grow((void **)&d->smat, NULL, c * d->npts, sizeof(int))) {
+            if (grow((void **)&d->st, c, sizeof(double)) ||
+                grow((void **)&d->sxy, c * 2 * d->npts, sizeof(double)) ||
+                grow((void **)&d->smat, c * d->npts, sizeof(int))) {
                 d->err = tn_error(d->ctx, TN_ERR_NOMEM, "no memory for %d shapes", c);
                 return 1;
             }
@@ -326,7 +325,9 @@ static void draw_fig2(const picture *p) {
 
 /* ---- the shapes ---- */
 
-static void draw_one_shape(const picture *p, int k, int colour) {
+/* One shape, each material its line (width and style); raster (the memory driver, which draws
+ * every line one pixel wide) thickens the first material by parallel copies instead. */
+static void draw_one_shape(const picture *p, int k, int colour, int raster) {
     const trace *d = p->d;
     const double *xy = d->sxy + (size_t)k * 2 * (size_t)d->npts;
     const int *mat = d->smat + (size_t)k * (size_t)d->npts;
@@ -339,6 +340,15 @@ static void draw_one_shape(const picture *p, int k, int colour) {
         plwidth(width[m]);
         pllsty(style[m]);
         plline(2, sx, sy);
+        if (raster && m == 0) {
+            double dx = sx[1] - sx[0], dy = sy[1] - sy[0], len = hypot(dx, dy);
+            double u = 0.0025 * (p->box[1] - p->box[0]);
+            for (int o = -1; o <= 1 && len > 0; o += 2) {
+                double ox[2] = { sx[0] - o * u * dy / len, sx[1] - o * u * dy / len };
+                double oy[2] = { sy[0] + o * u * dx / len, sy[1] + o * u * dx / len };
+                plline(2, ox, oy);
+            }
+        }
     }
     pllsty(1);
 }
@@ -381,7 +391,7 @@ static void draw_shapes(const picture *p) {
     shapes_axes(p, title, 0.62);
     plcol0(C_GREY);
     plmtex("t", 3.6, 0.5, 0.5, p->design);
-    for (int k = 0; k < NPHASE; k++) draw_one_shape(p, p->shape_idx[k], C_PHASE + k);
+    for (int k = 0; k < NPHASE; k++) draw_one_shape(p, p->shape_idx[k], C_PHASE + k, 0);
     /* legend: the phases in colour, the materials by line */
     int n = NPHASE + p->nmats;
     PLINT opt[NPHASE + MAXMAT], tcol[NPHASE + MAXMAT], lcol[NPHASE + MAXMAT], lsty[NPHASE + MAXMAT];
@@ -419,9 +429,15 @@ static void draw_frame(const picture *p) {
     snprintf(title, sizeof title, "t = %.3f s", p->frame_t);
     shapes_axes(p, title, 0.95);
     int k = (int)floor(p->frame_phase * NPHASE);
-    draw_one_shape(p, p->frame, C_PHASE + (k < 0 ? 0 : k > NPHASE - 1 ? NPHASE - 1 : k));
+    draw_one_shape(p, p->frame, C_PHASE + (k < 0 ? 0 : k > NPHASE - 1 ? NPHASE - 1 : k), 1);
     plcol0(C_GREY);
     plmtex("b", -1.5, 0.98, 1.0, p->design);
+    if (p->nmats > 1) {
+        char key[256];
+        snprintf(key, sizeof key, "thick: %s, thin: %s%s%s", p->mats[0], p->mats[1],
+                 p->nmats > 2 ? ", dashed: " : "", p->nmats > 2 ? p->mats[2] : "");
+        plmtex("b", -2.8, 0.98, 1.0, key);
+    }
 }
 
 /* ---- output ---- */

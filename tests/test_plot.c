@@ -19,7 +19,7 @@
 #define STUDY TT_STUDY
 
 /* Checks the eight figures of dir and that figures/ holds nothing else. */
-static void check_figures(const char *dir) {
+static void check_figures(const char *dir, int nfiles) {
     static const unsigned char png_sig[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
     for (int k = 4; k <= 7; k++) {
         char path[1400];
@@ -54,7 +54,7 @@ static void check_figures(const char *dir) {
             n++;
         }
     closedir(d);
-    ck_assert_int_eq(n, 8);
+    ck_assert_int_eq(n, nfiles);
 }
 
 START_TEST(test_eight_figures) {
@@ -62,11 +62,11 @@ START_TEST(test_eight_figures) {
     tn_context *ctx = tn_context_new(1);
     int rc = tn_plot_folder(ctx, dir);
     ck_assert_msg(rc == 0, "tn_plot_folder: %d %s", rc, tn_errmsg(ctx));
-    check_figures(dir);
+    check_figures(dir, 8);
     /* again, over the existing figures */
     rc = tn_plot_folder(ctx, dir);
     ck_assert_msg(rc == 0, "second tn_plot_folder: %d %s", rc, tn_errmsg(ctx));
-    check_figures(dir);
+    check_figures(dir, 8);
     tn_context_free(ctx);
 }
 END_TEST
@@ -91,7 +91,7 @@ START_TEST(test_degenerate) {
     tn_context_set_log(ctx, NULL, NULL, TN_LOG_ERROR);
     int rc = tn_plot_folder(ctx, dir);
     ck_assert_msg(rc == 0, "tn_plot_folder: %d %s", rc, tn_errmsg(ctx));
-    check_figures(dir);
+    check_figures(dir, 8);
 
     /* every front value NaN, a history of one row with NaNs */
     snprintf(p, sizeof p, "%s/pareto.csv", dir);
@@ -101,7 +101,7 @@ START_TEST(test_degenerate) {
                                       "epochs,wall_s\n1,8,0,nan,nan,0,1,0.1\n"), 0);
     rc = tn_plot_folder(ctx, dir);
     ck_assert_msg(rc == 0, "tn_plot_folder: %d %s", rc, tn_errmsg(ctx));
-    check_figures(dir);
+    check_figures(dir, 8);
     tn_context_free(ctx);
 }
 END_TEST
@@ -141,7 +141,17 @@ START_TEST(test_cli) {
     char cmd[2400];
     snprintf(cmd, sizeof cmd, "'%s' plot '%s'", TN_TEST_BIN, dir);
     ck_assert_int_eq(tt_run(cmd, NULL, NULL), 0);
-    check_figures(dir);
+    /* figures 4 to 7, and figures 1 and 2 and the shapes of the two best designs */
+    check_figures(dir, 20);
+    static const char *const best[2] = { "best_thrust", "best_velocity" };
+    static const char *const fig[3] = { "fig1", "fig2", "shapes" };
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 3; j++) {
+            char path[1400];
+            struct stat st;
+            snprintf(path, sizeof path, "%s/figures/%s_%s.png", dir, best[i], fig[j]);
+            ck_assert_msg(stat(path, &st) == 0 && st.st_size > 1000, "no %s", path);
+        }
 }
 END_TEST
 
@@ -172,7 +182,7 @@ START_TEST(test_threads) {
     for (int i = 0; i < 2; i++) pthread_join(th[i], NULL);
     for (int i = 0; i < 2; i++) {
         ck_assert_msg(job[i].rc == 0, "thread %d: %d %s", i, job[i].rc, job[i].msg);
-        check_figures(job[i].dir);
+        check_figures(job[i].dir, 8);
     }
 }
 END_TEST

@@ -1,6 +1,8 @@
 /* tentacle plot DIR: figures 4 to 7 of an output folder, as PNG and SVG in DIR/figures/, and
  * figures 1 and 2 and the shapes of its best-thrust and best-velocity designs. */
+#define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
+#include <unistd.h>
 
 #include <tentacle/report.h>
 #include <tentacle/simplot.h>
@@ -30,9 +32,13 @@ int tn_cmd_plot(int argc, char **argv) {
         return 1;
     }
     rc = tn_plot_folder(cli.ctx, cli.rest[0]);
-    if (!rc) {
-        char ini[4200];
-        snprintf(ini, sizeof ini, "%s/study.ini", cli.rest[0]);
+    char ini[4200], sum[4200];
+    snprintf(ini, sizeof ini, "%s/study.ini", cli.rest[0]);
+    snprintf(sum, sizeof sum, "%s/summary.json", cli.rest[0]);
+    if (!rc && (access(ini, R_OK) != 0 || access(sum, R_OK) != 0)) {
+        fprintf(stderr, "tentacle: plot: no figures of the best designs: %s needs study.ini and "
+                "summary.json\n", cli.rest[0]);
+    } else if (!rc) {
         tn_runtime_args a = { ini, cli.sets, cli.nsets, cli.paths, cli.npaths };
         tn_runtime *rt = NULL;
         rc = tn_runtime_open(cli.ctx, &a, &rt);
