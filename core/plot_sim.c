@@ -76,8 +76,15 @@ typedef struct trace {
     int ns, scap;
     double *st, *sxy;
     int *smat;
-    int err;
+    int err;           /* the trace's own failure, and its message */
+    char msg[512];
 } trace;
+
+static int trace_fail(trace *d, int status) {
+    d->err = status;
+    snprintf(d->msg, sizeof d->msg, "%s", tn_errmsg(d->ctx));
+    return 1;
+}
 
 static int grow(void **p, int need, size_t elem) {
     void *q = realloc(*p, (size_t)need * elem);
@@ -96,10 +103,7 @@ static int trace_fn(void *user, double t, const double *y, const double *row) {
         d->lo = lo - d->period / 50;
         if (tn_sim_shape_materials(d->sim)) {
             int n = tn_sim_shape(d->sim, t, y, 0, NULL, NULL);
-            if (n < 0) {
-                d->err = n;
-                return 1;
-            }
+            if (n < 0) return trace_fail(d, n);
             d->npts = n;
         }
     }
@@ -107,8 +111,7 @@ static int trace_fn(void *user, double t, const double *y, const double *row) {
         int c = d->cap ? 2 * d->cap : 4096;
         if (grow((void **)&d->t, c, sizeof(double)) ||
             grow((void **)&d->rows, c * (d->ncols ? d->ncols : 1), sizeof(double))) {
-            d->err = tn_error(d->ctx, TN_ERR_NOMEM, "no memory for %d rows", c);
-            return 1;
+            return trace_fail(d, tn_error(d->ctx, TN_ERR_NOMEM, "no memory for %d rows", c));
         }
         d->cap = c;
     }
@@ -121,18 +124,16 @@ static int trace_fn(void *user, double t, const double *y, const double *row) {
             if (grow((void **)&d->st, c, sizeof(double)) ||
                 grow((void **)&d->sxy, c * 2 * d->npts, sizeof(double)) ||
                 grow((void **)&d->smat, c * d->npts, sizeof(int))) {
-                d->err = tn_error(d->ctx, TN_ERR_NOMEM, "no memory for %d shapes", c);
-                return 1;
+                return trace_fail(d, tn_error(d->ctx, TN_ERR_NOMEM, "no memory for %d shapes", c));
             }
             d->scap = c;
         }
         int r = tn_sim_shape(d->sim, t, y, d->npts, d->sxy + (size_t)d->ns * 2 * (size_t)d->npts,
                              d->smat + (size_t)d->ns * (size_t)d->npts);
-        if (r != d->npts) {
-            d->err = r < 0 ? r : tn_error(d->ctx, TN_ERR_PLUGIN, "the model's shape changed from %d "
-                                          "to %d points within one design", d->npts, r);
-            return 1;
-        }
+        if (r != d->npts)
+            return trace_fail(d, r < 0 ? r : tn_error(d->ctx, TN_ERR_PLUGIN, "the model's shape "
+                                                      "changed from %d to %d points within one "
+                                                      "design", d->npts, r));
         d->st[d->ns++] = t;
     }
     return 0;
@@ -676,8 +677,11 @@ int tn_plot_sim(tn_context *ctx, const tn_runtime *rt, tn_sim *sim, const double
     trace d = { .ctx = ctx, .sim = sim, .period = 1.0 / f, .anim = gif ? &a : NULL };
     tn_sim_series_columns(sim, &d.ncols);
     rc = tn_sim_trace(sim, design, 0, trace_fn, &d, res);
-    if (rc || d.err) {
-        if (!rc) rc = d.err;
+    if (d.err) { /* not the simulation's failure: the figures' own, with its message */
+        memset(res, 0, sizeof *res);
+        rc = tn_error(ctx, d.err, "%s", d.msg);
+    }
+    if (rc) {
         trace_free(&d);
         return rc;
     }

@@ -327,8 +327,6 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
             r = tn_error(s->ctx, TN_ERR_NONFINITE,
                          "model %s: the right-hand side gave a NaN or infinite value (state component %d) at t = %g s",
                          s->model->desc->name, s->bad_i, s->bad_t);
-        } else if (s->trace && tn_errcode(s->ctx) == TN_ERR_INTERRUPTED) {
-            r = TN_ERR_INTERRUPTED; /* the trace's own message */
         } else if (r > 0) {
             r = tn_error(s->ctx, TN_ERR_SOLVER, "the observer stopped the integration at t = %g s",
                          st.t_reached);
