@@ -3,6 +3,7 @@
 #include <stdlib.h>
 
 #include <tentacle/report.h>
+#include <tentacle/simplot.h>
 #include <tentacle/study.h>
 
 #include "commands.h"
@@ -40,6 +41,7 @@ int tn_cmd_run(int argc, char **argv) {
         status = tn_cli_fail(&cli, rc);
     } else {
         int prc = tn_plot_folder(cli.ctx, dir);
+        if (!prc) prc = tn_plot_best(cli.ctx, cli.rt, dir);
         if (!prc && tn_interrupted()) prc = tn_error(cli.ctx, TN_ERR_INTERRUPTED, "interrupted while plotting");
         if (prc == TN_ERR_INTERRUPTED) {
             fprintf(stderr, "tentacle: run: %s; the study is complete in %s, `tentacle plot %s` draws its figures\n",
