@@ -165,9 +165,18 @@ int tn_config_read_string(tn_config *cfg, tn_context *ctx, const char *name, con
     return parse(&r);
 }
 
+/* The dot that ends the section of "section.key=value": the last one before '=', so that a
+ * plugin's own section ("surrogate.mlp.hidden=8") keeps its dot; NULL if none. */
+static const char *section_dot(const char *assignment, const char *eq) {
+    const char *dot = NULL;
+    for (const char *p = assignment; *p && (!eq || p < eq); p++)
+        if (*p == '.') dot = p;
+    return dot;
+}
+
 int tn_config_set(tn_config *cfg, tn_context *ctx, const char *assignment, int index) {
     const char *eq = strchr(assignment, '=');
-    const char *dot = strchr(assignment, '.');
+    const char *dot = section_dot(assignment, eq);
     if (!eq || !dot || dot > eq || dot == assignment || eq == dot + 1)
         return tn_error(ctx, TN_ERR_INVALID,
                         "--set #%d '%s': expected section.key=value (for example integrator.rtol=1e-6)",

@@ -68,7 +68,17 @@ static void next_line(const char **p, char *section, char *line, size_t size) {
         size_t l = e ? (size_t)(e - *p) : strlen(*p);
         snprintf(line, size, "%.*s", (int)l, *p);
         *p += l + (e ? 1 : 0);
-        if (line[0] == '[') sscanf(line, "[%63[^]]", section);
+        if (line[0] == '[') {
+            sscanf(line, "[%63[^]]", section);
+            /* [KIND.NAME] continues [KIND]: a folder written before plugins had their own
+             * sections (options straight under [KIND]) compares equal. */
+            char *dot = strchr(section, '.');
+            if (dot) {
+                *dot = 0;
+                line[0] = 0;
+                continue;
+            }
+        }
         if (significant(line, section)) return;
         line[0] = 0;
     }

@@ -69,7 +69,57 @@ static int apply_entry(tn_context *ctx, const tn_option *table, void *state, con
 
 static const char *const core_sections[] = { "study", "design", "active", NULL };
 
-static int check_sections(tn_context *ctx, const tn_config *cfg) {
+/* Splits a plugin's own section "KIND.NAME": its kind (0 if the text before the dot names none)
+ * and the plugin's name (NULL if there is no dot). */
+static int plugin_section(const char *section, const char **name) {
+    const char *dot = strchr(section, '.');
+    *name = NULL;
+    if (!dot) return 0;
+    char kname[64];
+    size_t n = (size_t)(dot - section);
+    if (n >= sizeof kname) return 0;
+    memcpy(kname, section, n);
+    kname[n] = 0;
+    *name = dot + 1;
+    return tn_kind_from_name(kname);
+}
+
+/* The names of a kind's loaded plugins, ", "-separated, into buf. */
+static const char *kind_plugins(const tn_registry *reg, int kind, char *buf, size_t size) {
+    size_t len = 0;
+    buf[0] = 0;
+    for (int i = 0; i < tn_registry_count(reg); i++) {
+        const tn_plugin_desc *p = tn_registry_at(reg, i, NULL);
+        if ((int)p->kind == kind && len < size)
+            len += (size_t)snprintf(buf + len, size - len, "%s%s", len ? ", " : "", p->name);
+    }
+    if (!len) snprintf(buf, size, "none found");
+    return buf;
+}
+
+/* A plugin's own section: its kind must be known and the plugin loaded. */
+static int check_plugin_section(const tn_runtime *rt, tn_context *ctx, const tn_config_entry *e, int *ok) {
+    const char *name;
+    int kind = plugin_section(e->section, &name);
+    *ok = 0;
+    if (!name) return 0;
+    if (!kind) {
+        tn_error(ctx, TN_ERR_INVALID, "unknown section [%s] (a plugin's own section is [KIND.NAME], KIND one of model, waveform, integrator, sampler, surrogate or optimizer)",
+                 e->section);
+        return entry_error(ctx, e, TN_ERR_INVALID);
+    }
+    if (!tn_registry_find(rt->reg, kind, name)) {
+        char known[1024];
+        tn_error(ctx, TN_ERR_INVALID, "unknown section [%s]: no %s plugin '%s' is loaded (known: %s)", e->section,
+                 tn_kind_name(kind), name, kind_plugins(rt->reg, kind, known, sizeof known));
+        return entry_error(ctx, e, TN_ERR_INVALID);
+    }
+    *ok = 1;
+    return 0;
+}
+
+static int check_sections(const tn_runtime *rt, tn_context *ctx) {
+    const tn_config *cfg = rt->cfg;
     const char *known[16];
     int nk = 0;
     for (int i = 0; core_sections[i]; i++) known[nk++] = core_sections[i];
@@ -78,6 +128,9 @@ static int check_sections(tn_context *ctx, const tn_config *cfg) {
         const tn_config_entry *e = tn_config_at(cfg, i);
         int ok = 0;
         for (int j = 0; j < nk; j++) ok |= strcmp(known[j], e->section) == 0;
+        if (ok) continue;
+        int rc = check_plugin_section(rt, ctx, e, &ok);
+        if (rc) return rc;
         if (ok) continue;
         tn_option tab[17];
         memset(tab, 0, sizeof tab);
@@ -89,8 +142,50 @@ static int check_sections(tn_context *ctx, const tn_config *cfg) {
             return tn_error(ctx, TN_ERR_INVALID, "%s: [%s] %s = %s: unknown section [%s] (did you mean [%s]?)",
                             w, e->section, e->key, e->value, e->section, near);
         return tn_error(ctx, TN_ERR_INVALID,
-                        "%s: [%s] %s = %s: unknown section [%s] (expected study, design, active, model, waveform, integrator, sampler, surrogate or optimizer)",
+                        "%s: [%s] %s = %s: unknown section [%s] (expected study, design, active, model, waveform, integrator, sampler, surrogate or optimizer, or a plugin's own [KIND.NAME])",
                         w, e->section, e->key, e->value, e->section);
+    }
+    return 0;
+}
+
+/* Whether entry e configures plugin d of the kind: in d's own section [KIND.NAME], or straight
+ * under [KIND] (the shorthand for the selected plugin) when d is the selected one. */
+static int entry_configures(const tn_config_entry *e, int kind, const tn_plugin_desc *d, int selected) {
+    const char *kname = tn_kind_name(kind);
+    size_t n = strlen(kname);
+    if (strncmp(e->section, kname, n) != 0) return 0;
+    if (e->section[n] == 0) return selected && strcmp(e->key, "plugin") != 0;
+    return e->section[n] == '.' && strcmp(e->section + n + 1, d->name) == 0;
+}
+
+/* Every plugin's own section is checked against that plugin's option table whether or not the
+ * plugin is selected; "plugin =" belongs in [KIND]; a key given both in the selected plugin's
+ * section and under [KIND] in files is ambiguous (--set overrides either). */
+static int check_plugin_sections(const tn_runtime *rt, tn_context *ctx) {
+    for (int i = 0; i < tn_config_count(rt->cfg); i++) {
+        const tn_config_entry *e = tn_config_at(rt->cfg, i);
+        const char *name;
+        int kind = plugin_section(e->section, &name);
+        if (!kind || !name) continue;
+        const tn_plugin_desc *d = tn_registry_find(rt->reg, kind, name);
+        if (strcmp(e->key, "plugin") == 0) {
+            tn_error(ctx, TN_ERR_INVALID, "the plugin is selected in [%s], not in its own section", tn_kind_name(kind));
+            return entry_error(ctx, e, TN_ERR_INVALID);
+        }
+        tn_instance *in;
+        int rc = tn_instance_new(ctx, d, &in);
+        if (rc) return rc;
+        rc = apply_entry(ctx, d->options, in->state, e, d->name);
+        tn_instance_free(in);
+        if (rc) return rc;
+        if (d != rt->kinds[kind].desc || strcmp(e->file, "--set") == 0) continue;
+        const tn_config_entry *s = tn_config_find(rt->cfg, tn_kind_name(kind), e->key);
+        if (s && strcmp(s->file, "--set") != 0) {
+            char w[600];
+            tn_error(ctx, TN_ERR_INVALID, "also given as [%s] %s at %s: give it once, in [%s]", tn_kind_name(kind), e->key,
+                     tn_config_where(s, w, sizeof w), e->section);
+            return entry_error(ctx, e, TN_ERR_INVALID);
+        }
     }
     return 0;
 }
@@ -102,20 +197,15 @@ static int choose_plugins(tn_runtime *rt, tn_context *ctx) {
         const char *name = e ? e->value : kind_default[k];
         const tn_plugin_desc *d = tn_registry_find(rt->reg, k, name);
         if (!d) {
-            char known[1024] = "";
-            size_t len = 0;
-            for (int i = 0; i < tn_registry_count(rt->reg); i++) {
-                const tn_plugin_desc *p = tn_registry_at(rt->reg, i, NULL);
-                if ((int)p->kind == k && len < sizeof known)
-                    len += (size_t)snprintf(known + len, sizeof known - len, "%s%s", len ? ", " : "", p->name);
-            }
+            char known[1024];
+            kind_plugins(rt->reg, k, known, sizeof known);
             if (e) {
-                tn_error(ctx, TN_ERR_INVALID, "unknown %s plugin '%s' (known: %s)", kname, name, len ? known : "none found");
+                tn_error(ctx, TN_ERR_INVALID, "unknown %s plugin '%s' (known: %s)", kname, name, known);
                 return entry_error(ctx, e, TN_ERR_INVALID);
             }
             return tn_error(ctx, TN_ERR_PLUGIN,
                             "the default %s plugin '%s' was not found in the plugin search path (known: %s); use --plugin-path or TENTACLE_PLUGIN_PATH",
-                            kname, name, len ? known : "none found");
+                            kname, name, known);
         }
         rt->kinds[k].desc = d;
         rt->kinds[k].plugin_entry = e;
@@ -212,29 +302,38 @@ static int resolve_sigma(tn_runtime *rt, tn_context *ctx) {
     return 0;
 }
 
-static int make_instance(const tn_runtime *rt, tn_context *ctx, int kind, const tn_plugin_desc *d,
-                         int configured, const char *const *kv, tn_instance **out) {
+/* A plugin's state with its defaults and its configuration (see entry_configures), then the kv
+ * overrides; not initialised. */
+static int configured_state(const tn_runtime *rt, tn_context *ctx, int kind, const tn_plugin_desc *d,
+                            int selected, const char *const *kv, tn_instance **out) {
     tn_instance *in;
     int rc = tn_instance_new(ctx, d, &in);
     if (rc) return rc;
-    const char *kname = tn_kind_name(kind);
-    char owner[300];
-    snprintf(owner, sizeof owner, "%s", d->name);
-    for (int i = 0; configured && i < tn_config_count(rt->cfg); i++) {
+    for (int i = 0; i < tn_config_count(rt->cfg); i++) {
         const tn_config_entry *e = tn_config_at(rt->cfg, i);
-        if (strcmp(e->section, kname) != 0 || strcmp(e->key, "plugin") == 0) continue;
-        if ((rc = apply_entry(ctx, d->options, in->state, e, owner))) {
+        if (!entry_configures(e, kind, d, selected)) continue;
+        if ((rc = apply_entry(ctx, d->options, in->state, e, d->name))) {
             tn_instance_free(in);
             return rc;
         }
     }
     for (int i = 0; kv && kv[i] && kv[i + 1]; i += 2)
         if ((rc = tn_instance_set(ctx, in, kv[i], kv[i + 1]))) {
-            tn_error_prefix(ctx, "[%s] %s", kname, d->name);
+            tn_error_prefix(ctx, "[%s] %s", tn_kind_name(kind), d->name);
             tn_instance_free(in);
             return rc;
         }
+    *out = in;
+    return 0;
+}
+
+static int make_instance(const tn_runtime *rt, tn_context *ctx, int kind, const tn_plugin_desc *d,
+                         int selected, const char *const *kv, tn_instance **out) {
+    tn_instance *in;
+    int rc = configured_state(rt, ctx, kind, d, selected, kv, &in);
+    if (rc) return rc;
     if ((rc = tn_instance_init(ctx, in))) {
+        const char *kname = tn_kind_name(kind);
         const tn_config_entry *pe = rt->kinds[kind].plugin_entry;
         char w[600];
         if (pe) tn_error_prefix(ctx, "%s: [%s]", tn_config_where(pe, w, sizeof w), kname);
@@ -267,8 +366,9 @@ int tn_runtime_open(tn_context *ctx, const tn_runtime_args *args, tn_runtime **o
     if (!rc) rc = tn_registry_load_search_path(rt->reg, ctx, args->plugin_paths, args->npaths);
     if (!rc && args->config_file) rc = tn_config_read_file(rt->cfg, ctx, args->config_file);
     for (int i = 0; !rc && i < args->nsets; i++) rc = tn_config_set(rt->cfg, ctx, args->sets[i], i + 1);
-    if (!rc) rc = check_sections(ctx, rt->cfg);
+    if (!rc) rc = check_sections(rt, ctx);
     if (!rc) rc = choose_plugins(rt, ctx);
+    if (!rc) rc = check_plugin_sections(rt, ctx);
     if (!rc) rc = apply_core(rt, ctx, "study", tn_study_table, &rt->study);
     if (!rc) rc = build_space(rt, ctx);
     if (!rc) rc = apply_core(rt, ctx, "active", tn_active_table, &rt->active);
@@ -291,11 +391,25 @@ static void write_table(FILE *out, const tn_option *table, const void *state) {
     char buf[4096];
     for (const tn_option *o = table; o && o->name; o++) {
         tn_option_format(o, state, buf, sizeof buf);
-        fprintf(out, "%s = %s\n", o->name, buf);
+        /* An empty list with no default is "not set"; written empty it would not read back. */
+        if (!buf[0] && o->type == TN_OPT_DLIST && (!o->def || !o->def[0])) fprintf(out, "; %s = (not set)\n", o->name);
+        else fprintf(out, "%s = %s\n", o->name, buf);
     }
 }
 
-int tn_runtime_write_ini(const tn_runtime *rt, FILE *out) {
+/* [KIND.NAME] and a plugin's resolved options; nothing for a plugin without options. */
+static void write_plugin(const tn_runtime *rt, FILE *out, int kind, const tn_plugin_desc *d) {
+    if (!d->options || !d->options->name) return;
+    fprintf(out, "\n[%s.%s]\n", tn_kind_name(kind), d->name);
+    tn_context *c = tn_context_new(0);
+    tn_instance *in = NULL;
+    if (c && configured_state(rt, c, kind, d, d == rt->kinds[kind].desc, NULL, &in) == 0)
+        write_table(out, d->options, in->state);
+    tn_instance_free(in);
+    tn_context_free(c);
+}
+
+static int write_ini(const tn_runtime *rt, FILE *out, int all) {
     fprintf(out, "# tentacle %s: the resolved configuration\n", TN_VERSION);
     fprintf(out, "\n[study]\n");
     write_table(out, tn_study_table, &rt->study);
@@ -304,16 +418,20 @@ int tn_runtime_write_ini(const tn_runtime *rt, FILE *out) {
     fprintf(out, "\n[active]\n");
     write_table(out, tn_active_table, &rt->active);
     for (int k = TN_KIND_FIRST; k <= TN_KIND_LAST; k++) {
-        const tn_plugin_desc *d = rt->kinds[k].desc;
-        fprintf(out, "\n[%s]\nplugin = %s\n", tn_kind_name(k), d->name);
-        tn_context *c = tn_context_new(0);
-        tn_instance *in = NULL;
-        if (c && make_instance(rt, c, k, d, 1, NULL, &in) == 0) write_table(out, d->options, in->state);
-        tn_instance_free(in);
-        tn_context_free(c);
+        const tn_plugin_desc *sel = rt->kinds[k].desc;
+        fprintf(out, "\n[%s]\nplugin = %s\n", tn_kind_name(k), sel->name);
+        write_plugin(rt, out, k, sel);
+        for (int i = 0; all && i < tn_registry_count(rt->reg); i++) {
+            const tn_plugin_desc *d = tn_registry_at(rt->reg, i, NULL);
+            if ((int)d->kind == k && d != sel) write_plugin(rt, out, k, d);
+        }
     }
     return ferror(out) ? TN_ERR_IO : 0;
 }
+
+int tn_runtime_write_ini(const tn_runtime *rt, FILE *out) { return write_ini(rt, out, 0); }
+
+int tn_runtime_write_ini_all(const tn_runtime *rt, FILE *out) { return write_ini(rt, out, 1); }
 
 uint64_t tn_runtime_sim_hash(const tn_runtime *rt) {
     uint64_t h = TN_HASH_INIT;

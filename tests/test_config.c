@@ -55,6 +55,8 @@ START_TEST(set_overrides_file) {
     char w[100];
     ck_assert_str_eq(tn_config_where(e, w, sizeof w), "--set #1");
     ck_assert_str_eq(tn_config_where(tn_config_find(cfg, "active", "batch"), w, sizeof w), "x.ini:4");
+    ck_assert_int_eq(tn_config_set(cfg, ctx, "surrogate.mlp.hidden=8 8", 4), 0);
+    ck_assert_str_eq(tn_config_find(cfg, "surrogate.mlp", "hidden")->value, "8 8");
     ck_assert_int_eq(tn_config_set(cfg, ctx, "seed=9", 3), TN_ERR_INVALID);
     ck_assert_str_eq(tn_errmsg(ctx), "--set #3 'seed=9': expected section.key=value (for example integrator.rtol=1e-6)");
     tn_config_free(cfg);
@@ -102,6 +104,68 @@ START_TEST(unknown_plugin_of_kind) {
 }
 END_TEST
 
+/* Switching a plugin keeps a written configuration valid: each plugin's options are in its own
+ * section, applied only when it is selected. */
+START_TEST(switch_plugin_keeps_file_valid) {
+    const char *dir = tt_tmpdir("config_switch");
+    char cmd[4096], *a = NULL, *err = NULL;
+    snprintf(cmd, sizeof cmd, "%s config > %s/my.ini", TN_TEST_BIN, dir);
+    ck_assert_int_eq(tt_run(cmd, NULL, &err), 0);
+    free(err);
+    snprintf(cmd, sizeof cmd, "%s config -c %s/my.ini --set integrator.plugin=arkode-erk", TN_TEST_BIN, dir);
+    ck_assert_int_eq(tt_run(cmd, &a, &err), 0);
+    ck_assert_str_eq(err, "");
+    ck_assert_ptr_nonnull(strstr(a, "\n[integrator]\nplugin = arkode-erk\n\n[integrator.arkode-erk]\nrtol = 0.0001\n"));
+    ck_assert_ptr_null(strstr(a, "[integrator.cvode-bdf]"));
+    ck_assert_ptr_null(strstr(a, "jacobian"));
+    free(a);
+    free(err);
+    snprintf(cmd, sizeof cmd, "%s config -c %s/../examples/studies/quick.ini --set surrogate.plugin=gp", TN_TEST_BIN,
+             TN_TEST_SOURCE_DIR);
+    ck_assert_int_eq(tt_run(cmd, &a, &err), 0);
+    ck_assert_ptr_nonnull(strstr(a, "\n[surrogate]\nplugin = gp\n\n[surrogate.gp]\nkernel = matern52\n"));
+    ck_assert_ptr_null(strstr(a, "hidden"));
+    free(a);
+    free(err);
+    /* The mlp's section of quick.ini applies once it is selected again. */
+    snprintf(cmd, sizeof cmd, "%s config -c %s/../examples/studies/quick.ini", TN_TEST_BIN, TN_TEST_SOURCE_DIR);
+    ck_assert_int_eq(tt_run(cmd, &a, &err), 0);
+    ck_assert_ptr_nonnull(strstr(a, "\n[surrogate.mlp]\nhidden = 32 32\n"));
+    free(a);
+    free(err);
+}
+END_TEST
+
+/* --set addresses one plugin's section, selected or not; --all writes every plugin's section
+ * and reads back to the same. */
+START_TEST(set_plugin_section_and_all) {
+    const char *dir = tt_tmpdir("config_all");
+    char cmd[4096], *a = NULL, *b = NULL, *err = NULL;
+    snprintf(cmd, sizeof cmd, "%s config --set surrogate.mlp.hidden='8 8' --set surrogate.gp.kernel=sqexp", TN_TEST_BIN);
+    ck_assert_int_eq(tt_run(cmd, &a, &err), 0);
+    ck_assert_ptr_nonnull(strstr(a, "\n[surrogate.mlp]\nhidden = 8 8\n"));
+    ck_assert_ptr_null(strstr(a, "[surrogate.gp]"));
+    free(a);
+    free(err);
+    snprintf(cmd, sizeof cmd, "%s config --all --set surrogate.gp.kernel=sqexp --set integrator.rtol=1e-7 > %s/all.ini",
+             TN_TEST_BIN, dir);
+    ck_assert_int_eq(tt_run(cmd, NULL, &err), 0);
+    free(err);
+    snprintf(cmd, sizeof cmd, "%s/all.ini", dir);
+    a = tt_read_file(cmd);
+    ck_assert_ptr_nonnull(strstr(a, "\n[surrogate.gp]\nkernel = sqexp\n"));
+    ck_assert_ptr_nonnull(strstr(a, "\n[integrator.cvode-bdf]\nrtol = 1e-07\n"));
+    ck_assert_ptr_nonnull(strstr(a, "\n[integrator.cvode-adams]\nrtol = 0.0001\n"));
+    ck_assert_ptr_nonnull(strstr(a, "\n[model.tentacle-legacy]\n"));
+    snprintf(cmd, sizeof cmd, "%s config --all -c %s/all.ini", TN_TEST_BIN, dir);
+    ck_assert_int_eq(tt_run(cmd, &b, &err), 0);
+    ck_assert_str_eq(a, b);
+    free(a);
+    free(b);
+    free(err);
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("config");
     TCase *tc = tcase_create("config");
@@ -112,6 +176,8 @@ static Suite *suite(void) {
     tcase_add_test(tc, missing_file);
     tcase_add_test(tc, bad_set_from_command_line);
     tcase_add_test(tc, unknown_plugin_of_kind);
+    tcase_add_test(tc, switch_plugin_keeps_file_valid);
+    tcase_add_test(tc, set_plugin_section_and_all);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -35,7 +35,8 @@ TN_API int tn_config_read_file(tn_config *cfg, tn_context *ctx, const char *path
 TN_API int tn_config_read_string(tn_config *cfg, tn_context *ctx, const char *name,
                                  const char *text);
 
-/** Applies an override "section.key=value" (the index-th --set flag, for messages). */
+/** Applies an override "section.key=value" (the index-th --set flag, for messages); the
+ * section ends at the last dot before "=", so "surrogate.mlp.hidden=8" sets [surrogate.mlp]. */
 TN_API int tn_config_set(tn_config *cfg, tn_context *ctx, const char *assignment, int index);
 
 /** The number of entries. */

@@ -77,14 +77,20 @@ TN_API const tn_plugin_desc *tn_runtime_plugin(const tn_runtime *rt, int kind);
 /** A new initialised instance of a kind's selected plugin, with the configured options. */
 TN_API int tn_runtime_instance(const tn_runtime *rt, tn_context *ctx, int kind, tn_instance **out);
 
-/** As tn_runtime_instance, for a named plugin of the kind configured from the kind's section
- * only where the section selects that plugin (otherwise at its defaults), then kv overrides. */
+/** As tn_runtime_instance, for a named plugin of the kind, configured from its own section
+ * [KIND.NAME] and, where it is the selected plugin, the keys straight under [KIND]; then kv
+ * overrides. */
 TN_API int tn_runtime_instance_named(const tn_runtime *rt, tn_context *ctx, int kind,
                                      const char *name, const char *const *kv, tn_instance **out);
 
 /** Writes the resolved configuration, every option with its value, as INI that reads back to
- * the same configuration. */
+ * the same configuration: each kind's [KIND] with its plugin = NAME, then the selected plugin's
+ * own section [KIND.NAME] with its options. */
 TN_API int tn_runtime_write_ini(const tn_runtime *rt, FILE *out);
+
+/** As tn_runtime_write_ini, with the own section of every loaded plugin, selected or not (the
+ * unselected ones at their configured values, else their defaults). */
+TN_API int tn_runtime_write_ini_all(const tn_runtime *rt, FILE *out);
 
 /** A hash of what determines a simulation's result: the design variables and the resolved
  * model, waveform and integrator sections. */
