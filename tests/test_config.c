@@ -166,6 +166,25 @@ START_TEST(set_plugin_section_and_all) {
 }
 END_TEST
 
+/* `tentacle plugins NAME` lists a model's outputs with units and default objectives, and every
+ * plugin's design variables with bounds and units. */
+START_TEST(plugins_lists_outputs_and_variables) {
+    char cmd[4096], *a = NULL, *err = NULL;
+    snprintf(cmd, sizeof cmd, "%s plugins tentacle sawtooth", TN_TEST_BIN);
+    ck_assert_int_eq(tt_run(cmd, &a, &err), 0);
+    ck_assert_ptr_nonnull(strstr(a, "\noutputs (default objectives):\n"
+                                    "  thrust_mN        mN       maximised\n"
+                                    "  velocity_cms     cm/s     maximised\n"
+                                    "  power_mW         mW       reported only\n"
+                                    "design variables:\n"
+                                    "  l                [0.1, 0.6] m  tentacle length\n"));
+    ck_assert_ptr_nonnull(strstr(a, "\noptions (section [model.tentacle]):\n"));
+    ck_assert_ptr_nonnull(strstr(a, "\n  f                [0.01, 3] Hz"));
+    free(a);
+    free(err);
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("config");
     TCase *tc = tcase_create("config");
@@ -178,6 +197,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, unknown_plugin_of_kind);
     tcase_add_test(tc, switch_plugin_keeps_file_valid);
     tcase_add_test(tc, set_plugin_section_and_all);
+    tcase_add_test(tc, plugins_lists_outputs_and_variables);
     suite_add_tcase(s, tc);
     return s;
 }

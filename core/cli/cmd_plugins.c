@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <tentacle/model.h>
 #include <tentacle/registry.h>
 #include <tentacle/runtime.h>
 
@@ -15,11 +16,32 @@ static void print_design(FILE *out, const tn_plugin_desc *d) {
         fprintf(out, "  %-16s [%g, %g] %s  %s\n", v->name, v->lo, v->hi, v->unit ? v->unit : "", v->help ? v->help : "");
 }
 
+static const char *objective_word(int objective) {
+    return objective > 0 ? "maximised" : objective < 0 ? "minimised" : "reported only";
+}
+
+/* A model's outputs: NULL for any other kind (or a model without outputs). */
+static const tn_model_ops *model_outputs(const tn_plugin_desc *d) {
+    if ((int)d->kind != TN_KIND_MODEL || !d->ops) return NULL;
+    const tn_model_ops *m = d->ops;
+    return m->outputs && m->n_outputs > 0 ? m : NULL;
+}
+
+static void print_outputs(FILE *out, const tn_plugin_desc *d) {
+    const tn_model_ops *m = model_outputs(d);
+    if (!m) return;
+    fprintf(out, "outputs (default objectives):\n");
+    for (int i = 0; i < m->n_outputs; i++)
+        fprintf(out, "  %-16s %-8s %s\n", m->outputs[i].name, m->outputs[i].unit && *m->outputs[i].unit ? m->outputs[i].unit : "-",
+                objective_word(m->outputs[i].objective));
+}
+
 static void print_one(const tn_plugin_desc *d, const char *file) {
     printf("%s %s %s\n  %s\n  file: %s\n", tn_kind_name((int)d->kind), d->name, d->version ? d->version : "",
            d->summary ? d->summary : "", file ? file : "(built in)");
+    print_outputs(stdout, d);
     print_design(stdout, d);
-    printf("options:\n");
+    printf("options (section [%s.%s]):\n", tn_kind_name((int)d->kind), d->name);
     tn_options_print_help(stdout, d->options);
 }
 
@@ -48,7 +70,12 @@ static void markdown(const tn_runtime *rt) {
            "overrides on the command line (applied after the file, in order). With no file, every option takes\n"
            "its default below: the defaults are the paper's study (`examples/studies/paper.ini` writes them out).\n\n"
            "- One section per plugin kind (`[model]`, `[waveform]`, `[integrator]`, `[sampler]`, `[surrogate]`,\n"
-           "  `[optimizer]`): `plugin = NAME` selects the plugin, the other keys are that plugin's options.\n"
+           "  `[optimizer]`): `plugin = NAME` selects the plugin. Each plugin's options go in a section of its\n"
+           "  own, `[KIND.NAME]` (`[integrator.cvode-bdf]`, `[surrogate.mlp]`): every such section is checked\n"
+           "  against that plugin's table whether or not the plugin is selected (a typo is an error), and is\n"
+           "  applied only when it is, so switching a plugin (`--set surrogate.plugin=gp`) keeps a file valid.\n"
+           "  `--set surrogate.mlp.hidden='8 8'` sets one. Keys straight under `[KIND]` are a shorthand for the\n"
+           "  selected plugin's section (a key given both ways in files is refused; `--set` overrides either).\n"
            "- Core sections: `[study]`, `[design]` (the bounds of the design variables that the model and the\n"
            "  waveform declare) and `[active]` (the active-learning loop).\n"
            "- Comments start with `;` or `#`; `;` also ends a value (`rtol = 1e-6 ; tighter`). Lists are\n"
@@ -58,10 +85,15 @@ static void markdown(const tn_runtime *rt) {
            "  `--set` flag), the section, the key, the value and what was expected, and exit with status 2:\n\n"
            "      study.ini:3: [integrator] rtoll = 1e-4: unknown key for cvode-bdf (did you mean 'rtol'?)\n\n"
            "- `tentacle config [-c FILE] [--set ...]` prints the resolved configuration, every option with its\n"
-           "  value, as INI that reads back to the same configuration; `run` and `doe` write it to\n"
+           "  value, as INI that reads back to the same configuration, with the selected plugins' sections;\n"
+           "  `config --all` adds every loaded plugin's section. `run` and `doe` write the former to\n"
            "  `DIR/study.ini`. A folder holding another configuration is refused (the keys `[study] threads`,\n"
-           "  `progress` and `output` do not count: they do not change results).\n"
-           "- `tentacle plugins NAME` prints one plugin's options as text.\n\n"
+           "  `progress` and `output` do not count: they do not change results; a folder written with the\n"
+           "  options straight under `[KIND]` compares equal to the same options in `[KIND.NAME]`). The\n"
+           "  simulations' configuration hash covers the design variables and the selected model's,\n"
+           "  waveform's and integrator's resolved options only.\n"
+           "- `tentacle plugins NAME` prints one plugin's outputs (a model's, with units and default\n"
+           "  objectives), design variables (bounds and units) and options as text.\n\n"
            "The tables below list every option of the core and of the plugins built with tentacle.\n\n");
     printf("## [study]\n\n");
     md_table(tn_runtime_core_table("study"));
@@ -77,13 +109,25 @@ static void markdown(const tn_runtime *rt) {
             const tn_plugin_desc *d = tn_registry_at(reg, i, NULL);
             if ((int)d->kind != k) continue;
             printf("### %s `%s`\n\n%s\n\n", tn_kind_name(k), d->name, d->summary ? d->summary : "");
-            if (d->design && d->design->name) {
-                printf("Design variables: ");
-                for (const tn_design_var *v = d->design; v->name; v++)
-                    printf("%s`%s` [%g, %g] %s", v == d->design ? "" : ", ", v->name, v->lo, v->hi, v->unit ? v->unit : "");
-                printf(".\n\n");
+            const tn_model_ops *m = model_outputs(d);
+            if (m) {
+                printf("Outputs:\n\n| output | unit | default objective |\n|---|---|---|\n");
+                for (int j = 0; j < m->n_outputs; j++)
+                    printf("| `%s` | %s | %s |\n", m->outputs[j].name,
+                           m->outputs[j].unit && *m->outputs[j].unit ? m->outputs[j].unit : "-", objective_word(m->outputs[j].objective));
+                printf("\n");
             }
-            if (d->options && d->options->name) md_table(d->options);
+            if (d->design && d->design->name) {
+                printf("Design variables:\n\n| variable | bounds | unit | help |\n|---|---|---|---|\n");
+                for (const tn_design_var *v = d->design; v->name; v++)
+                    printf("| `%s` | [%g, %g] | %s | %s |\n", v->name, v->lo, v->hi, v->unit && *v->unit ? v->unit : "-",
+                           v->help ? v->help : "");
+                printf("\n");
+            }
+            if (d->options && d->options->name) {
+                printf("Options, in `[%s.%s]`:\n\n", tn_kind_name(k), d->name);
+                md_table(d->options);
+            }
             else printf("No options.\n\n");
         }
     }
