@@ -1,0 +1,16 @@
+/* The test problems' formulas: each maps its design variables to its objectives. Internal to
+ * the testproblems plugin. */
+#ifndef TN_TESTPROBLEMS_PROBLEMS_H
+#define TN_TESTPROBLEMS_PROBLEMS_H
+
+/** ZDT1 (Zitzler, Deb and Thiele 2000) with n variables in [0, 1]: f (2), both minimised. */
+void tp_zdt1(int n, const double *x, double *f);
+
+/** DTLZ2 (Deb, Thiele, Laumanns and Zitzler 2002) with n variables in [0, 1] and m = 2 or 3
+ * objectives: f (m), all minimised; the front is the unit sphere's positive part. */
+void tp_dtlz2(int n, int m, const double *x, double *f);
+
+/** Branin-Currin (Belakaria et al. 2019, as in BoTorch) on [0, 1]^2: f (2), both minimised. */
+void tp_branin_currin(const double *x, double *f);
+
+#endif
