@@ -38,7 +38,7 @@ for f in bin/tentacle lib/libtentacle.so include/tentacle/plugin.h lib/pkgconfig
 done
 
 # 2. each example with find_package(tentacle) and tentacle_add_plugin, a fresh folder each
-for ex in pulse-waveform quadratic-surrogate; do
+for ex in pulse-waveform quadratic-surrogate pitching-plate; do
     run "$ex-configure.log" "$CMAKE" -S "$SRC/examples/plugins/$ex" -B "$W/$ex" \
         -DCMAKE_PREFIX_PATH="$P" -DCMAKE_C_COMPILER="$CC" -DCMAKE_C_FLAGS="-Werror" ||
         fail "configuring examples/plugins/$ex against $P (log: $W/$ex-configure.log)"
@@ -47,9 +47,10 @@ for ex in pulse-waveform quadratic-surrogate; do
 done
 [ -f "$W/pulse-waveform/pulse.so" ] || fail "the pulse example built no pulse.so"
 [ -f "$W/quadratic-surrogate/quadratic.so" ] || fail "the quadratic example built no quadratic.so"
+[ -f "$W/pitching-plate/plate.so" ] || fail "the pitching-plate example built no plate.so"
 
 # 3. `tentacle plugins NAME` finds them through TENTACLE_PLUGIN_PATH
-TENTACLE_PLUGIN_PATH=$W/pulse-waveform:$W/quadratic-surrogate
+TENTACLE_PLUGIN_PATH=$W/pulse-waveform:$W/quadratic-surrogate:$W/pitching-plate
 export TENTACLE_PLUGIN_PATH
 run plugins-pulse.log "$P/bin/tentacle" plugins pulse ||
     fail "tentacle plugins pulse with TENTACLE_PLUGIN_PATH=$TENTACLE_PLUGIN_PATH (log: $W/plugins-pulse.log)"
@@ -117,5 +118,44 @@ grep -q '"surrogate": *"quadratic"' "$W/study-quadratic/summary.json" ||
 grep -q "^quadratic 1" "$W/study-quadratic/surrogate.model" ||
     fail "the quadratic study's surrogate.model holds no quadratic payload"
 
-echo "sdk: ok (install, find_package and pkg-config builds, plugin path, values, two studies)"
+# 7. the out-of-tree model: its outputs in `plugins`, a short study with its three objectives,
+# then report and plot on it.
+run plugins-plate.log "$P/bin/tentacle" plugins plate ||
+    fail "tentacle plugins plate (log: $W/plugins-plate.log)"
+for want in "^model plate" "^  thrust_N  *N  *maximised$" "^  speed_cms  *cm/s  *maximised$" \
+            "^  efficiency  *-  *maximised$" "^  chord  *\[0.02, 0.2\] m" "^options (section \[model.plate\]):$"; do
+    grep -q "$want" "$W/plugins-plate.log" ||
+        fail "tentacle plugins plate has no line matching '$want' (log: $W/plugins-plate.log)"
+done
+# shellcheck disable=SC2086
+run run-plate.log "$P/bin/tentacle" run --set model.plugin=plate $CHEAP -o "$W/study-plate" ||
+    fail "tentacle run --set model.plugin=plate (log: $W/run-plate.log)"
+[ "$(head -n 1 "$W/study-plate/samples.csv")" = "id,chord,span,f,A,thrust_N,speed_cms,efficiency,status,message,steps,rhs_evals,wall_s,iteration" ] ||
+    fail "the plate study's samples.csv header is '$(head -n 1 "$W/study-plate/samples.csv")'"
+hdr=$(head -n 1 "$W/study-plate/pareto.csv")
+for col in chord span f A thrust_N_pred speed_cms_pred efficiency_pred thrust_N_sim speed_cms_sim efficiency_sim; do
+    echo "$hdr" | tr ',' '\n' | grep -qx "$col" || fail "the plate study's pareto.csv has no column $col: $hdr"
+done
+# TODO(#15, outputs half): report and plot follow the declared outputs in the other engineer's
+# branch; until it is merged they fail on this model. At merge set REPORT_PLOT_REQUIRED=1 (and
+# delete this comment) so that any failure below fails the test.
+REPORT_PLOT_REQUIRED=0
+todo() {
+    if [ "$REPORT_PLOT_REQUIRED" = 1 ]; then fail "$*"; fi
+    echo "sdk: TODO(#15): not yet required: $*" >&2
+}
+if run report-plate.log "$P/bin/tentacle" report "$W/study-plate"; then
+    for col in chord span thrust_N speed_cms efficiency; do
+        grep -q "$col" "$W/report-plate.log" || todo "tentacle report shows no $col (log: $W/report-plate.log)"
+    done
+else
+    todo "tentacle report on the plate study (log: $W/report-plate.log)"
+fi
+if run plot-plate.log "$P/bin/tentacle" plot "$W/study-plate"; then
+    ls "$W/study-plate/figures/"* >/dev/null 2>&1 || todo "tentacle plot wrote no figures in $W/study-plate/figures"
+else
+    todo "tentacle plot on the plate study (log: $W/plot-plate.log)"
+fi
+
+echo "sdk: ok (install, find_package and pkg-config builds, plugin path, values, three studies)"
 rm -rf "$W"
