@@ -1,4 +1,5 @@
-/* The design of experiments: the configured sampler's points in the design box. */
+/* The design of experiments: the configured sampler's points in the design box (the free
+ * variables'; the fixed ones at their value). */
 #include <stdlib.h>
 
 #include <tentacle/sampler.h>
@@ -12,18 +13,20 @@ int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n) {
     int rc = tn_runtime_instance(rt, ctx, TN_KIND_SAMPLER, &in);
     if (rc) return rc;
     const tn_sampler_ops *ops = in->ops;
-    long count = ops->count(in->state, sp->dim);
+    const int nfree = tn_space_nfree(sp);
+    long count = ops->count(in->state, nfree);
     if (count <= 0 || count > 100000000L) {
         tn_instance_free(in);
         return tn_error(ctx, TN_ERR_INVALID, "[sampler] %s: %ld points in %d dimensions is out of range (1 to 1e8)",
-                        in->desc->name, count, sp->dim);
+                        in->desc->name, count, nfree);
     }
     double *u = malloc((size_t)count * (size_t)sp->dim * sizeof *u);
     gsl_rng *rng = tn_rng_new(ctx, "sampler", 0);
     if (!u || !rng) rc = tn_error(ctx, TN_ERR_NOMEM, "out of memory for %ld points", count);
-    if (!rc) rc = ops->sample(in->state, ctx, sp->dim, count, rng, u);
+    if (!rc) rc = ops->sample(in->state, ctx, nfree, count, rng, u);
+    /* From the last point down: point i's nfree values become its dim values in place. */
     if (!rc)
-        for (long i = 0; i < count; i++) tn_space_from_unit(sp, u + i * sp->dim, u + i * sp->dim);
+        for (long i = count - 1; i >= 0; i--) tn_space_from_unit(sp, u + i * nfree, u + i * sp->dim);
     gsl_rng_free(rng);
     tn_instance_free(in);
     if (rc) {

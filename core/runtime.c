@@ -242,7 +242,8 @@ static int build_space(tn_runtime *rt, tn_context *ctx) {
             opt->def = rt->design.def[i];
             opt->min = -INFINITY;
             opt->max = INFINITY;
-            opt->min_len = opt->max_len = 2;
+            opt->min_len = 1;
+            opt->max_len = 2;
             opt->unit = v->unit;
         }
         if (o == 0) s->nmodel = s->dim;
@@ -255,14 +256,21 @@ static int build_space(tn_runtime *rt, tn_context *ctx) {
         if (strcmp(e->section, "design") != 0) continue;
         if ((rc = apply_entry(ctx, rt->design_table, &rt->design, e, "design"))) return rc;
         const tn_dlist *b = &rt->design.bounds[tn_space_index(s, e->key)];
-        if (!(b->v[0] < b->v[1])) {
-            tn_error(ctx, TN_ERR_INVALID, "expected two bounds, the lower below the upper");
+        if (b->n == 2 && !(b->v[0] < b->v[1])) {
+            tn_error(ctx, TN_ERR_INVALID, "expected two bounds, the lower below the upper (or one value, to fix the variable)");
             return entry_error(ctx, e, TN_ERR_INVALID);
         }
     }
+    /* One value fixes a variable: lo = hi, out of the free box (tn_space_nfree). */
     for (int i = 0; i < s->dim; i++) {
-        s->lo[i] = rt->design.bounds[i].v[0];
-        s->hi[i] = rt->design.bounds[i].v[1];
+        const tn_dlist *b = &rt->design.bounds[i];
+        s->lo[i] = b->v[0];
+        s->hi[i] = b->n == 2 ? b->v[1] : b->v[0];
+    }
+    if (s->dim && tn_space_nfree(s) == 0) {
+        const tn_config_entry *e = tn_config_find(rt->cfg, "design", s->name[s->dim - 1]);
+        tn_error(ctx, TN_ERR_INVALID, "every design variable is fixed: leave at least one free (two bounds)");
+        return e ? entry_error(ctx, e, TN_ERR_INVALID) : TN_ERR_INVALID;
     }
     return 0;
 }
@@ -463,13 +471,39 @@ const tn_option *tn_runtime_core_table(const char *section) {
 
 const tn_option *tn_runtime_design_table(const tn_runtime *rt) { return rt->design_table; }
 
+/* The one mapping between the full design vector (every variable, the store's and the tables'
+ * order) and the free one (the variables not fixed by a single value in [design]: the sampler's,
+ * surrogate's and optimizer's box). A variable is fixed when its two bounds are equal. */
+
+int tn_space_fixed(const tn_space *s, int i) { return s->lo[i] == s->hi[i]; }
+
+int tn_space_nfree(const tn_space *s) {
+    int n = 0;
+    for (int i = 0; i < s->dim; i++) n += !tn_space_fixed(s, i);
+    return n;
+}
+
 void tn_space_from_unit(const tn_space *s, const double *u, double *x) {
-    /* Exact at both ends: u = 0 gives lo and u = 1 gives hi, bit for bit. */
-    for (int i = 0; i < s->dim; i++) x[i] = s->lo[i] * (1.0 - u[i]) + s->hi[i] * u[i];
+    /* Exact at both ends: u = 0 gives lo and u = 1 gives hi, bit for bit. From the last variable
+     * down, so that u and x may be the same array (free j <= full i). */
+    int j = tn_space_nfree(s);
+    for (int i = s->dim - 1; i >= 0; i--)
+        x[i] = tn_space_fixed(s, i) ? s->lo[i] : (j--, s->lo[i] * (1.0 - u[j]) + s->hi[i] * u[j]);
 }
 
 void tn_space_to_unit(const tn_space *s, const double *x, double *u) {
-    for (int i = 0; i < s->dim; i++) u[i] = (x[i] - s->lo[i]) / (s->hi[i] - s->lo[i]);
+    for (int i = 0, j = 0; i < s->dim; i++)
+        if (!tn_space_fixed(s, i)) u[j++] = (x[i] - s->lo[i]) / (s->hi[i] - s->lo[i]);
+}
+
+void tn_space_expand(const tn_space *s, const double *z, double *x) {
+    int j = tn_space_nfree(s);
+    for (int i = s->dim - 1; i >= 0; i--) x[i] = tn_space_fixed(s, i) ? s->lo[i] : z[--j];
+}
+
+void tn_space_reduce(const tn_space *s, const double *x, double *z) {
+    for (int i = 0, j = 0; i < s->dim; i++)
+        if (!tn_space_fixed(s, i)) z[j++] = x[i];
 }
 
 int tn_space_index(const tn_space *s, const char *name) {

@@ -11,6 +11,7 @@
 
 #include <tentacle/pareto.h>
 
+#include "space_problem.h"
 #include "study_impl.h"
 
 int tn_study_objectives(void *user, int n, const double *x, double *f, double *grad) {
@@ -130,9 +131,11 @@ static int fit_and_optimise(study *S, int k, hist_row *h) {
     int has_grad = tn_surr_predict(S->surr, S->ctx, 1, S->sp->lo, f, NULL, g) == 0;
     tn_error_clear(S->ctx);
     tn_problem p = { S->sp->dim, S->nobj, S->sp->lo, S->sp->hi, tn_study_objectives, S, has_grad, ref };
+    tn_free_problem fp;  /* the free variables' box */
     gsl_rng *rng = tn_rng_new(S->ctx, "optimizer", (uint64_t)k);
     tn_opt_result_free(&S->front);
-    rc = ((const tn_optimizer_ops *)opt->ops)->minimize(opt->state, S->ctx, &p, rng, &S->front);
+    rc = ((const tn_optimizer_ops *)opt->ops)->minimize(opt->state, S->ctx, tn_free_problem_init(&fp, S->sp, &p), rng, &S->front);
+    if (!rc) rc = tn_free_problem_result(&fp, S->ctx, &S->front);
     gsl_rng_free(rng);
     tn_instance_free(opt);
     if (rc) return tn_error_prefix(S->ctx, "iteration %d: optimising on the surrogate", k);

@@ -11,6 +11,7 @@
 
 #include <tentacle/pareto.h>
 
+#include "space_problem.h"
 #include "study_impl.h"
 
 /* Grows a text buffer with printf. */
@@ -47,10 +48,12 @@ static int polish(study *S, int j, double *x) {
     int has_grad = tn_surr_predict(S->surr, S->ctx, 1, S->sp->lo, f, NULL, g) == 0;
     tn_error_clear(S->ctx);
     tn_problem p = { S->sp->dim, S->nobj, S->sp->lo, S->sp->hi, tn_study_objectives, S, has_grad, ref };
+    tn_free_problem fp;  /* the free variables' box */
     gsl_rng *rng = tn_rng_new(S->ctx, "polish", (uint64_t)j);
     tn_opt_result r;
     memset(&r, 0, sizeof r);
-    rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, S->ctx, &p, rng, &r);
+    rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, S->ctx, tn_free_problem_init(&fp, S->sp, &p), rng, &r);
+    if (!rc) rc = tn_free_problem_result(&fp, S->ctx, &r);
     gsl_rng_free(rng);
     tn_instance_free(in);
     if (!rc && r.n < 1) rc = tn_error(S->ctx, TN_ERR_SOLVER, "nlopt returned no point");

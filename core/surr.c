@@ -61,7 +61,7 @@ static int set_space(tn_surr *s, tn_context *ctx, const tn_space *space)
         if (!is_word(nm))
             return tn_error(ctx, TN_ERR_INVALID, "surrogate: design variable %d has no usable "
                             "name ('%s')", d, nm);
-        if (!(space->hi[d] > space->lo[d]) || !isfinite(space->lo[d]) ||
+        if (!(space->hi[d] >= space->lo[d]) || !isfinite(space->lo[d]) ||
             !isfinite(space->hi[d]))
             return tn_error(ctx, TN_ERR_INVALID, "surrogate: design variable %s has bounds "
                             "[%g, %g]", nm, space->lo[d], space->hi[d]);
@@ -71,6 +71,9 @@ static int set_space(tn_surr *s, tn_context *ctx, const tn_space *space)
         s->space.lo[d] = space->lo[d];
         s->space.hi[d] = space->hi[d];
     }
+    /* The plugin sees the free variables only (tn_space_to_unit). */
+    if (tn_space_nfree(&s->space) < 1)
+        return tn_error(ctx, TN_ERR_INVALID, "surrogate: every design variable is fixed");
     return 0;
 }
 
@@ -248,7 +251,8 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
         s->ymean[o] = m;
         s->ysd[o] = (sd > 0 && isfinite(sd)) ? sd : 1.0;
     }
-    double *u = malloc(sizeof(double) * (size_t)n * (size_t)dim);
+    const int nfree = tn_space_nfree(&s->space);
+    double *u = malloc(sizeof(double) * (size_t)n * (size_t)nfree);
     double *ys = malloc(sizeof(double) * (size_t)n * (size_t)nout);
     gsl_rng *rng = fit_rng(seed);
     if (!u || !ys || !rng) {
@@ -260,7 +264,7 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
         return tn_error(ctx, TN_ERR_NOMEM, "surrogate: no memory for %d samples", n);
     }
     for (int i = 0; i < n; i++) {
-        tn_space_to_unit(&s->space, x + (long)i * dim, u + (long)i * dim);
+        tn_space_to_unit(&s->space, x + (long)i * dim, u + (long)i * nfree);
         for (int o = 0; o < nout; o++)
             ys[(long)i * nout + o] = (y[(long)i * nout + o] - s->ymean[o]) / s->ysd[o];
     }
@@ -268,7 +272,7 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
     memset(&rep, 0, sizeof rep);
     rep.final_val_loss = NAN;
     rep.log_likelihood = NAN;
-    rc = s->ops->fit(s->inst->state, ctx, n, dim, nout, u, ys, rng, &rep);
+    rc = s->ops->fit(s->inst->state, ctx, n, nfree, nout, u, ys, rng, &rep);
     gsl_rng_free(rng);
     free(u);
     free(ys);
@@ -286,7 +290,7 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
 int tn_surr_predict(const tn_surr *s, tn_context *ctx, int n, const double *x, double *mean,
                     double *var, double *grad)
 {
-    const int dim = s->space.dim, nout = s->nout;
+    const int dim = s->space.dim, nout = s->nout, nfree = tn_space_nfree(&s->space);
     if (nout == 0)
         return tn_error(ctx, TN_ERR_INVALID, "surrogate %s: predict before fit or load",
                         tn_surr_plugin_name(s));
@@ -294,33 +298,41 @@ int tn_surr_predict(const tn_surr *s, tn_context *ctx, int n, const double *x, d
         return 0;
     /* in chunks, so that the scaled inputs stay in cache */
     const int cap = n < SURR_CHUNK ? n : SURR_CHUNK;
-    double *u = malloc(sizeof(double) * (size_t)cap * (size_t)dim);
-    if (!u)
+    double *u = malloc(sizeof(double) * (size_t)cap * (size_t)nfree);
+    /* with fixed variables the plugin's gradients (free variables only) go through gf */
+    double *gf = grad && nfree < dim ? malloc(sizeof(double) * (size_t)cap * (size_t)nout * (size_t)nfree) : NULL;
+    if (!u || (grad && nfree < dim && !gf)) {
+        free(u);
+        free(gf);
         return tn_error(ctx, TN_ERR_NOMEM, "surrogate: no memory for %d points", cap);
+    }
     double inv[TN_MAX_DIM];
     for (int d = 0; d < dim; d++)
-        inv[d] = 1.0 / (s->space.hi[d] - s->space.lo[d]);
+        inv[d] = tn_space_fixed(&s->space, d) ? 0.0 : 1.0 / (s->space.hi[d] - s->space.lo[d]);
     int rc = 0;
     for (int start = 0; start < n && !rc; start += cap) {
         const int B = n - start < cap ? n - start : cap;
         for (int i = 0; i < B; i++)
-            tn_space_to_unit(&s->space, x + ((long)start + i) * dim, u + (long)i * dim);
+            tn_space_to_unit(&s->space, x + ((long)start + i) * dim, u + (long)i * nfree);
         double *bm = mean + (long)start * nout;
         double *bv = var ? var + (long)start * nout : NULL;
         double *bg = grad ? grad + (long)start * nout * dim : NULL;
-        rc = s->ops->predict(s->inst->state, ctx, B, u, bm, bv, bg);
+        rc = s->ops->predict(s->inst->state, ctx, B, u, bm, bv, gf ? gf : bg);
         for (int i = 0; !rc && i < B; i++) {
             for (int o = 0; o < nout; o++) {
                 long k = (long)i * nout + o;
                 bm[k] = s->ymean[o] + s->ysd[o] * bm[k];
                 if (bv)
                     bv[k] *= s->ysd[o] * s->ysd[o];
+                if (gf) /* zero for a fixed variable */
+                    tn_space_expand(&s->space, gf + k * nfree, bg + k * dim);
                 if (bg)
                     for (int d = 0; d < dim; d++)
-                        bg[k * dim + d] *= s->ysd[o] * inv[d];
+                        bg[k * dim + d] = tn_space_fixed(&s->space, d) ? 0.0 : bg[k * dim + d] * (s->ysd[o] * inv[d]);
             }
         }
     }
+    free(gf);
     free(u);
     if (rc)
         return rc == TN_ERR_UNSUPPORTED

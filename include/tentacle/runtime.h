@@ -16,7 +16,8 @@ extern "C" {
 
 #define TN_MAX_DIM 16
 
-/** The design space: the model's variables, then the waveform's, with their bounds. */
+/** The design space: the model's variables, then the waveform's, with their bounds; a variable
+ * fixed by one value in [design] has lo == hi (see tn_space_nfree). */
 typedef struct tn_space {
     int dim;
     const char *name[TN_MAX_DIM];
@@ -102,11 +103,26 @@ TN_API const tn_option *tn_runtime_core_table(const char *section);
 /** The option table of [design] (built from the plugins' design variables). */
 TN_API const tn_option *tn_runtime_design_table(const tn_runtime *rt);
 
-/** Maps a unit-cube point to the design box. */
+/** Whether design variable i is fixed (one value in [design]: its bounds are equal). */
+TN_API int tn_space_fixed(const tn_space *s, int i);
+
+/** The number of free (not fixed) variables: the dimension of the sampler's, surrogate's and
+ * optimizer's box. */
+TN_API int tn_space_nfree(const tn_space *s);
+
+/** Maps a point of the free variables' unit cube (tn_space_nfree values) to a full design
+ * vector (dim values, the fixed ones at their value). u and x may be the same array. */
 TN_API void tn_space_from_unit(const tn_space *s, const double *u, double *x);
 
-/** Maps a design point to the unit cube. */
+/** Maps a full design vector to the free variables' unit cube (tn_space_nfree values). */
 TN_API void tn_space_to_unit(const tn_space *s, const double *x, double *u);
+
+/** A full design vector (dim) from the free variables' values z (tn_space_nfree, design
+ * units); z and x may be the same array. */
+TN_API void tn_space_expand(const tn_space *s, const double *z, double *x);
+
+/** The free variables' values z of a full design vector x. */
+TN_API void tn_space_reduce(const tn_space *s, const double *x, double *z);
 
 /** The index of a design variable by name, or -1. */
 TN_API int tn_space_index(const tn_space *s, const char *name);
