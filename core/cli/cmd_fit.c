@@ -151,7 +151,9 @@ static void take_surrogate_sets(tn_cli *cli, fit_data *d)
     for (int i = 0; i < cli->nsets; i++) {
         const char *a = cli->sets[i];
         const char *eq = strchr(a, '=');
-        if (strncmp(a, prefix, pl) != 0 || !eq || eq == a + pl) {
+        const char *dot = strchr(a + pl, '.');
+        /* surrogate.NAME.K=V addresses a plugin's own section: the runtime's */
+        if (strncmp(a, prefix, pl) != 0 || !eq || eq == a + pl || (dot && dot < eq)) {
             cli->sets[keep++] = a;
             continue;
         }
