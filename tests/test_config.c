@@ -185,6 +185,55 @@ START_TEST(plugins_lists_outputs_and_variables) {
 }
 END_TEST
 
+/* A folder's configuration is what the run uses: an unselected plugin's section does not count,
+ * the selected one's does, and a study.ini written with the options straight under [KIND]
+ * (before plugins had sections) still matches. */
+START_TEST(folder_compares_what_the_run_uses) {
+    const char *dir = tt_tmpdir("config_folder");
+    const char *common = "--set model.plugin=zdt1 --set waveform.plugin=none --set sampler.factorial.levels=2"
+                         " --set study.progress=false --set study.threads=1";
+    char cmd[8192], *out = NULL, *err = NULL;
+    snprintf(cmd, sizeof cmd, "%s doe %s -o %s/d", TN_TEST_BIN, common, dir);
+    ck_assert_int_eq(tt_run(cmd, NULL, &err), 0);
+    free(err);
+    snprintf(cmd, sizeof cmd, "%s doe %s --set surrogate.gp.kernel=sqexp -o %s/d --resume", TN_TEST_BIN, common, dir);
+    ck_assert_int_eq(tt_run(cmd, &out, &err), 0);
+    ck_assert_ptr_nonnull(strstr(out, "doe: 16 designs (0 simulated, 16 already in the store, 0 failed)"));
+    free(out);
+    free(err);
+    snprintf(cmd, sizeof cmd, "%s doe %s --set surrogate.mlp.hidden='8 8' -o %s/d --resume", TN_TEST_BIN, common, dir);
+    ck_assert_int_eq(tt_run(cmd, &out, &err), 2);
+    ck_assert_ptr_nonnull(strstr(err, "study.ini holds another configuration ([surrogate] 'hidden = 64 64' in the folder, 'hidden = 8 8' now)"));
+    free(out);
+    free(err);
+    /* the same study.ini in the older form: no [KIND.NAME] lines */
+    char path[4096];
+    snprintf(path, sizeof path, "%s/d/study.ini", dir);
+    char *ini = tt_read_file(path), *w = ini;
+    ck_assert_ptr_nonnull(strstr(ini, "\n\n[surrogate.mlp]\n"));
+    for (const char *r = ini; *r;) {
+        const char *e = strchr(r, '\n');
+        size_t len = e ? (size_t)(e - r) + 1 : strlen(r);
+        int header = r[0] == '[' && memchr(r, '.', len) != NULL;
+        if (header && w > ini + 1 && w[-1] == '\n' && w[-2] == '\n') w--;  /* and its blank line */
+        if (!header) {
+            memmove(w, r, len);
+            w += len;
+        }
+        r += len;
+    }
+    *w = 0;
+    ck_assert_ptr_nonnull(strstr(ini, "\n[surrogate]\nplugin = mlp\nhidden = 64 64\n"));
+    ck_assert_int_eq(tt_write_file(path, ini), 0);
+    free(ini);
+    snprintf(cmd, sizeof cmd, "%s doe %s -o %s/d --resume", TN_TEST_BIN, common, dir);
+    ck_assert_int_eq(tt_run(cmd, &out, &err), 0);
+    ck_assert_ptr_nonnull(strstr(out, "doe: 16 designs (0 simulated, 16 already in the store, 0 failed)"));
+    free(out);
+    free(err);
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("config");
     TCase *tc = tcase_create("config");
@@ -198,6 +247,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, switch_plugin_keeps_file_valid);
     tcase_add_test(tc, set_plugin_section_and_all);
     tcase_add_test(tc, plugins_lists_outputs_and_variables);
+    tcase_add_test(tc, folder_compares_what_the_run_uses);
     suite_add_tcase(s, tc);
     return s;
 }
