@@ -98,7 +98,9 @@ static void markdown(const tn_runtime *rt) {
     printf("## [study]\n\n");
     md_table(tn_runtime_core_table("study"));
     printf("## [design]\n\nOne key per design variable, `lo hi`, declared by the model and the waveform "
-           "(defaults: the plugins' bounds).\n\n");
+           "(defaults: the plugins' bounds). One value (`l = 0.3`) fixes the variable: it leaves the box of the "
+           "sampler, the surrogate and the optimizer, and the store, tables, CSVs and figures still show it. "
+           "At least one variable stays free.\n\n");
     md_table(tn_runtime_design_table(rt));
     printf("## [active]\n\n");
     md_table(tn_runtime_core_table("active"));
