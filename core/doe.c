@@ -1,4 +1,5 @@
-/* The design of experiments: the configured sampler's points in the design box. */
+/* The design of experiments: the configured sampler's points in the design box (the free
+ * variables'; the fixed ones at their value). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -7,6 +8,13 @@
 #include <tentacle/study.h>
 
 #define TN_DOE_MAX_POINTS 100000000L
+
+/* The name of the free variable of index j (0-based among the free ones). */
+static const char *free_name(const tn_space *sp, int j) {
+    for (int i = 0; i < sp->dim; i++)
+        if (sp->lo[i] != sp->hi[i] && j-- == 0) return sp->name[i];
+    return "?";
+}
 
 int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n) {
     *x = NULL;
@@ -18,28 +26,30 @@ int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n) {
     char name[128];
     snprintf(name, sizeof name, "%s", in->desc->name);
     const tn_sampler_ops *ops = in->ops;
-    long count = ops->count(in->state, sp->dim);
+    const int nfree = tn_space_nfree(sp);
+    long count = ops->count(in->state, nfree);
     if (count <= 0 || count > TN_DOE_MAX_POINTS) {
         tn_instance_free(in);
         if (count <= 0)
             return tn_error(ctx, TN_ERR_INVALID,
                             "[sampler] %s: its count is %ld for %d design variables: out of range, expected 1 to 1e8 points (too many for its options, or none)",
-                            name, count, sp->dim);
+                            name, count, nfree);
         return tn_error(ctx, TN_ERR_INVALID, "[sampler] %s: %ld points in %d dimensions is out of range (1 to 1e8)",
-                        name, count, sp->dim);
+                        name, count, nfree);
     }
     double *u = malloc((size_t)count * (size_t)sp->dim * sizeof *u);
     gsl_rng *rng = tn_rng_new(ctx, "sampler", 0);
     if (!u || !rng) rc = tn_error(ctx, TN_ERR_NOMEM, "out of memory for %ld points", count);
-    if (!rc) rc = ops->sample(in->state, ctx, sp->dim, count, rng, u);
+    if (!rc) rc = ops->sample(in->state, ctx, nfree, count, rng, u);
     /* A plugin's points must lie in the unit cube: outside it, the design box is not kept. */
-    for (long i = 0; !rc && i < count * sp->dim; i++)
+    for (long i = 0; !rc && i < count * nfree; i++)
         if (!(u[i] >= 0 && u[i] <= 1))
             rc = tn_error(ctx, TN_ERR_PLUGIN,
                           "[sampler] %s placed point %ld outside the unit cube (%s = %.17g, expected 0 to 1): the plugin is faulty",
-                          name, i / sp->dim + 1, sp->name[i % sp->dim], u[i]);
+                          name, i / nfree + 1, free_name(sp, (int)(i % nfree)), u[i]);
+    /* From the last point down: point i's nfree values become its dim values in place. */
     if (!rc)
-        for (long i = 0; i < count; i++) tn_space_from_unit(sp, u + i * sp->dim, u + i * sp->dim);
+        for (long i = count - 1; i >= 0; i--) tn_space_from_unit(sp, u + i * nfree, u + i * sp->dim);
     gsl_rng_free(rng);
     tn_instance_free(in);
     if (rc) {
