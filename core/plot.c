@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <tentacle/config.h>
+#include <tentacle/objectives.h>
 #include <tentacle/report.h>
 
 #ifndef TN_HAVE_PLPLOT
@@ -24,6 +25,7 @@ int tn_plot_folder(tn_context *ctx, const char *dir) {
 
 #else
 
+#include <jansson.h>
 #include <plplot.h>
 #include <pthread.h>
 
@@ -36,17 +38,33 @@ static pthread_mutex_t plot_lock = PTHREAD_MUTEX_INITIALIZER;
 enum { C_BG = 0, C_FG = 1, C_BLUE = 2, C_ORANGE = 3, C_GREEN = 4, C_RED = 5, C_GREY = 6,
        C_LIGHT = 7 };
 
+#define PL_MAXO 16
+
+/* A declared name with its unit, from summary.json. */
+typedef struct pl_named {
+    char name[64], unit[32];
+    int max;  /* objectives: 1 maximised, 0 minimised */
+} pl_named;
+
 typedef struct plot_data {
     tn_csv hist, front, sweeps;
     double tol;
+    char hv_unit[128];
+    /* the declared objectives and outputs (summary.json) */
+    int nobj, nout;
+    pl_named obj[PL_MAXO], out[PL_MAXO];
+    pl_named var_decl[PL_MAXV];
+    int nvar_decl;
+    char colour[64];  /* the output figure 5 colours by, "" for none */
+    int obj_max[PL_MAXO];  /* 1: the objective is maximised */
     /* history columns */
     int h_it, h_train, h_val, h_dhv;
     /* front columns */
     int nv;
     int f_var[PL_MAXV];
-    int f_tp, f_vp, f_ts, f_vs, f_pw;
+    int f_pred[PL_MAXO], f_sim[PL_MAXO], f_col;
     /* sweeps */
-    int s_opt, s_var, s_val, s_t, s_v;
+    int s_opt, s_var, s_val, s_obj[PL_MAXO];
     int nsv;
     char sweep_var[PL_MAXV][64];
     /* [design] bounds, NAN when unknown */
@@ -87,14 +105,14 @@ static void read_ini(tn_context *ctx, const char *dir, plot_data *d) {
     snprintf(path, sizeof path, "%s/study.ini", dir);
     d->tol = 0.01;
     if (access(path, R_OK) != 0) {
-        tn_log(ctx, TN_LOG_WARN, "plot: no '%s': the tolerance line is drawn at 0.01 mW", path);
+        tn_log(ctx, TN_LOG_WARN, "plot: no '%s': the tolerance line is drawn at 0.01 %s", path, d->hv_unit);
         return;
     }
     tn_config *cfg = tn_config_new();
     tn_context *sub = tn_context_clone(ctx);
     if (!cfg || !sub || tn_config_read_file(cfg, sub, path)) {
         tn_log(ctx, TN_LOG_WARN, "plot: cannot read '%s' (%s): the tolerance line is drawn at "
-               "0.01 mW", path, sub ? tn_errmsg(sub) : "out of memory");
+               "0.01 %s", path, sub ? tn_errmsg(sub) : "out of memory", d->hv_unit);
     } else {
         const tn_config_entry *e = tn_config_find(cfg, "active", "hv_tolerance");
         if (e) {
@@ -102,6 +120,8 @@ static void read_ini(tn_context *ctx, const char *dir, plot_data *d) {
             double t = strtod(e->value, &end);
             if (end != e->value && isfinite(t) && t > 0) d->tol = t;
         }
+        e = tn_config_find(cfg, "plot", "colour");
+        if (e) snprintf(d->colour, sizeof d->colour, "%s", e->value);
         for (int k = 0; k < d->nv; k++) {
             e = tn_config_find(cfg, "design", d->front.names[d->f_var[k]]);
             if (e) parse_bounds(e->value, &d->lo[k], &d->hi[k]);
@@ -113,29 +133,92 @@ static void read_ini(tn_context *ctx, const char *dir, plot_data *d) {
 
 static int is_output_col(const char *n) {
     size_t l = strlen(n);
-    return strcmp(n, "power_mW") == 0 || (l > 5 && strcmp(n + l - 5, "_pred") == 0) ||
-           (l > 4 && strcmp(n + l - 4, "_sim") == 0);
+    return (l > 5 && strcmp(n + l - 5, "_pred") == 0) || (l > 4 && strcmp(n + l - 4, "_sim") == 0);
+}
+
+/* An array of {name, unit} at root[key] of summary.json. */
+static int read_named(tn_context *ctx, const char *file, json_t *root, const char *key, int max,
+                      pl_named *v, int *n) {
+    json_t *a = json_object_get(root, key);
+    *n = 0;
+    if (!json_is_array(a) || (int)json_array_size(a) > max)
+        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s\" is missing, not an array or longer than %d",
+                        file, key, max);
+    size_t i;
+    json_t *o;
+    json_array_foreach(a, i, o) {
+        json_t *nm = json_object_get(o, "name"), *u = json_object_get(o, "unit");
+        if (!json_is_string(nm))
+            return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s[%zu].name\" is missing or not a string",
+                            file, key, i);
+        snprintf(v[*n].name, sizeof v[*n].name, "%s", json_string_value(nm));
+        snprintf(v[*n].unit, sizeof v[*n].unit, "%s", json_is_string(u) ? json_string_value(u) : "");
+        json_t *sense = json_object_get(o, "sense");
+        v[*n].max = !json_is_string(sense) || strcmp(json_string_value(sense), "min") != 0;
+        (*n)++;
+    }
+    return 0;
+}
+
+/* The declared objectives, outputs, variables and the hypervolume's unit. */
+static int read_summary(tn_context *ctx, const char *dir, plot_data *d) {
+    char path[4096];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    json_error_t je;
+    json_t *root = json_load_file(path, 0, &je);
+    if (!root) return tn_error(ctx, access(path, R_OK) ? TN_ERR_IO : TN_ERR_INVALID, "cannot read '%s': %s", path, je.text);
+    int rc = read_named(ctx, path, root, "objectives", PL_MAXO, d->obj, &d->nobj);
+    if (!rc) rc = read_named(ctx, path, root, "outputs", PL_MAXO, d->out, &d->nout);
+    if (!rc) rc = read_named(ctx, path, root, "variables", PL_MAXV, d->var_decl, &d->nvar_decl);
+    if (!rc && d->nobj == 0) rc = tn_error(ctx, TN_ERR_INVALID, "'%s': \"objectives\" is empty", path);
+    for (int j = 0; j < d->nobj; j++) d->obj_max[j] = d->obj[j].max;
+    json_t *u = json_object_get(root, "hv_unit");
+    snprintf(d->hv_unit, sizeof d->hv_unit, "%s", json_is_string(u) ? json_string_value(u) : "");
+    json_decref(root);
+    return rc;
+}
+
+/* "name [unit]" of a variable, objective or output from its declaration. */
+static void label_of(const plot_data *d, const char *name, char *buf, size_t n) {
+    for (int i = 0; i < d->nvar_decl; i++)
+        if (!strcmp(d->var_decl[i].name, name)) {
+            tn_label(name, d->var_decl[i].unit, buf, n);
+            return;
+        }
+    for (int i = 0; i < d->nout; i++)
+        if (!strcmp(d->out[i].name, name)) {
+            tn_label(name, d->out[i].unit, buf, n);
+            return;
+        }
+    snprintf(buf, n, "%s", name);
+}
+
+static void stem_of(const plot_data *d, int j, char *buf, size_t n) {
+    tn_label_stem(d->obj[j].name, d->obj[j].unit, buf, n);
 }
 
 static int read_data(tn_context *ctx, const char *dir, plot_data *d) {
-    char path[4096];
+    char path[4096], col[160];
     memset(d, 0, sizeof *d);
+    int rc = read_summary(ctx, dir, d);
+    if (rc) return rc;
     snprintf(path, sizeof path, "%s/history.csv", dir);
-    int rc = tn_csv_read(ctx, path, &d->hist);
+    rc = tn_csv_read(ctx, path, &d->hist);
     if (!rc) rc = need_col(ctx, &d->hist, path, "iteration", &d->h_it);
     if (!rc) rc = need_col(ctx, &d->hist, path, "train_loss", &d->h_train);
     if (!rc) rc = need_col(ctx, &d->hist, path, "val_loss", &d->h_val);
-    if (!rc) rc = need_col(ctx, &d->hist, path, "delta_hv_mW", &d->h_dhv);
+    if (!rc) rc = need_col(ctx, &d->hist, path, "delta_hv", &d->h_dhv);
     if (rc) return rc;
 
     snprintf(path, sizeof path, "%s/pareto.csv", dir);
     rc = tn_csv_read(ctx, path, &d->front);
-    if (!rc) rc = need_col(ctx, &d->front, path, "thrust_mN_pred", &d->f_tp);
-    if (!rc) rc = need_col(ctx, &d->front, path, "velocity_cms_pred", &d->f_vp);
+    for (int j = 0; !rc && j < d->nobj; j++) {
+        snprintf(col, sizeof col, "%s_pred", d->obj[j].name);
+        rc = need_col(ctx, &d->front, path, col, &d->f_pred[j]);
+        snprintf(col, sizeof col, "%s_sim", d->obj[j].name);
+        d->f_sim[j] = tn_csv_col(&d->front, col);
+    }
     if (rc) return rc;
-    d->f_ts = tn_csv_col(&d->front, "thrust_mN_sim");
-    d->f_vs = tn_csv_col(&d->front, "velocity_cms_sim");
-    d->f_pw = tn_csv_col(&d->front, "power_mW");
     for (int c = 0; c < d->front.ncols; c++) {
         if (is_output_col(d->front.names[c])) continue;
         if (d->nv == PL_MAXV)
@@ -152,8 +235,7 @@ static int read_data(tn_context *ctx, const char *dir, plot_data *d) {
     if (!rc) rc = need_col(ctx, &d->sweeps, path, "optimum", &d->s_opt);
     if (!rc) rc = need_col(ctx, &d->sweeps, path, "variable", &d->s_var);
     if (!rc) rc = need_col(ctx, &d->sweeps, path, "value", &d->s_val);
-    if (!rc) rc = need_col(ctx, &d->sweeps, path, "thrust_mN", &d->s_t);
-    if (!rc) rc = need_col(ctx, &d->sweeps, path, "velocity_cms", &d->s_v);
+    for (int j = 0; !rc && j < d->nobj; j++) rc = need_col(ctx, &d->sweeps, path, d->obj[j].name, &d->s_obj[j]);
     if (rc) return rc;
     for (int r = 0; r < d->sweeps.nrows; r++) {
         const char *v = tn_csv_cell(&d->sweeps, r, d->s_var);
@@ -165,6 +247,25 @@ static int read_data(tn_context *ctx, const char *dir, plot_data *d) {
         snprintf(d->sweep_var[d->nsv++], sizeof d->sweep_var[0], "%s", v);
     }
     read_ini(ctx, dir, d);
+    /* the colour: [plot] colour, or the first reported-only output; its simulated column */
+    if (!d->colour[0])
+        for (int k = 0; k < d->nout && !d->colour[0]; k++) {
+            int isobj = 0;
+            for (int j = 0; j < d->nobj; j++) isobj |= strcmp(d->obj[j].name, d->out[k].name) == 0;
+            if (!isobj) snprintf(d->colour, sizeof d->colour, "%s", d->out[k].name);
+        }
+    d->f_col = -1;
+    if (d->colour[0]) {
+        snprintf(col, sizeof col, "%s_sim", d->colour);
+        d->f_col = tn_csv_col(&d->front, col);
+        if (d->f_col < 0) {
+            snprintf(col, sizeof col, "%s_pred", d->colour);
+            d->f_col = tn_csv_col(&d->front, col);
+        }
+        if (d->f_col < 0)
+            return tn_error(ctx, TN_ERR_INVALID, "[plot] colour = %s: '%s/pareto.csv' has no column "
+                            "\"%s_sim\"", d->colour, dir, d->colour);
+    }
     return 0;
 }
 
@@ -380,7 +481,9 @@ static void draw_fig4(const plot_data *d) {
     if (range_of(n, dh, 1, &y0, &y1)) range_merge(&y0, &y1, lt - 0.3, lt + 0.3);
     else y0 = lt - 1, y1 = lt + 1;
     snap_decades(&y0, &y1);
-    frame(vp, x0, x1, y0, y1, 1, "iteration", "|#gDHV| [mW]", "Hypervolume change");
+    char yl[160];
+    snprintf(yl, sizeof yl, "|#gDHV| [%s]", d->hv_unit);
+    frame(vp, x0, x1, y0, y1, 1, "iteration", yl, "Hypervolume change");
     if (n < 2) note("fewer than two iterations");
     {
         double lx[2] = { x0, x1 }, ly[2] = { lt, lt };
@@ -393,8 +496,8 @@ static void draw_fig4(const plot_data *d) {
     series_line(n, it, dh, 1, C_BLUE, 2.5);
     series_marks(n, it, dh, 1, C_BLUE, "●", 1.0);
     {
-        char tl[64];
-        snprintf(tl, sizeof tl, "tol. %g mW", d->tol);
+        char tl[200];
+        snprintf(tl, sizeof tl, "tol. %g %s", d->tol, d->hv_unit);
         const char *text[2] = { "|#gDHV|", tl };
         int col[2] = { C_BLUE, C_RED }, line[2] = { 1, 2 };
         const char *g[2] = { "●", NULL };
@@ -407,7 +510,7 @@ done:
     free(dh);
 }
 
-/* ---- figure 5: the final front, coloured by power ---- */
+/* ---- figure 5: the final front, coloured by an output ---- */
 
 static void set_cmap1(void) {
     /* viridis, by five control points */
@@ -419,25 +522,20 @@ static void set_cmap1(void) {
     plscmap1l(1, 5, pos, r, g, b, NULL);
 }
 
-static void draw_fig5(const plot_data *d) {
+/* One panel of figure 5: objective yj against objective xj on the subpage sub, coloured by
+ * pw (NAN: grey); the legend and the colour bar on the first panel only. */
+static void fig5_panel(const plot_data *d, int sub, int xj, int yj, int first, const double *pw,
+                       double p0, double p1) {
     int n = d->front.nrows;
-    double *tp = vec(n), *vp = vec(n), *ts = vec(n), *vs = vec(n),
-           *pw = vec(n);
-    if (!tp || !vp || !ts || !vs || !pw) goto done;
-    col_values(&d->front, d->f_tp, tp);
-    col_values(&d->front, d->f_vp, vp);
-    col_values(&d->front, d->f_ts, ts);
-    col_values(&d->front, d->f_vs, vs);
-    col_values(&d->front, d->f_pw, pw);
+    double *tp = vec(n), *vp = vec(n), *ts = vec(n), *vs = vec(n);
+    if (!tp || !vp || !ts || !vs) goto done;
+    col_values(&d->front, d->f_pred[xj], tp);
+    col_values(&d->front, d->f_pred[yj], vp);
+    col_values(&d->front, d->f_sim[xj], ts);
+    col_values(&d->front, d->f_sim[yj], vs);
     int nsim = 0;
-    for (int i = 0; i < n; i++) {
-        if (!isfinite(pw[i])) {
-            double t = isfinite(ts[i]) ? ts[i] : tp[i], v = isfinite(vs[i]) ? vs[i] : vp[i];
-            pw[i] = t * v / 100.0;
-        }
-        nsim += isfinite(ts[i]) && isfinite(vs[i]);
-    }
-    double x0, x1, y0, y1, a, b, p0 = INFINITY, p1 = -INFINITY;
+    for (int i = 0; i < n; i++) nsim += isfinite(ts[i]) && isfinite(vs[i]);
+    double x0, x1, y0, y1, a, b;
     int nfin = range_of(n, tp, 0, &x0, &x1);
     range_of(n, vp, 0, &y0, &y1);
     if (nsim) {
@@ -446,27 +544,26 @@ static void draw_fig5(const plot_data *d) {
         range_of(n, vs, 0, &a, &b);
         range_merge(&y0, &y1, a, b);
     }
-    for (int i = 0; i < n; i++)
-        if (isfinite(pw[i])) {
-            if (pw[i] < p0) p0 = pw[i];
-            if (pw[i] > p1) p1 = pw[i];
-        }
-    if (!(p0 <= p1)) p0 = 0, p1 = 1;
-    if (p1 - p0 < 1e-12) p0 -= 0.5, p1 += 0.5;
-
     static const double vpt[4] = { 0.12, 0.80, 0.12, 0.91 };
-    pladv(1);
-    frame(vpt, x0, x1, y0, y1, 0, "thrust [mN]", "velocity [cm/s]",
-          "Final Pareto front, coloured by power");
+    char xl[160], yl[160], title[200], cl[160] = "";
+    label_of(d, d->obj[xj].name, xl, sizeof xl);
+    label_of(d, d->obj[yj].name, yl, sizeof yl);
+    if (d->f_col >= 0) label_of(d, d->colour, cl, sizeof cl);
+    if (d->f_col >= 0) snprintf(title, sizeof title, "Final Pareto front, coloured by %s", cl);
+    else snprintf(title, sizeof title, "Final Pareto front");
+    pladv(sub);
+    frame(vpt, x0, x1, y0, y1, 0, xl, yl, title);
     if (nfin == 0) note("no front point");
-    series_line(n, tp, vp, 0, C_LIGHT, 1.5);
+    if (d->nobj == 2) series_line(n, tp, vp, 0, C_LIGHT, 1.5);
     PLFLT def, ht;
     plgchr(&def, &ht);
     double scale = def > 0 ? ht / def : 1;
     plschr(0, 1.3 * scale);
     for (int i = 0; i < n; i++) {
         if (!isfinite(tp[i]) || !isfinite(vp[i])) continue;
-        plcol1(isfinite(pw[i]) ? (pw[i] - p0) / (p1 - p0) : 0);
+        if (pw && isfinite(pw[i])) plcol1((pw[i] - p0) / (p1 - p0));
+        else if (pw) plcol0(C_GREY);
+        else plcol0(C_BLUE);
         double xx = tp[i], yy = vp[i];
         plstring(1, &xx, &yy, "●");
     }
@@ -482,21 +579,24 @@ static void draw_fig5(const plot_data *d) {
         }
         series_marks(n, ts, vs, 0, C_FG, "◇", 1.8);
     }
-    {
-        const char *text[2] = { "predicted (colour: power)", "simulated" };
+    if (first) {
+        char lt[200];
+        if (pw) snprintf(lt, sizeof lt, "predicted (colour: %s)", cl);
+        else snprintf(lt, sizeof lt, "predicted");
+        const char *text[2] = { lt, "simulated" };
         int col[2] = { C_BLUE, C_FG }, line[2] = { 0, 0 };
         const char *g[2] = { "●", "◇" };
         const double size[2] = { 1.3, 1.8 };
         legend(nsim ? 2 : 1, text, col, line, g,
                PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, size);
     }
-    {
+    if (first && pw) {
         PLFLT w, h;
         PLINT lopt[1] = { PL_COLORBAR_LABEL_RIGHT };
-        const char *labels[1] = { "power [mW]" };
+        const char *labels[1] = { cl };
         const char *axopt[1] = { "bcvtm" };
         PLFLT ticks[1] = { 0.0 };
-        PLINT sub[1] = { 0 }, nval[1] = { 2 };
+        PLINT subt[1] = { 0 }, nval[1] = { 2 };
         PLFLT vals[2] = { p0, p1 };
         const PLFLT *values[1] = { vals };
         plcol0(C_FG);
@@ -504,13 +604,40 @@ static void draw_fig5(const plot_data *d) {
         plcolorbar(&w, &h, PL_COLORBAR_GRADIENT | PL_COLORBAR_ORIENT_TOP,
                    PL_POSITION_RIGHT | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT, 0.02, 0.0,
                    0.04, 1.0, C_BG, C_FG, 1, 0, 0, C_FG, 1.0, 1, lopt, labels, 1, axopt, ticks,
-                   sub, nval, values);
+                   subt, nval, values);
     }
 done:
     free(tp);
     free(vp);
     free(ts);
     free(vs);
+}
+
+/* Figure 5: the final front; two objectives one scatter, more a lower-triangular matrix of
+ * pairwise scatters (row r: objective r + 1, column c: objective c). */
+static void draw_fig5(const plot_data *d) {
+    int n = d->front.nrows, m = d->nobj;
+    double *pw = d->f_col >= 0 ? vec(n) : NULL;
+    double p0 = INFINITY, p1 = -INFINITY;
+    if (pw) {
+        col_values(&d->front, d->f_col, pw);
+        for (int i = 0; i < n; i++)
+            if (isfinite(pw[i])) {
+                if (pw[i] < p0) p0 = pw[i];
+                if (pw[i] > p1) p1 = pw[i];
+            }
+        if (!(p0 <= p1)) p0 = 0, p1 = 1;
+        if (p1 - p0 < 1e-12) p0 -= 0.5, p1 += 0.5;
+    }
+    if (m < 2) {
+        pladv(1);
+        static const double vpt[4] = { 0.12, 0.80, 0.12, 0.91 };
+        frame(vpt, 0, 1, 0, 1, 0, "", "", "one objective: no front to draw");
+        note("a single objective has a single best design (table 3)");
+    } else if (m == 2) fig5_panel(d, 1, 0, 1, 1, pw, p0, p1);
+    else
+        for (int r = 0; r < m - 1; r++)
+            for (int c = 0; c <= r; c++) fig5_panel(d, 1 + r * (m - 1) + c, c, r + 1, r == 0, pw, p0, p1);
     free(pw);
 }
 
@@ -533,42 +660,41 @@ static const double grid_vp[4] = { 0.24, 0.95, 0.20, 0.86 };
 
 static void draw_fig6(const plot_data *d) {
     int n = d->front.nrows;
-    double *x = vec(n), *obj[2] = { vec(n), vec(n) }, *sim[2] = { vec(n), vec(n) };
-    if (!x || !obj[0] || !obj[1] || !sim[0] || !sim[1]) goto done;
-    col_values(&d->front, d->f_tp, obj[0]);
-    col_values(&d->front, d->f_vp, obj[1]);
-    col_values(&d->front, d->f_ts, sim[0]);
-    col_values(&d->front, d->f_vs, sim[1]);
-    static const char *const ylab[2] = { "thrust [mN]", "velocity [cm/s]" };
-    for (int row = 0; row < 2; row++) {
+    double *x = vec(n), *obj = vec(n), *sim = vec(n);
+    if (!x || !obj || !sim) goto done;
+    for (int row = 0; row < d->nobj; row++) {
+        col_values(&d->front, d->f_pred[row], obj);
+        col_values(&d->front, d->f_sim[row], sim);
         double y0, y1, a, b;
-        range_of(n, obj[row], 0, &y0, &y1);
-        range_of(n, sim[row], 0, &a, &b);
+        range_of(n, obj, 0, &y0, &y1);
+        range_of(n, sim, 0, &a, &b);
         for (int i = 0; i < n; i++)
-            if (isfinite(sim[row][i])) {
+            if (isfinite(sim[i])) {
                 range_merge(&y0, &y1, a, b);
                 break;
             }
+        char yl[160], stem[64];
+        label_of(d, d->obj[row].name, yl, sizeof yl);
+        stem_of(d, row, stem, sizeof stem);
         for (int k = 0; k < d->nv; k++) {
             col_values(&d->front, d->f_var[k], x);
             const char *name = d->front.names[d->f_var[k]];
             double x0, x1;
             if (!bounds_of(d, name, &x0, &x1)) range_of(n, x, 0, &x0, &x1);
-            char title[128];
-            snprintf(title, sizeof title, "front: %s vs %s", row ? "velocity" : "thrust", name);
+            char title[160], xl[160];
+            snprintf(title, sizeof title, "front: %s vs %s", stem, name);
+            label_of(d, name, xl, sizeof xl);
             pladv(1 + row * d->nv + k);
-            frame(grid_vp, x0, x1, y0, y1, 0, tn_report_label(name), ylab[row], title);
+            frame(grid_vp, x0, x1, y0, y1, 0, xl, yl, title);
             if (n == 0) note("empty front");
-            series_marks(n, x, obj[row], 0, row ? C_ORANGE : C_BLUE, "●", 1.2);
-            series_marks(n, x, sim[row], 0, C_FG, "◇", 1.6);
+            series_marks(n, x, obj, 0, row % 2 ? C_ORANGE : C_BLUE, "●", 1.2);
+            series_marks(n, x, sim, 0, C_FG, "◇", 1.6);
         }
     }
 done:
     free(x);
-    for (int r = 0; r < 2; r++) {
-        free(obj[r]);
-        free(sim[r]);
-    }
+    free(obj);
+    free(sim);
 }
 
 /* ---- figure 7: the surrogate's sweeps around each optimum ---- */
@@ -577,19 +703,19 @@ static void draw_fig7(const plot_data *d) {
     int n = d->sweeps.nrows;
     double *x = vec(n), *y = vec(n);
     if (!x || !y) goto done;
-    static const char *const opt[2] = { "thrust", "velocity" };
-    static const char *const ylab[2] = { "thrust [mN]", "velocity [cm/s]" };
-    int ycol[2] = { d->s_t, d->s_v };
     int nv = d->nsv > 0 ? d->nsv : 1;
-    for (int row = 0; row < 2; row++) {
+    for (int row = 0; row < d->nobj; row++) {
+        char ylab[160], stem[64];
+        label_of(d, d->obj[row].name, ylab, sizeof ylab);
+        stem_of(d, row, stem, sizeof stem);
         for (int k = 0; k < nv; k++) {
             int m = 0;
             for (int r = 0; r < n && d->nsv; r++) {
-                if (strcmp(tn_csv_cell(&d->sweeps, r, d->s_opt), opt[row]) != 0 ||
+                if (strcmp(tn_csv_cell(&d->sweeps, r, d->s_opt), d->obj[row].name) != 0 ||
                     strcmp(tn_csv_cell(&d->sweeps, r, d->s_var), d->sweep_var[k]) != 0)
                     continue;
                 x[m] = tn_csv_num(&d->sweeps, r, d->s_val);
-                y[m++] = tn_csv_num(&d->sweeps, r, ycol[row]);
+                y[m++] = tn_csv_num(&d->sweeps, r, d->s_obj[row]);
             }
             /* sort by value, for the line */
             for (int i = 1; i < m; i++)
@@ -602,15 +728,17 @@ static void draw_fig7(const plot_data *d) {
             if (!bounds_of(d, name, &x0, &x1)) range_of(m, x, 0, &x0, &x1);
             range_of(m, y, 0, &y0, &y1);
             char title[128];
-            snprintf(title, sizeof title, "predicted %s, %s varied", opt[row], name);
+            char xl[160];
+            snprintf(title, sizeof title, "predicted %s, %s varied", stem, name);
+            label_of(d, name, xl, sizeof xl);
             pladv(1 + row * nv + k);
-            frame(grid_vp, x0, x1, y0, y1, 0, tn_report_label(name), ylab[row], title);
+            frame(grid_vp, x0, x1, y0, y1, 0, xl, ylab, title);
             if (m == 0) note("no sweep");
-            int colour = row ? C_ORANGE : C_BLUE;
+            int colour = row % 2 ? C_ORANGE : C_BLUE;
             series_line(m, x, y, 0, colour, 2.5);
-            int best = -1;
+            int best = -1, mx = d->obj_max[row];
             for (int i = 0; i < m; i++)
-                if (isfinite(y[i]) && (best < 0 || y[i] > y[best])) best = i;
+                if (isfinite(y[i]) && (best < 0 || (mx ? y[i] > y[best] : y[i] < y[best]))) best = i;
             if (best >= 0 && isfinite(x[best]))
                 series_marks(1, &x[best], &y[best], 0, C_RED, "●", 1.2);
         }
@@ -694,12 +822,12 @@ int tn_plot_folder(tn_context *ctx, const char *dir) {
         free_data(&d);
         return tn_error(ctx, TN_ERR, "cannot create '%s': %s", figdir, strerror(errno));
     }
-    int nv6 = d.nv, nv7 = d.nsv > 0 ? d.nsv : 1;
+    int nv6 = d.nv, nv7 = d.nsv > 0 ? d.nsv : 1, m = d.nobj, k5 = m > 2 ? m - 1 : 1;
     plot_fig figs[4] = {
         { "fig4", 1600, 600, 2, 1, 0.9, draw_fig4 },
-        { "fig5", 1000, 720, 1, 1, 1.0, draw_fig5 },
-        { "fig6", 400 * nv6, 800, nv6, 2, 0.85, draw_fig6 },
-        { "fig7", 400 * nv7, 800, nv7, 2, 0.85, draw_fig7 },
+        { "fig5", 1000 * k5 - 200 * (k5 - 1), 720 * k5, k5, k5, m > 2 ? 0.8 : 1.0, draw_fig5 },
+        { "fig6", 400 * nv6, 400 * m, nv6, m, 0.85, draw_fig6 },
+        { "fig7", 400 * nv7, 400 * m, nv7, m, 0.85, draw_fig7 },
     };
     static const char *const dev[2][2] = { { "pngcairo", "png" }, { "svgcairo", "svg" } };
     for (int i = 0; i < 4 && !rc; i++)

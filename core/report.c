@@ -12,8 +12,11 @@
 
 #include <tentacle/report.h>
 
+#include <tentacle/objectives.h>
+
 #define REP_MAXV 32    /* design variables */
-#define REP_MAXC 40    /* columns of a table */
+#define REP_MAXO 16    /* outputs */
+#define REP_MAXC 48    /* columns of a table */
 #define REP_CELL 96
 
 /* A table of text cells; row 0 is the header. */
@@ -23,12 +26,15 @@ typedef struct rep_table {
     int left[REP_MAXC];  /* left-aligned column */
 } rep_table;
 
+typedef struct rep_named {
+    char name[64], unit[32];
+    double lo, hi;         /* variables only; NAN when not given */
+} rep_named;
+
 typedef struct rep_best {
     int present;
-    int nv;
-    char name[REP_MAXV][64];
-    double value[REP_MAXV];
-    double thrust, velocity;
+    double var[REP_MAXV];  /* in the order of rep_summary.var; NAN when missing */
+    double out[REP_MAXO];  /* in the order of rep_summary.out */
 } rep_best;
 
 typedef struct rep_stats {
@@ -36,41 +42,39 @@ typedef struct rep_stats {
 } rep_stats;
 
 typedef struct rep_summary {
-    rep_best best[2];     /* thrust, velocity */
-    rep_stats stats[2];
+    int nobj, nout, nvar;
+    rep_named obj[REP_MAXO], out[REP_MAXO], var[REP_MAXV];
+    int obj_out[REP_MAXO];  /* each objective's index among the outputs */
+    rep_best best[REP_MAXO];
+    rep_stats stats[REP_MAXO];
     long iterations, samples, failed;
     int has_failed;
     double hv, wall;
+    char hv_unit[128];
     char stop[256];
 } rep_summary;
 
-static const char *const obj_key[2] = { "thrust_mN", "velocity_cms" };
-
-const char *tn_report_label(const char *name) {
-    static const char *const map[][2] = {
-        { "l", "l [m]" }, { "c", "c [-]" }, { "f", "f [Hz]" }, { "A", "A [deg]" },
-        { "duty", "duty [-]" }, { "thrust_mN", "thrust [mN]" },
-        { "velocity_cms", "velocity [cm/s]" }, { "power_mW", "power [mW]" },
-        { "thrust", "thrust [mN]" }, { "velocity", "velocity [cm/s]" },
-        { "power", "power [mW]" }, { "hv_mW", "HV [mW]" },
-    };
-    for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
-        if (strcmp(map[i][0], name) == 0) return map[i][1];
-    return name;
-}
-
-/* A design variable's value with the paper's precision. */
-static void fmt_var(char *buf, size_t n, const char *name, double v) {
-    if (!isfinite(v)) snprintf(buf, n, "-");
-    else if (strcmp(name, "A") == 0) snprintf(buf, n, "%.1f", v);
-    else if (!strcmp(name, "l") || !strcmp(name, "c") || !strcmp(name, "f"))
-        snprintf(buf, n, "%.3f", v);
-    else snprintf(buf, n, "%.4g", v);
+/* A design variable's value: three decimals below 10, one fewer per decade of its upper
+ * bound above (0.317, 3.000, 135.0 for l, f and A of the paper). */
+static void fmt_var(char *buf, size_t n, const rep_named *v, double x) {
+    if (!isfinite(x)) {
+        snprintf(buf, n, "-");
+        return;
+    }
+    double top = isfinite(v->hi) ? fmax(fabs(v->hi), isfinite(v->lo) ? fabs(v->lo) : 0) : fabs(x);
+    int dec = 3;
+    for (double t = top; t >= 10 && dec > 0; t /= 10) dec--;
+    snprintf(buf, n, "%.*f", dec, x);
 }
 
 static void fmt_num(char *buf, size_t n, const char *fmt, double v) {
     if (!isfinite(v)) snprintf(buf, n, "-");
     else snprintf(buf, n, fmt, v);
+}
+
+/* An output's value: two decimals, or four significant digits below 1 in magnitude. */
+static void fmt_out(char *buf, size_t n, double v) {
+    fmt_num(buf, n, v != 0 && fabs(v) < 1 ? "%.4g" : "%.2f", v);
 }
 
 /* ---- summary.json ---- */
@@ -91,37 +95,90 @@ static int get_num(tn_context *ctx, const char *file, json_t *obj, const char *p
     return 0;
 }
 
-static int read_best(tn_context *ctx, const char *file, json_t *root, const char *key,
-                     rep_best *b) {
-    memset(b, 0, sizeof *b);
-    b->thrust = b->velocity = NAN;
-    json_t *o = json_object_get(root, key);
-    if (!o) return tn_error(ctx, TN_ERR_INVALID, "'%s': missing \"%s\"", file, key);
-    if (json_is_null(o)) return 0;  /* no successful simulation */
-    if (!json_is_object(o))
-        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s\" is not an object", file, key);
-    char path[80];
-    snprintf(path, sizeof path, "%s.", key);
-    json_t *d = json_object_get(o, "design");
-    if (!json_is_object(d))
-        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s.design\" is missing or not an object",
-                        file, key);
-    const char *name;
-    json_t *val;
-    json_object_foreach(d, name, val) {
-        if (b->nv == REP_MAXV)
-            return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s.design\" has more than %d variables",
-                            file, key, REP_MAXV);
-        if (!json_is_number(val) && !json_is_null(val))
-            return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s.design.%s\" is not a number", file,
-                            key, name);
-        snprintf(b->name[b->nv], sizeof b->name[0], "%s", name);
-        b->value[b->nv++] = json_is_number(val) ? json_number_value(val) : NAN;
+/* A string at obj[key] into buf; missing is an error when required. */
+static int get_str(tn_context *ctx, const char *file, json_t *obj, const char *path,
+                   const char *key, int required, char *buf, size_t n) {
+    json_t *j = json_object_get(obj, key);
+    buf[0] = 0;
+    if (!j && !required) return 0;
+    if (!json_is_string(j))
+        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s%s\" is missing or not a string", file,
+                        path, key);
+    snprintf(buf, n, "%s", json_string_value(j));
+    return 0;
+}
+
+/* An array of {name, unit[, lo, hi]} objects at root[key]. */
+static int read_named(tn_context *ctx, const char *file, json_t *root, const char *key, int max,
+                      rep_named *v, int *n) {
+    json_t *a = json_object_get(root, key);
+    *n = 0;
+    if (!json_is_array(a))
+        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s\" is missing or not an array", file, key);
+    if ((int)json_array_size(a) > max)
+        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s\" has more than %d entries", file, key, max);
+    size_t i;
+    json_t *o;
+    json_array_foreach(a, i, o) {
+        char path[80];
+        snprintf(path, sizeof path, "%s[%zu].", key, i);
+        if (!json_is_object(o))
+            return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s[%zu]\" is not an object", file, key, i);
+        rep_named *e = &v[(*n)++];
+        int rc = get_str(ctx, file, o, path, "name", 1, e->name, sizeof e->name);
+        if (!rc) rc = get_str(ctx, file, o, path, "unit", 0, e->unit, sizeof e->unit);
+        if (!rc) rc = get_num(ctx, file, o, path, "lo", 0, &e->lo);
+        if (!rc) rc = get_num(ctx, file, o, path, "hi", 0, &e->hi);
+        if (rc) return rc;
+        if (!e->name[0]) return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%sname\" is empty", file, path);
     }
-    if (b->nv == 0)
-        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"%s.design\" is empty", file, key);
-    int rc = get_num(ctx, file, o, path, "thrust_mN", 1, &b->thrust);
-    if (!rc) rc = get_num(ctx, file, o, path, "velocity_cms", 1, &b->velocity);
+    return 0;
+}
+
+static int find_named(const rep_named *v, int n, const char *name) {
+    for (int i = 0; i < n; i++)
+        if (strcmp(v[i].name, name) == 0) return i;
+    return -1;
+}
+
+static int read_best(tn_context *ctx, const char *file, json_t *o, int j, rep_summary *s) {
+    rep_best *b = &s->best[j];
+    char path[96];
+    snprintf(path, sizeof path, "best[%d].", j);
+    for (int i = 0; i < REP_MAXV; i++) b->var[i] = NAN;
+    for (int i = 0; i < REP_MAXO; i++) b->out[i] = NAN;
+    if (!json_is_object(o))
+        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"best[%d]\" is not an object", file, j);
+    char name[64];
+    int rc = get_str(ctx, file, o, path, "objective", 1, name, sizeof name);
+    if (rc) return rc;
+    if (strcmp(name, s->obj[j].name) != 0)
+        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"best[%d].objective\" is '%s', not the "
+                        "objective '%s'", file, j, name, s->obj[j].name);
+    json_t *d = json_object_get(o, "design");
+    if (json_is_null(d)) return 0;  /* no successful simulation */
+    if (!json_is_object(d))
+        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"best[%d].design\" is missing or not an "
+                        "object", file, j);
+    const char *key;
+    json_t *val;
+    json_object_foreach(d, key, val) {
+        int k = find_named(s->var, s->nvar, key);
+        if (k < 0)
+            return tn_error(ctx, TN_ERR_INVALID, "'%s': \"best[%d].design.%s\" is not one of the "
+                            "\"variables\"", file, j, key);
+        if (!json_is_number(val) && !json_is_null(val))
+            return tn_error(ctx, TN_ERR_INVALID, "'%s': \"best[%d].design.%s\" is not a number",
+                            file, j, key);
+        b->var[k] = json_is_number(val) ? json_number_value(val) : NAN;
+    }
+    json_t *ov = json_object_get(o, "outputs");
+    if (!json_is_object(ov))
+        return tn_error(ctx, TN_ERR_INVALID, "'%s': \"best[%d].outputs\" is missing or not an "
+                        "object", file, j);
+    snprintf(path, sizeof path, "best[%d].outputs.", j);
+    for (int k = 0; !rc && k < s->nout; k++)
+        rc = get_num(ctx, file, ov, path, s->out[k].name, 1, &b->out[k]);
     b->present = 1;
     return rc;
 }
@@ -155,19 +212,32 @@ static int read_summary(tn_context *ctx, const char *dir, rep_summary *s) {
         rc = tn_error(ctx, TN_ERR_INVALID, "'%s': not a JSON object", file);
         goto done;
     }
-    rc = read_best(ctx, file, root, "best_thrust", &s->best[0]);
-    if (!rc) rc = read_best(ctx, file, root, "best_velocity", &s->best[1]);
+    rc = read_named(ctx, file, root, "variables", REP_MAXV, s->var, &s->nvar);
+    if (!rc) rc = read_named(ctx, file, root, "outputs", REP_MAXO, s->out, &s->nout);
+    if (!rc) rc = read_named(ctx, file, root, "objectives", REP_MAXO, s->obj, &s->nobj);
+    if (!rc && s->nobj == 0) rc = tn_error(ctx, TN_ERR_INVALID, "'%s': \"objectives\" is empty", file);
+    for (int j = 0; !rc && j < s->nobj; j++) {
+        s->obj_out[j] = find_named(s->out, s->nout, s->obj[j].name);
+        if (s->obj_out[j] < 0)
+            rc = tn_error(ctx, TN_ERR_INVALID, "'%s': the objective '%s' is not one of the "
+                          "\"outputs\"", file, s->obj[j].name);
+    }
+    json_t *best = json_object_get(root, "best");
+    if (!rc && (!json_is_array(best) || (int)json_array_size(best) != s->nobj))
+        rc = tn_error(ctx, TN_ERR_INVALID, "'%s': \"best\" is missing or not an array of one "
+                      "entry per objective", file);
+    for (int j = 0; !rc && j < s->nobj; j++) rc = read_best(ctx, file, json_array_get(best, (size_t)j), j, s);
     json_t *ps = json_object_get(root, "pareto_stats");
     if (!rc && !json_is_object(ps))
         rc = tn_error(ctx, TN_ERR_INVALID, "'%s': \"pareto_stats\" is missing or not an object",
                       file);
-    for (int k = 0; k < 2 && !rc; k++) {
-        json_t *o = json_object_get(ps, obj_key[k]);
-        char path[64];
-        snprintf(path, sizeof path, "pareto_stats.%s.", obj_key[k]);
+    for (int k = 0; k < s->nout && !rc; k++) {
+        json_t *o = json_object_get(ps, s->out[k].name);
+        char path[96];
+        snprintf(path, sizeof path, "pareto_stats.%s.", s->out[k].name);
         if (!json_is_object(o)) {
             rc = tn_error(ctx, TN_ERR_INVALID, "'%s': \"pareto_stats.%s\" is missing or not an "
-                          "object", file, obj_key[k]);
+                          "object", file, s->out[k].name);
             break;
         }
         rc = get_num(ctx, file, o, path, "min", 1, &s->stats[k].min);
@@ -177,19 +247,20 @@ static int read_summary(tn_context *ctx, const char *dir, rep_summary *s) {
     if (!rc) rc = get_count(ctx, file, root, "iterations", 1, &s->iterations, NULL);
     if (!rc) rc = get_count(ctx, file, root, "samples", 1, &s->samples, NULL);
     if (!rc) rc = get_count(ctx, file, root, "failed", 0, &s->failed, &s->has_failed);
-    if (!rc) rc = get_num(ctx, file, root, "", "hv_mW", 0, &s->hv);
+    if (!rc) rc = get_num(ctx, file, root, "", "hv", 0, &s->hv);
+    if (!rc) rc = get_str(ctx, file, root, "", "hv_unit", 0, s->hv_unit, sizeof s->hv_unit);
     if (!rc) rc = get_num(ctx, file, root, "", "wall_s", 0, &s->wall);
-    if (!rc) {
-        json_t *sr = json_object_get(root, "stop_reason");
-        if (!json_is_string(sr))
-            rc = tn_error(ctx, TN_ERR_INVALID, "'%s': \"stop_reason\" is missing or not a string",
-                          file);
-        else
-            snprintf(s->stop, sizeof s->stop, "%s", json_string_value(sr));
-    }
+    if (!rc) rc = get_str(ctx, file, root, "", "stop_reason", 1, s->stop, sizeof s->stop);
 done:
     json_decref(root);
     return rc;
+}
+
+/* The paper's model: its objectives are the paper's two outputs, in this order. Only the
+ * comparison columns of --paper know these names. */
+static int paper_model(const rep_summary *s) {
+    return s->nobj == 2 && strcmp(s->obj[0].name, "thrust_mN") == 0 &&
+           strcmp(s->obj[1].name, "velocity_cms") == 0;
 }
 
 /* ---- tables ---- */
@@ -238,45 +309,29 @@ static void heading(FILE *f, int markdown, const char *title) {
     else fprintf(f, "%s\n", title);
 }
 
-/* Table 3: the best design per objective. */
+/* Table 3: the best simulated design per objective, with every variable and output. */
 static int table3(tn_context *ctx, FILE *f, const rep_summary *s, int flags) {
     static const char *const paper[2] = { "l=0.317 c=0.645 f=3.000 A=135.0",
                                           "l=0.171 c=0.815 f=1.435 A=67.5" };
-    static const char *const rowname[2] = { "thrust", "velocity" };
-    int paper_col = (flags & TN_REPORT_PAPER) != 0;
-    /* the variables: the union of both designs' names, in order */
-    char names[REP_MAXV][64];
-    int nv = 0;
-    for (int b = 0; b < 2; b++)
-        for (int i = 0; i < s->best[b].nv; i++) {
-            int seen = 0;
-            for (int k = 0; k < nv; k++) seen |= strcmp(names[k], s->best[b].name[i]) == 0;
-            if (!seen && nv < REP_MAXV) snprintf(names[nv++], sizeof names[0], "%s", s->best[b].name[i]);
-        }
+    int paper_col = (flags & TN_REPORT_PAPER) && paper_model(s);
+    int nv = s->nvar, no = s->nout;
     rep_table t;
-    int rc = table_init(ctx, &t, 1 + nv + 2 + paper_col, 2);
+    int rc = table_init(ctx, &t, 1 + nv + no + paper_col, s->nobj);
     if (rc) return rc;
     t.left[0] = 1;
     snprintf(cellp(&t, 0, 0), REP_CELL, "best");
-    for (int k = 0; k < nv; k++) snprintf(cellp(&t, 0, 1 + k), REP_CELL, "%s", tn_report_label(names[k]));
-    snprintf(cellp(&t, 0, 1 + nv), REP_CELL, "thrust [mN]");
-    snprintf(cellp(&t, 0, 2 + nv), REP_CELL, "velocity [cm/s]");
+    for (int k = 0; k < nv; k++) tn_label(s->var[k].name, s->var[k].unit, cellp(&t, 0, 1 + k), REP_CELL);
+    for (int k = 0; k < no; k++) tn_label(s->out[k].name, s->out[k].unit, cellp(&t, 0, 1 + nv + k), REP_CELL);
     if (paper_col) {
-        snprintf(cellp(&t, 0, 3 + nv), REP_CELL, "paper");
-        t.left[3 + nv] = 1;
+        snprintf(cellp(&t, 0, 1 + nv + no), REP_CELL, "paper");
+        t.left[1 + nv + no] = 1;
     }
-    for (int b = 0; b < 2; b++) {
-        const rep_best *bb = &s->best[b];
-        snprintf(cellp(&t, 1 + b, 0), REP_CELL, "%s", rowname[b]);
-        for (int k = 0; k < nv; k++) {
-            double v = NAN;
-            for (int i = 0; i < bb->nv; i++)
-                if (strcmp(bb->name[i], names[k]) == 0) v = bb->value[i];
-            fmt_var(cellp(&t, 1 + b, 1 + k), REP_CELL, names[k], v);
-        }
-        fmt_num(cellp(&t, 1 + b, 1 + nv), REP_CELL, "%.2f", bb->thrust);
-        fmt_num(cellp(&t, 1 + b, 2 + nv), REP_CELL, "%.2f", bb->velocity);
-        if (paper_col) snprintf(cellp(&t, 1 + b, 3 + nv), REP_CELL, "%s", paper[b]);
+    for (int j = 0; j < s->nobj; j++) {
+        const rep_best *bb = &s->best[j];
+        tn_label_stem(s->obj[j].name, s->obj[j].unit, cellp(&t, 1 + j, 0), REP_CELL);
+        for (int k = 0; k < nv; k++) fmt_var(cellp(&t, 1 + j, 1 + k), REP_CELL, &s->var[k], bb->var[k]);
+        for (int k = 0; k < no; k++) fmt_out(cellp(&t, 1 + j, 1 + nv + k), REP_CELL, bb->out[k]);
+        if (paper_col) snprintf(cellp(&t, 1 + j, 1 + nv + no), REP_CELL, "%s", paper[j]);
     }
     heading(f, flags & TN_REPORT_MARKDOWN, "Table 3: best design per objective (simulated)");
     table_print(f, &t, flags & TN_REPORT_MARKDOWN);
@@ -284,15 +339,15 @@ static int table3(tn_context *ctx, FILE *f, const rep_summary *s, int flags) {
     return 0;
 }
 
-/* Table 4: min, max and mean of each objective on the final front. */
+/* Table 4: min, max and mean of each output on the simulated front. */
 static int table4(tn_context *ctx, FILE *f, const rep_summary *s, int flags) {
     static const char *const paper[2] = { "7.33 / 53.36 / 25.57", "5.29 / 7.67 / 6.35" };
-    int paper_col = (flags & TN_REPORT_PAPER) != 0;
+    int paper_col = (flags & TN_REPORT_PAPER) && paper_model(s);
     rep_table t;
-    int rc = table_init(ctx, &t, 4 + paper_col, 2);
+    int rc = table_init(ctx, &t, 4 + paper_col, s->nout);
     if (rc) return rc;
     t.left[0] = 1;
-    snprintf(cellp(&t, 0, 0), REP_CELL, "objective");
+    snprintf(cellp(&t, 0, 0), REP_CELL, "output");
     snprintf(cellp(&t, 0, 1), REP_CELL, "min");
     snprintf(cellp(&t, 0, 2), REP_CELL, "max");
     snprintf(cellp(&t, 0, 3), REP_CELL, "mean");
@@ -300,14 +355,16 @@ static int table4(tn_context *ctx, FILE *f, const rep_summary *s, int flags) {
         snprintf(cellp(&t, 0, 4), REP_CELL, "paper (min / max / mean)");
         t.left[4] = 1;
     }
-    for (int k = 0; k < 2; k++) {
-        snprintf(cellp(&t, 1 + k, 0), REP_CELL, "%s", tn_report_label(obj_key[k]));
-        fmt_num(cellp(&t, 1 + k, 1), REP_CELL, "%.2f", s->stats[k].min);
-        fmt_num(cellp(&t, 1 + k, 2), REP_CELL, "%.2f", s->stats[k].max);
-        fmt_num(cellp(&t, 1 + k, 3), REP_CELL, "%.2f", s->stats[k].mean);
-        if (paper_col) snprintf(cellp(&t, 1 + k, 4), REP_CELL, "%s", paper[k]);
+    for (int k = 0; k < s->nout; k++) {
+        tn_label(s->out[k].name, s->out[k].unit, cellp(&t, 1 + k, 0), REP_CELL);
+        fmt_out(cellp(&t, 1 + k, 1), REP_CELL, s->stats[k].min);
+        fmt_out(cellp(&t, 1 + k, 2), REP_CELL, s->stats[k].max);
+        fmt_out(cellp(&t, 1 + k, 3), REP_CELL, s->stats[k].mean);
+        int pj = -1;
+        for (int j = 0; j < 2 && paper_col; j++) pj = s->obj_out[j] == k ? j : pj;
+        if (paper_col) snprintf(cellp(&t, 1 + k, 4), REP_CELL, "%s", pj >= 0 ? paper[pj] : "");
     }
-    heading(f, flags & TN_REPORT_MARKDOWN, "Table 4: Pareto front statistics");
+    heading(f, flags & TN_REPORT_MARKDOWN, "Table 4: Pareto front statistics (simulated front designs)");
     table_print(f, &t, flags & TN_REPORT_MARKDOWN);
     free(t.cell);
     return 0;
@@ -316,14 +373,14 @@ static int table4(tn_context *ctx, FILE *f, const rep_summary *s, int flags) {
 static const char *history_format(const char *name) {
     if (!strcmp(name, "iteration") || !strcmp(name, "samples") || !strcmp(name, "epochs"))
         return "%.0f";
-    if (!strcmp(name, "hv_mW")) return "%.4f";
-    if (!strcmp(name, "delta_hv_mW")) return "%.4g";
+    if (!strcmp(name, "hv")) return "%.4f";
+    if (!strcmp(name, "delta_hv")) return "%.4g";
     if (!strcmp(name, "train_loss") || !strcmp(name, "val_loss")) return "%.3e";
     if (!strcmp(name, "wall_s")) return "%.1f";
     return "%.6g";
 }
 
-static int history(tn_context *ctx, FILE *f, const tn_csv *h, int flags) {
+static int history(tn_context *ctx, FILE *f, const tn_csv *h, const rep_summary *s, int flags) {
     heading(f, flags & TN_REPORT_MARKDOWN, "Iteration history");
     if (h->nrows == 0) {
         fprintf(f, "%s(no iterations)\n", flags & TN_REPORT_MARKDOWN ? "" : "  ");
@@ -333,7 +390,9 @@ static int history(tn_context *ctx, FILE *f, const tn_csv *h, int flags) {
     int rc = table_init(ctx, &t, h->ncols, h->nrows);
     if (rc) return rc;
     for (int c = 0; c < h->ncols; c++) {
-        snprintf(cellp(&t, 0, c), REP_CELL, "%s", h->names[c]);
+        if (s->hv_unit[0] && (!strcmp(h->names[c], "hv") || !strcmp(h->names[c], "delta_hv")))
+            snprintf(cellp(&t, 0, c), REP_CELL, "%.16s [%.64s]", h->names[c], s->hv_unit);
+        else snprintf(cellp(&t, 0, c), REP_CELL, "%s", h->names[c]);
         const char *fmt = history_format(h->names[c]);
         for (int r = 0; r < h->nrows; r++) {
             double v = tn_csv_num(h, r, c);
@@ -357,7 +416,7 @@ static void counts(FILE *f, const rep_summary *s, int flags) {
     fprintf(f, "\n%siterations: %ld\n", b, s->iterations);
     if (isfinite(s->hv)) {
         fmt_num(buf, sizeof buf, "%.4f", s->hv);
-        fprintf(f, "%sfinal hypervolume: %s mW\n", b, buf);
+        fprintf(f, "%sfinal hypervolume: %s%s%s\n", b, buf, s->hv_unit[0] ? " " : "", s->hv_unit);
     }
     fprintf(f, "%sstop reason: %s\n", b, s->stop);
     if (isfinite(s->wall)) fprintf(f, "%swall time: %.1f s\n", b, s->wall);
@@ -394,7 +453,7 @@ int tn_report_build(tn_context *ctx, const char *dir, int flags, char **text) {
     }
     if (!rc) {
         fputs("\n", f);
-        rc = history(ctx, f, &h, flags);
+        rc = history(ctx, f, &h, &s, flags);
     }
     if (!rc) {
         fputs("\n", f);

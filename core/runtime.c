@@ -20,6 +20,8 @@ struct tn_runtime {
     tn_config *cfg;
     tn_study_opts study;
     tn_active_opts active;
+    tn_plot_opts plot;
+    tn_objectives obj;
     tn_design_state design;
     tn_option design_table[TN_MAX_DIM + 1];
     tn_space space;
@@ -36,6 +38,8 @@ const tn_config *tn_runtime_config(const tn_runtime *rt) { return rt->cfg; }
 const tn_space *tn_runtime_space(const tn_runtime *rt) { return &rt->space; }
 const tn_study_opts *tn_runtime_study(const tn_runtime *rt) { return &rt->study; }
 const tn_active_opts *tn_runtime_active(const tn_runtime *rt) { return &rt->active; }
+const tn_objectives *tn_runtime_objectives(const tn_runtime *rt) { return &rt->obj; }
+const char *tn_runtime_plot_colour(const tn_runtime *rt) { return rt->plot.colour; }
 const tn_plugin_desc *tn_runtime_plugin(const tn_runtime *rt, int kind) { return rt->kinds[kind].desc; }
 
 void tn_runtime_free(tn_runtime *rt) {
@@ -67,7 +71,7 @@ static int apply_entry(tn_context *ctx, const tn_option *table, void *state, con
     return 0;
 }
 
-static const char *const core_sections[] = { "study", "design", "active", NULL };
+static const char *const core_sections[] = { "study", "design", "active", "plot", NULL };
 
 static int check_sections(tn_context *ctx, const tn_config *cfg) {
     const char *known[16];
@@ -89,7 +93,7 @@ static int check_sections(tn_context *ctx, const tn_config *cfg) {
             return tn_error(ctx, TN_ERR_INVALID, "%s: [%s] %s = %s: unknown section [%s] (did you mean [%s]?)",
                             w, e->section, e->key, e->value, e->section, near);
         return tn_error(ctx, TN_ERR_INVALID,
-                        "%s: [%s] %s = %s: unknown section [%s] (expected study, design, active, model, waveform, integrator, sampler, surrogate or optimizer)",
+                        "%s: [%s] %s = %s: unknown section [%s] (expected study, design, active, plot, model, waveform, integrator, sampler, surrogate or optimizer)",
                         w, e->section, e->key, e->value, e->section);
     }
     return 0;
@@ -212,6 +216,32 @@ static int resolve_sigma(tn_runtime *rt, tn_context *ctx) {
     return 0;
 }
 
+/* The objectives from the model's outputs, [study] objectives and [active] hv_reference; an
+ * error names the entry's file and line. */
+static int resolve_objectives(tn_runtime *rt, tn_context *ctx) {
+    const tn_model_ops *mo = rt->kinds[TN_KIND_MODEL].desc->ops;
+    int rc = tn_objectives_resolve(ctx, mo->outputs, mo->n_outputs, rt->study.objectives, rt->active.hv_reference.v,
+                                   rt->active.hv_reference.n, &rt->obj);
+    if (!rc && rt->plot.colour[0]) {
+        int i = 0;
+        while (i < mo->n_outputs && strcmp(mo->outputs[i].name, rt->plot.colour) != 0) i++;
+        if (i == mo->n_outputs) {
+            char names[512] = "";
+            size_t len = 0;
+            for (int k = 0; k < mo->n_outputs; k++)
+                len += (size_t)snprintf(names + len, sizeof names - len, "%s%s", k ? ", " : "", mo->outputs[k].name);
+            rc = tn_error(ctx, TN_ERR_INVALID, "the model has no output '%s' (outputs: %s)", rt->plot.colour, names);
+            const tn_config_entry *e = tn_config_find(rt->cfg, "plot", "colour");
+            return e ? entry_error(ctx, e, rc) : rc;
+        }
+    }
+    if (!rc) return 0;
+    const tn_config_entry *e = tn_config_find(rt->cfg, "study", "objectives");
+    if (strstr(tn_errmsg(ctx), "hv_reference")) e = tn_config_find(rt->cfg, "active", "hv_reference");
+    if (e) return entry_error(ctx, e, rc);
+    return tn_error_prefix(ctx, "[study] objectives"), rc;
+}
+
 static int make_instance(const tn_runtime *rt, tn_context *ctx, int kind, const tn_plugin_desc *d,
                          int configured, const char *const *kv, tn_instance **out) {
     tn_instance *in;
@@ -273,6 +303,8 @@ int tn_runtime_open(tn_context *ctx, const tn_runtime_args *args, tn_runtime **o
     if (!rc) rc = build_space(rt, ctx);
     if (!rc) rc = apply_core(rt, ctx, "active", tn_active_table, &rt->active);
     if (!rc) rc = resolve_sigma(rt, ctx);
+    if (!rc) rc = apply_core(rt, ctx, "plot", tn_plot_table, &rt->plot);
+    if (!rc) rc = resolve_objectives(rt, ctx);
     /* Every kind's options are checked now, so that a study fails before it starts. */
     for (int k = TN_KIND_FIRST; !rc && k <= TN_KIND_LAST; k++) {
         tn_instance *in = NULL;
@@ -303,6 +335,8 @@ int tn_runtime_write_ini(const tn_runtime *rt, FILE *out) {
     write_table(out, rt->design_table, &rt->design);
     fprintf(out, "\n[active]\n");
     write_table(out, tn_active_table, &rt->active);
+    fprintf(out, "\n[plot]\n");
+    write_table(out, tn_plot_table, &rt->plot);
     for (int k = TN_KIND_FIRST; k <= TN_KIND_LAST; k++) {
         const tn_plugin_desc *d = rt->kinds[k].desc;
         fprintf(out, "\n[%s]\nplugin = %s\n", tn_kind_name(k), d->name);
@@ -340,6 +374,7 @@ uint64_t tn_runtime_sim_hash(const tn_runtime *rt) {
 const tn_option *tn_runtime_core_table(const char *section) {
     if (strcmp(section, "study") == 0) return tn_study_table;
     if (strcmp(section, "active") == 0) return tn_active_table;
+    if (strcmp(section, "plot") == 0) return tn_plot_table;
     return NULL;
 }
 

@@ -11,6 +11,8 @@ const tn_option tn_study_table[] = {
     TN_OPT_DOUBLE_(tn_study_opts, sim_timeout, "sim_timeout", "0", 0, INFINITY, "s",
                    "wall-time limit of one simulation; 0: none"),
     TN_OPT_BOOL_(tn_study_opts, progress, "progress", "true", "show progress on stderr"),
+    TN_OPT_STRING_(tn_study_opts, objectives, "objectives", "",
+                   "the objectives: model outputs as OUTPUT:max or OUTPUT:min, separated by spaces (empty: the model's own objective flags; see `tentacle plugins MODEL`)"),
     TN_OPT_END
 };
 
@@ -18,8 +20,8 @@ const tn_option tn_active_table[] = {
     TN_OPT_INT_(tn_active_opts, batch, "batch", "50", 1, 1000000, "designs simulated per active-learning iteration"),
     TN_OPT_DLIST_(tn_active_opts, sigma, "sigma", NULL, 0, INFINITY, 1, TN_MAX_DIM, NULL,
                   "standard deviation of the perturbation, per design variable (default: 0.2 0.2 0.4 10 for l c f A, a tenth of the range for others)"),
-    TN_OPT_DOUBLE_(tn_active_opts, hv_tolerance, "hv_tolerance", "0.01", 0, INFINITY, "mW",
-                   "a change of hypervolume below this counts as no progress"),
+    TN_OPT_DOUBLE_(tn_active_opts, hv_tolerance, "hv_tolerance", "0.01", 0, INFINITY, NULL,
+                   "a change of hypervolume below this counts as no progress; in the hypervolume's unit, hv_scale x the product of the objectives' units (0.01 mN*cm/s, i.e. mW, for the paper's model)"),
     TN_OPT_INT_(tn_active_opts, patience, "patience", "5", 1, 100000, "iterations without progress before stopping"),
     TN_OPT_INT_(tn_active_opts, max_iterations, "max_iterations", "60", 0, 1000000,
                 "stop after this many iterations at the latest (the paper's study ended at its 60th)"),
@@ -27,8 +29,16 @@ const tn_option tn_active_table[] = {
                 "front designs simulated at the end to check the surrogate; 0: all"),
     TN_OPT_BOOL_(tn_active_opts, polish, "polish", "true", "polish the two ends of the front with the nlopt optimizer"),
     TN_OPT_DOUBLE_(tn_active_opts, hv_scale, "hv_scale", "0.01", 0, INFINITY, NULL,
-                   "factor from the product of the objectives' units to mW (mN x cm/s x 0.01 = mW)"),
+                   "the hypervolume is reported as hv_scale x the volume in the product of the objectives' units (unit: the factor itself; mN x cm/s x 0.01 = mW for the paper's model)"),
+    TN_OPT_DLIST_(tn_active_opts, hv_reference, "hv_reference", NULL, -INFINITY, INFINITY, 1, TN_MAX_OUTPUTS, NULL,
+                  "the hypervolume's reference point, one value per objective in the objectives' own units (default: 0 for each)"),
     TN_OPT_INT_(tn_active_opts, sweep_points, "sweep_points", "61", 2, 100000,
                 "points per variable in the one-at-a-time sweeps of the surrogate (figure 7)"),
+    TN_OPT_END
+};
+
+const tn_option tn_plot_table[] = {
+    TN_OPT_STRING_(tn_plot_opts, colour, "colour", "",
+                   "the output figure 5 colours the front by (empty: the model's first reported-only output, or none)"),
     TN_OPT_END
 };

@@ -12,5 +12,11 @@ typedef struct tn_design_state {
 
 extern const tn_option tn_study_table[];
 extern const tn_option tn_active_table[];
+extern const tn_option tn_plot_table[];
+
+/** [plot] */
+typedef struct tn_plot_opts {
+    char colour[TN_STR_MAX];
+} tn_plot_opts;
 
 #endif

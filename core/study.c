@@ -32,7 +32,7 @@ static char *history_text(const study *S, int prec) {
     size_t cap = 200 + (size_t)S->niter * 300, len = 0;
     char *buf = malloc(cap);
     if (!buf) return NULL;
-    len += (size_t)snprintf(buf, cap, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,epochs,wall_s\n");
+    len += (size_t)snprintf(buf, cap, "iteration,samples,hv,delta_hv,train_loss,val_loss,epochs,wall_s\n");
     for (int i = 0; i < S->niter; i++) {
         const hist_row *h = &S->hist[i];
         len += (size_t)snprintf(buf + len, cap - len, "%d,%d,%.*g,%.*g,%.*g,%.*g,%d,%.4f\n", h->iteration, h->samples,
@@ -124,7 +124,7 @@ static int fit_and_optimise(study *S, int k, hist_row *h) {
     if (rc) return tn_error_prefix(S->ctx, "iteration %d: fitting the surrogate", k);
     tn_instance *opt;
     if ((rc = tn_runtime_instance(S->rt, S->ctx, TN_KIND_OPTIMIZER, &opt))) return rc;
-    double ref[TN_MAX_OUTPUTS] = { 0 };
+    const double *ref = S->O->ref;
     double g[TN_MAX_DIM * TN_MAX_OUTPUTS];
     double f[TN_MAX_OUTPUTS];
     int has_grad = tn_surr_predict(S->surr, S->ctx, 1, S->sp->lo, f, NULL, g) == 0;
@@ -171,7 +171,8 @@ static int run_loop(study *S, int resume) {
         int stop = 0;
         if (tn_study_should_stop(nh, hv, ao->hv_tolerance, ao->patience)) {
             snprintf(S->stop_reason, sizeof S->stop_reason,
-                     "the hypervolume changed by less than %g mW for %d consecutive iterations", ao->hv_tolerance, ao->patience);
+                     "the hypervolume changed by less than %g %s for %d consecutive iterations", ao->hv_tolerance,
+                     S->hv_unit, ao->patience);
             stop = 1;
         } else if (k >= ao->max_iterations) {
             snprintf(S->stop_reason, sizeof S->stop_reason, "max_iterations (%d) reached", ao->max_iterations);
@@ -194,8 +195,8 @@ static int run_loop(study *S, int resume) {
         fmt_clock(tn_now() - S->t0, clock, sizeof clock);
         if (isnan(h.delta)) snprintf(d, sizeof d, "%s", "-");
         else snprintf(d, sizeof d, "%.4g", h.delta);
-        fprintf(stderr, "iter %3d | %5d samples | hv %.5g mW | dHV %s mW | train %.3g val %.3g | %4d epochs | front %3d | %5.1f s | %s\n",
-                k, h.samples, h.hv, d, h.train_loss, h.val_loss, h.epochs, S->front.n, S->hist[S->niter - 1].wall_s, clock);
+        fprintf(stderr, "iter %3d | %5d samples | hv %.5g %s | dHV %s | train %.3g val %.3g | %4d epochs | front %3d | %5.1f s | %s\n",
+                k, h.samples, h.hv, S->hv_unit, d, h.train_loss, h.val_loss, h.epochs, S->front.n, S->hist[S->niter - 1].wall_s, clock);
         if ((rc = write_history(S))) return rc;
         if (stop) return tn_store_meta_set(S->st, S->ctx, "stopped", "1");
         if (tn_interrupted()) return tn_error(S->ctx, TN_ERR_INTERRUPTED, "interrupted after iteration %d", k);
@@ -214,13 +215,15 @@ int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int res
     int rc = tn_evaluator_new(rt, ctx, &S.ev);
     if (!rc) {
         S.outs = tn_evaluator_outputs(S.ev, &S.nout);
-        for (int i = 0; i < S.nout; i++)
-            if (S.outs[i].objective) {
-                S.obj[S.nobj] = i;
-                S.sign[S.nobj] = S.outs[i].objective > 0 ? -1.0 : 1.0;
-                S.objname[S.nobj++] = S.outs[i].name;
-            }
-        if (S.nobj < 1) rc = tn_error(ctx, TN_ERR_INVALID, "the model has no objective outputs");
+        S.O = tn_runtime_objectives(rt);
+        S.nobj = S.O->n;
+        for (int j = 0; j < S.nobj; j++) {
+            S.obj[j] = S.O->out[j];
+            S.sign[j] = S.O->sign[j];
+            S.objname[j] = S.O->name[j];
+        }
+        tn_objectives_hv_unit(S.O, S.ao->hv_scale, S.hv_unit, sizeof S.hv_unit);
+        if (S.nobj < 1 || S.O->nout != S.nout) rc = tn_error(ctx, TN_ERR_INVALID, "the model's outputs changed since the configuration was read");
     }
     if (!rc) rc = tn_outdir_open(rt, ctx, dir, resume, 1, S.outs, S.nout, &S.st);
     if (!rc) rc = tn_surr_new(rt, ctx, NULL, &S.surr);

@@ -65,14 +65,6 @@ static json_t *design_json(const study *S, const double *x) {
     return d;
 }
 
-static json_t *best_json(const study *S, const double *x, const tn_sim_result *r, const char *source) {
-    json_t *o = json_object();
-    json_object_set_new(o, "design", design_json(S, x));
-    for (int j = 0; j < S->nobj; j++) json_object_set_new(o, S->objname[j], json_real(r->outputs[S->obj[j]]));
-    json_object_set_new(o, "source", json_string(source));
-    return o;
-}
-
 int tn_study_finish(study *S) {
     const int dim = S->sp->dim, m = S->nobj, nf = S->front.n;
     const int tag = S->niter + 1;
@@ -116,13 +108,22 @@ int tn_study_finish(study *S) {
             order[k] = order[k - 1];
             order[k - 1] = t;
         }
+    /* the columns: the variables, the objectives predicted, every output simulated (the
+     * objectives first, then the reported-only outputs in the model's order) */
+    const int nout = S->nout;
+    int ocol[TN_MAX_OUTPUTS], no = 0;
+    for (int j = 0; j < m; j++) ocol[no++] = S->obj[j];
+    for (int k = 0; k < nout; k++) {
+        int isobj = 0;
+        for (int j = 0; j < m; j++) isobj |= S->obj[j] == k;
+        if (!isobj) ocol[no++] = k;
+    }
     for (int i = 0; i < dim; i++) sb_printf(&b, "%s,", S->sp->name[i]);
     for (int j = 0; j < m; j++) sb_printf(&b, "%s_pred,", S->objname[j]);
-    for (int j = 0; j < m; j++) sb_printf(&b, "%s_sim,", S->objname[j]);
-    sb_printf(&b, "power_mW\n");
+    for (int j = 0; j < no; j++) sb_printf(&b, "%s_sim%s", S->outs[ocol[j]].name, j + 1 < no ? "," : "\n");
     double stat_min[TN_MAX_OUTPUTS], stat_max[TN_MAX_OUTPUTS], stat_sum[TN_MAX_OUTPUTS];
     int nstat = 0;
-    for (int j = 0; j < m; j++) {
+    for (int j = 0; j < nout; j++) {
         stat_min[j] = INFINITY;
         stat_max[j] = -INFINITY;
         stat_sum[j] = 0;
@@ -133,25 +134,47 @@ int tn_study_finish(study *S) {
         for (int j = 0; j < m; j++) sb_printf(&b, "%.10g,", pred[(size_t)i * m + j]);
         const tn_sim_result *sr = simrow[i] >= 0 ? &vr[simrow[i]] : NULL;
         int ok = sr && sr->status == 0;
-        double power = 1;
-        for (int j = 0; j < m; j++) {
-            double v = ok ? sr->outputs[S->obj[j]] : NAN;
-            sb_printf(&b, "%.10g,", v);
-            power *= ok ? v : pred[(size_t)i * m + j];
+        for (int j = 0; j < no; j++) {
+            int k = ocol[j];
+            double v = ok ? sr->outputs[k] : NAN;
+            sb_printf(&b, "%.10g%s", v, j + 1 < no ? "," : "\n");
             if (ok) {
-                if (v < stat_min[j]) stat_min[j] = v;
-                if (v > stat_max[j]) stat_max[j] = v;
-                stat_sum[j] += v;
+                if (v < stat_min[k]) stat_min[k] = v;
+                if (v > stat_max[k]) stat_max[k] = v;
+                stat_sum[k] += v;
             }
         }
         if (ok) nstat++;
-        sb_printf(&b, "%.10g\n", power * S->ao->hv_scale);
     }
     if (!rc) rc = tn_write_file_atomic(S->ctx, S->dir, "pareto.csv", b.s);
     /* Best by objective, among the simulated designs (front and polished ends). */
     json_t *root = json_object();
+    json_t *jo = json_array(), *jout = json_array(), *jvar = json_array(), *jbest = json_array();
+    for (int j = 0; j < m; j++) {
+        json_t *o = json_object();
+        json_object_set_new(o, "name", json_string(S->objname[j]));
+        json_object_set_new(o, "unit", json_string(S->O->unit[j] ? S->O->unit[j] : ""));
+        json_object_set_new(o, "sense", json_string(S->sign[j] < 0 ? "max" : "min"));
+        json_array_append_new(jo, o);
+    }
+    for (int k = 0; k < nout; k++) {
+        json_t *o = json_object();
+        json_object_set_new(o, "name", json_string(S->outs[k].name));
+        json_object_set_new(o, "unit", json_string(S->outs[k].unit ? S->outs[k].unit : ""));
+        json_array_append_new(jout, o);
+    }
+    for (int i = 0; i < dim; i++) {
+        json_t *o = json_object();
+        json_object_set_new(o, "name", json_string(S->sp->name[i]));
+        json_object_set_new(o, "unit", json_string(S->sp->unit[i] ? S->sp->unit[i] : ""));
+        json_object_set_new(o, "lo", json_real(S->sp->lo[i]));
+        json_object_set_new(o, "hi", json_real(S->sp->hi[i]));
+        json_array_append_new(jvar, o);
+    }
+    json_object_set_new(root, "objectives", jo);
+    json_object_set_new(root, "outputs", jout);
+    json_object_set_new(root, "variables", jvar);
     int best_of[TN_MAX_OUTPUTS];     /* the best simulated design per objective, or -1 */
-    char best_name[TN_MAX_OUTPUTS][64];
     for (int j = 0; !rc && j < m; j++) {
         int best = -1;
         for (int i = 0; i < nv + polished; i++) {
@@ -159,22 +182,27 @@ int tn_study_finish(study *S) {
             double v = -S->sign[j] * vr[i].outputs[S->obj[j]];
             if (best < 0 || v > -S->sign[j] * vr[best].outputs[S->obj[j]]) best = i;
         }
-        char key[128];
-        const char *nm = S->objname[j];
-        const char *us = strrchr(nm, '_');
-        snprintf(best_name[j], sizeof best_name[j], "%.*s", us ? (int)(us - nm) : (int)strlen(nm), nm);
-        snprintf(key, sizeof key, "best_%s", best_name[j]);
         best_of[j] = best;
-        json_object_set_new(root, key, best < 0 ? json_null()
-                                                : best_json(S, vx + (size_t)best * dim, &vr[best], best >= nv ? "polished" : "front"));
-    }
-    json_t *ps = json_object();
-    for (int j = 0; j < m; j++) {
         json_t *o = json_object();
-        json_object_set_new(o, "min", nstat ? json_real(stat_min[j]) : json_null());
-        json_object_set_new(o, "max", nstat ? json_real(stat_max[j]) : json_null());
-        json_object_set_new(o, "mean", nstat ? json_real(stat_sum[j] / nstat) : json_null());
-        json_object_set_new(ps, S->objname[j], o);
+        json_object_set_new(o, "objective", json_string(S->objname[j]));
+        if (best < 0) json_object_set_new(o, "design", json_null());
+        else {
+            json_object_set_new(o, "design", design_json(S, vx + (size_t)best * dim));
+            json_t *ov = json_object();
+            for (int k = 0; k < nout; k++) json_object_set_new(ov, S->outs[k].name, json_real(vr[best].outputs[k]));
+            json_object_set_new(o, "outputs", ov);
+            json_object_set_new(o, "source", json_string(best >= nv ? "polished" : "front"));
+        }
+        json_array_append_new(jbest, o);
+    }
+    json_object_set_new(root, "best", jbest);
+    json_t *ps = json_object();
+    for (int k = 0; k < nout; k++) {
+        json_t *o = json_object();
+        json_object_set_new(o, "min", nstat ? json_real(stat_min[k]) : json_null());
+        json_object_set_new(o, "max", nstat ? json_real(stat_max[k]) : json_null());
+        json_object_set_new(o, "mean", nstat ? json_real(stat_sum[k] / nstat) : json_null());
+        json_object_set_new(ps, S->outs[k].name, o);
     }
     json_object_set_new(root, "pareto_stats", ps);
     json_object_set_new(root, "pareto_stats_source", json_string("simulated front designs"));
@@ -190,7 +218,8 @@ int tn_study_finish(study *S) {
     }
     json_object_set_new(root, "samples", json_integer(nsamples));
     json_object_set_new(root, "failed", json_integer(nfailed));
-    json_object_set_new(root, "hv_mW", json_real(S->niter ? S->hist[S->niter - 1].hv : NAN));
+    json_object_set_new(root, "hv", json_real(S->niter ? S->hist[S->niter - 1].hv : NAN));
+    json_object_set_new(root, "hv_unit", json_string(S->hv_unit));
     json_object_set_new(root, "stop_reason", json_string(S->stop_reason[0] ? S->stop_reason : "resumed after the stop"));
     json_object_set_new(root, "surrogate", json_string(tn_surr_plugin_name(S->surr)));
     json_object_set_new(root, "seed", json_integer(tn_runtime_study(S->rt)->seed));
@@ -225,7 +254,7 @@ int tn_study_finish(study *S) {
             }
             rc = tn_surr_predict(S->surr, S->ctx, np, sx, sy, NULL, NULL);
             for (int p = 0; !rc && p < np; p++) {
-                sb_printf(&b, "%s,%s,%.10g", best_name[j], S->sp->name[v], sx[(size_t)p * dim + v]);
+                sb_printf(&b, "%s,%s,%.10g", S->objname[j], S->sp->name[v], sx[(size_t)p * dim + v]);
                 for (int k = 0; k < m; k++) sb_printf(&b, ",%.10g", sy[(size_t)p * m + k]);
                 sb_printf(&b, "\n");
             }

@@ -28,6 +28,8 @@ typedef struct study {
     int obj[TN_MAX_OUTPUTS];
     double sign[TN_MAX_OUTPUTS];      /* minimised value = sign * output */
     const char *objname[TN_MAX_OUTPUTS];
+    const tn_objectives *O;           /* the runtime's resolution; the three above copy it */
+    char hv_unit[128];                /* hv_scale x the objectives' units */
     hist_row *hist;
     int niter, caphist;
     tn_surr *surr;                    /* the last fit */

@@ -70,6 +70,8 @@ static void markdown(const tn_runtime *rt) {
     md_table(tn_runtime_design_table(rt));
     printf("## [active]\n\n");
     md_table(tn_runtime_core_table("active"));
+    printf("## [plot]\n\nRead by `tentacle plot` (and `run`) from the folder's study.ini.\n\n");
+    md_table(tn_runtime_core_table("plot"));
     for (int k = TN_KIND_FIRST; k <= TN_KIND_LAST; k++) {
         printf("## [%s]\n\n`plugin = NAME` selects the plugin (default `%s`); the other keys are that plugin's.\n\n",
                tn_kind_name(k), tn_runtime_plugin(rt, k)->name);

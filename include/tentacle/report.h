@@ -60,10 +60,6 @@ TN_API int tn_report_folder_ex(tn_context *ctx, const char *dir, int flags, FILE
 /** tn_report_folder_ex with the default flags (plain text, no paper values). */
 TN_API int tn_report_folder(tn_context *ctx, const char *dir, FILE *out);
 
-/** The axis label of a design variable or output with its unit: "l [m]", "c [-]", "f [Hz]",
- * "A [deg]", "thrust [mN]", "velocity [cm/s]", "power [mW]"; other names as they are. */
-TN_API const char *tn_report_label(const char *name);
-
 /** Draws figures 4 to 7 of an output folder into DIR/figures/ (created if missing), each as
  * figN.png and figN.svg, each written under a temporary name and renamed: fig4 the training
  * and validation losses and |delta HV| per iteration with the tolerance of study.ini; fig5 the

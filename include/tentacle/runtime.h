@@ -8,6 +8,7 @@
 
 #include "tentacle/config.h"
 #include "tentacle/instance.h"
+#include "tentacle/objectives.h"
 #include "tentacle/registry.h"
 
 #ifdef __cplusplus
@@ -32,18 +33,20 @@ typedef struct tn_study_opts {
     int threads;          /* 0: one per core */
     double sim_timeout;   /* seconds of wall time per simulation; 0: no limit */
     int progress;         /* 1: progress on stderr */
+    char objectives[TN_STR_MAX]; /* OUTPUT:max / OUTPUT:min ...; "": the model's flags */
 } tn_study_opts;
 
 /** [active] */
 typedef struct tn_active_opts {
     int batch;
     tn_dlist sigma;       /* per design variable, in the space's order and units */
-    double hv_tolerance;  /* mW */
+    double hv_tolerance;  /* in the hypervolume's unit (tn_objectives_hv_unit) */
     int patience;
     int max_iterations;
     int verify;           /* front designs simulated at the end; 0: all */
     int polish;           /* polish the two ends with the nlopt optimizer */
-    double hv_scale;      /* from the product of the objectives' units to mW */
+    double hv_scale;      /* the hypervolume = hv_scale x the volume in the objectives' units */
+    tn_dlist hv_reference; /* the reference point in the objectives' units; empty: all 0 */
     int sweep_points;     /* points per variable in the one-at-a-time sweeps (figure 7) */
 } tn_active_opts;
 
@@ -70,6 +73,13 @@ TN_API const tn_config *tn_runtime_config(const tn_runtime *rt);
 TN_API const tn_space *tn_runtime_space(const tn_runtime *rt);
 TN_API const tn_study_opts *tn_runtime_study(const tn_runtime *rt);
 TN_API const tn_active_opts *tn_runtime_active(const tn_runtime *rt);
+
+/** The study's objectives, resolved from the model's outputs, [study] objectives and
+ * [active] hv_reference: the one resolution every command reads. */
+TN_API const tn_objectives *tn_runtime_objectives(const tn_runtime *rt);
+
+/** [plot] colour: the output figure 5 colours the front by ("" for the default). */
+TN_API const char *tn_runtime_plot_colour(const tn_runtime *rt);
 
 /** The plugin selected for a kind. */
 TN_API const tn_plugin_desc *tn_runtime_plugin(const tn_runtime *rt, int kind);
