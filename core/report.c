@@ -256,12 +256,14 @@ done:
     return rc;
 }
 
-/* The paper's model: its objectives are the paper's two outputs, in this order. Only the
- * comparison columns of --paper know these names. */
+/* BEGIN the paper's comparison (the only place in core/ that knows the paper's output names;
+ * tests/outputs/check_names.cmake enforces it). The paper's model: its objectives are the
+ * paper's two outputs, in this order; only then does --paper add its columns. */
 static int paper_model(const rep_summary *s) {
     return s->nobj == 2 && strcmp(s->obj[0].name, "thrust_mN") == 0 &&
            strcmp(s->obj[1].name, "velocity_cms") == 0;
 }
+/* END the paper's comparison */
 
 /* ---- tables ---- */
 

@@ -220,6 +220,9 @@ static int resolve_sigma(tn_runtime *rt, tn_context *ctx) {
  * error names the entry's file and line. */
 static int resolve_objectives(tn_runtime *rt, tn_context *ctx) {
     const tn_model_ops *mo = rt->kinds[TN_KIND_MODEL].desc->ops;
+    const tn_config_entry *oe = tn_config_find(rt->cfg, "study", "objectives");
+    if (oe && strspn(rt->study.objectives, " \t,") == strlen(rt->study.objectives))
+        return entry_error(ctx, oe, tn_objectives_resolve(ctx, mo->outputs, mo->n_outputs, ",", NULL, 0, &rt->obj));
     int rc = tn_objectives_resolve(ctx, mo->outputs, mo->n_outputs, rt->study.objectives, rt->active.hv_reference.v,
                                    rt->active.hv_reference.n, &rt->obj);
     if (!rc && rt->plot.colour[0]) {

@@ -32,6 +32,19 @@ foreach(src ${TN_FAULT_FIXTURES})
   list(APPEND TN_FIXTURE_TARGETS fixture_${n})
 endforeach()
 
+# Model plugins for the output tests, in a folder of their own (--plugin-path).
+file(MAKE_DIRECTORY ${TN_FIXTURE_DIR}/models)
+file(GLOB TN_MODEL_FIXTURES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/models/*.c)
+foreach(src ${TN_MODEL_FIXTURES})
+  get_filename_component(n ${src} NAME_WE)
+  add_library(fixture_${n} MODULE ${src})
+  set_target_properties(fixture_${n} PROPERTIES PREFIX "" OUTPUT_NAME ${n}
+    LIBRARY_OUTPUT_DIRECTORY ${TN_FIXTURE_DIR}/models)
+  target_link_libraries(fixture_${n} PRIVATE tentacle)
+  target_include_directories(fixture_${n} SYSTEM PRIVATE ${GSL_INCLUDE_DIRS})
+  list(APPEND TN_FIXTURE_TARGETS fixture_${n})
+endforeach()
+
 add_library(tn_testutil STATIC ${CMAKE_CURRENT_SOURCE_DIR}/testutil.c)
 target_include_directories(tn_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tn_testutil PUBLIC tentacle tn_gsl PkgConfig::CHECK)

@@ -25,7 +25,7 @@ static const char *const fit_usage =
     "  seeded held-out tenth (the model written, DIR/surrogate.<plugin>.model, is the one\n"
     "  measured, fitted on the other nine tenths) or, with --folds K, by K-fold cross-validation\n"
     "  (means over the folds; the model written is then fitted on all samples). --targets: the\n"
-    "  outputs to fit (default: the model's objectives). --bench: also times predicting 100,000\n"
+    "  outputs to fit (default: the study's objectives, [study] objectives). --bench: also times predicting 100,000\n"
     "  points.";
 
 #define FIT_MAX_OUT 16
@@ -67,12 +67,10 @@ static int select_outputs(tn_cli *cli, const tn_samples *smp, const char *list, 
         }
         return *nsel ? 0 : tn_error(cli->ctx, TN_ERR_INVALID, "--targets: an empty list");
     }
-    const tn_plugin_desc *md = tn_runtime_plugin(cli->rt, TN_KIND_MODEL);
-    const tn_model_ops *mo = md ? md->ops : NULL;
-    for (int o = 0; mo && o < smp->nout && *nsel < FIT_MAX_OUT; o++)
-        for (int k = 0; k < mo->n_outputs; k++)
-            if (mo->outputs[k].objective && strcmp(mo->outputs[k].name, smp->outnames[o]) == 0)
-                col[(*nsel)++] = o;
+    const tn_objectives *ob = tn_runtime_objectives(cli->rt);
+    for (int j = 0; j < ob->n && *nsel < FIT_MAX_OUT; j++)
+        for (int o = 0; o < smp->nout; o++)
+            if (strcmp(ob->name[j], smp->outnames[o]) == 0) col[(*nsel)++] = o;
     for (int o = 0; *nsel == 0 && o < smp->nout && o < FIT_MAX_OUT; o++)
         col[o] = o;
     if (*nsel == 0)

@@ -33,8 +33,11 @@ int tn_cmd_run(int argc, char **argv) {
         status = tn_cli_fail(&cli, rc);
     } else {
         int prc = tn_plot_folder(cli.ctx, dir);
-        if (prc) fprintf(stderr, "tentacle: run: no figures: %s\n", tn_errmsg(cli.ctx));
-        printf("run: the study is in %s (%.1f s); `tentacle report %s` prints its tables\n", dir, tn_now() - t0, dir);
+        if (prc) {
+            fprintf(stderr, "tentacle: run: the study is in %s but its figures could not be made: %s\n", dir,
+                    tn_errmsg(cli.ctx));
+            status = 1;
+        } else printf("run: the study is in %s (%.1f s); `tentacle report %s` prints its tables\n", dir, tn_now() - t0, dir);
     }
     tn_cli_close(&cli);
     tn_mpi_finalize();
