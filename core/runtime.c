@@ -332,12 +332,24 @@ static void write_table(FILE *out, const tn_option *table, const void *state) {
 
 int tn_runtime_write_ini(const tn_runtime *rt, FILE *out) {
     fprintf(out, "# tentacle %s: the resolved configuration\n", TN_VERSION);
+    /* the resolved objectives and reference point, so that the file reads back to them */
+    tn_study_opts so = rt->study;
+    tn_active_opts ao = rt->active;
+    size_t len = 0;
+    so.objectives[0] = 0;
+    ao.hv_reference.n = rt->obj.n;
+    for (int j = 0; j < rt->obj.n; j++) {
+        len += (size_t)snprintf(so.objectives + len, sizeof so.objectives - len, "%s%s:%s", j ? " " : "", rt->obj.name[j],
+                                rt->obj.sign[j] < 0 ? "max" : "min");
+        if (len >= sizeof so.objectives) len = sizeof so.objectives - 1;
+        ao.hv_reference.v[j] = rt->obj.sign[j] * rt->obj.ref[j] + 0.0;
+    }
     fprintf(out, "\n[study]\n");
-    write_table(out, tn_study_table, &rt->study);
+    write_table(out, tn_study_table, &so);
     fprintf(out, "\n[design]\n");
     write_table(out, rt->design_table, &rt->design);
     fprintf(out, "\n[active]\n");
-    write_table(out, tn_active_table, &rt->active);
+    write_table(out, tn_active_table, &ao);
     fprintf(out, "\n[plot]\n");
     write_table(out, tn_plot_table, &rt->plot);
     for (int k = TN_KIND_FIRST; k <= TN_KIND_LAST; k++) {

@@ -76,15 +76,15 @@ START_TEST(test_degenerate) {
     const char *dir = tt_copy_study("plot_edge");
     char p[1200];
     snprintf(p, sizeof p, "%s/history.csv", dir);
-    ck_assert_int_eq(tt_write_file(p, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,"
+    ck_assert_int_eq(tt_write_file(p, "iteration,samples,hv,delta_hv,train_loss,val_loss,"
                                       "epochs,wall_s\n"), 0);
     snprintf(p, sizeof p, "%s/pareto.csv", dir);
     ck_assert_int_eq(tt_write_file(p, "l,c,f,A,duty,thrust_mN_pred,velocity_cms_pred,"
-                                      "thrust_mN_sim,velocity_cms_sim,power_mW\n"
+                                      "thrust_mN_sim,velocity_cms_sim,power_mW_sim\n"
                                       "0.2,0.5,1,60,0.5,10,5,nan,nan,0.5\n"), 0);
     snprintf(p, sizeof p, "%s/sweeps.csv", dir);
     ck_assert_int_eq(tt_write_file(p, "optimum,variable,value,thrust_mN,velocity_cms\n"
-                                      "thrust,l,0.1,nan,nan\nvelocity,duty,0.5,nan,3\n"), 0);
+                                      "thrust_mN,l,0.1,nan,nan\nvelocity_cms,duty,0.5,nan,3\n"), 0);
     snprintf(p, sizeof p, "%s/study.ini", dir);
     ck_assert_int_eq(unlink(p), 0);
     tn_context *ctx = tn_context_new(1);
@@ -97,7 +97,7 @@ START_TEST(test_degenerate) {
     snprintf(p, sizeof p, "%s/pareto.csv", dir);
     ck_assert_int_eq(tt_write_file(p, "l,thrust_mN_pred,velocity_cms_pred\nnan,nan,nan\n"), 0);
     snprintf(p, sizeof p, "%s/history.csv", dir);
-    ck_assert_int_eq(tt_write_file(p, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,"
+    ck_assert_int_eq(tt_write_file(p, "iteration,samples,hv,delta_hv,train_loss,val_loss,"
                                       "epochs,wall_s\n1,8,0,nan,nan,0,1,0.1\n"), 0);
     rc = tn_plot_folder(ctx, dir);
     ck_assert_msg(rc == 0, "tn_plot_folder: %d %s", rc, tn_errmsg(ctx));

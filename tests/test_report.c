@@ -72,7 +72,7 @@ START_TEST(test_text_tables) {
                      "velocity [cm/s] 5.29 7.67 6.49");
     /* the history, aligned, a NaN delta as "-" */
     ck_assert_str_eq(words_of_line(t, "Iteration history", "  iteration", w, sizeof w),
-                     "iteration samples hv_mW delta_hv_mW train_loss val_loss epochs wall_s");
+                     "iteration samples hv [0.01 mN*cm/s] delta_hv [0.01 mN*cm/s] train_loss val_loss epochs wall_s");
     ck_assert_str_eq(words_of_line(t, "Iteration history", "          1", w, sizeof w),
                      "1 10 3.0000 - 5.200e-02 6.100e-02 120 1.5");
     ck_assert_str_eq(words_of_line(t, "Iteration history", "          4", w, sizeof w),
@@ -87,7 +87,7 @@ START_TEST(test_text_tables) {
     ck_assert_ptr_nonnull(strstr(t, "samples: 12 (failed: 1)\n"));
     ck_assert_ptr_nonnull(strstr(t, "iterations: 4\n"));
     ck_assert_ptr_nonnull(strstr(t, "stop reason: hv_plateau\n"));
-    ck_assert_ptr_nonnull(strstr(t, "final hypervolume: 3.4059 mW\n"));
+    ck_assert_ptr_nonnull(strstr(t, "final hypervolume: 3.4059 0.01 mN*cm/s\n"));
     /* no paper values unless asked */
     ck_assert_ptr_null(strstr(t, "0.317"));
     ck_assert_ptr_null(strstr(t, "25.57"));
@@ -109,6 +109,7 @@ START_TEST(test_markdown_paper) {
     ck_assert_ptr_nonnull(strstr(t, "| thrust [mN] | 7.33 | 53.36 | 30.14 | 7.33 / 53.36 / 25.57 |\n"));
     ck_assert_ptr_nonnull(strstr(t, "| velocity [cm/s] | 5.29 | 7.67 | 6.49 | 5.29 / 7.67 / 6.35 |\n"));
     ck_assert_ptr_nonnull(strstr(t, "| 2 | 11 | 3.3500 | 0.35 | 3.100e-02 | 4.000e-02 | 95 | 1.2 |\n"));
+    ck_assert_ptr_nonnull(strstr(t, "| output | min | max | mean | paper (min / max / mean) |\n"));
     ck_assert_ptr_nonnull(strstr(t, "### Table 3"));
     ck_assert_ptr_nonnull(strstr(t, "- samples: 12 (failed: 1)\n"));
     free(t);
@@ -195,24 +196,37 @@ START_TEST(test_malformed) {
     char path[1200];
     int rc;
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    ck_assert_int_eq(tt_write_file(path, "{\"best_thrust\": {\"design\": {\"l\": 1}, "), 0);
+    ck_assert_int_eq(tt_write_file(path, "{\"best\": [{\"design\": {\"l\": 1}, "), 0);
     ck_assert_ptr_null(report(dir, 0, &rc));
     ck_assert_int_eq(rc, TN_ERR_INVALID);
 
-    ck_assert_int_eq(tt_write_file(path,
-        "{\"best_thrust\": {\"design\": {\"l\": 0.3}, \"thrust_mN\": 1, \"velocity_cms\": 2},"
-        " \"best_velocity\": {\"design\": {\"l\": 0.2}, \"thrust_mN\": 1, \"velocity_cms\": 2},"
-        " \"iterations\": 1, \"samples\": 2, \"stop_reason\": \"x\"}"), 0);
+    static const char head[] =
+        "{\"objectives\": [{\"name\": \"a_N\", \"unit\": \"N\"}], \"outputs\": [{\"name\": \"a_N\", "
+        "\"unit\": \"N\"}], \"variables\": [{\"name\": \"l\", \"unit\": \"m\"}], ";
+    char js[2048];
+    snprintf(js, sizeof js, "%s\"best\": [{\"objective\": \"a_N\", \"design\": {\"l\": 0.3}, "
+             "\"outputs\": {\"a_N\": 1}}], \"iterations\": 1, \"samples\": 2, \"stop_reason\": \"x\"}", head);
+    ck_assert_int_eq(tt_write_file(path, js), 0);
     tn_context *ctx = tn_context_new(1);
     char *text = NULL;
     ck_assert_int_eq(tn_report_build(ctx, dir, 0, &text), TN_ERR_INVALID);
     ck_assert_ptr_nonnull(strstr(tn_errmsg(ctx), "summary.json"));
-    ck_assert_ptr_nonnull(strstr(tn_errmsg(ctx), "pareto_stats"));
+    ck_assert_ptr_nonnull(strstr(tn_errmsg(ctx), "\"pareto_stats\" is missing or not an object"));
 
-    ck_assert_int_eq(tt_write_file(path,
-        "{\"best_thrust\": {\"design\": {\"l\": \"long\"}, \"thrust_mN\": 1, \"velocity_cms\": 2}}"), 0);
+    snprintf(js, sizeof js, "%s\"best\": [{\"objective\": \"a_N\", \"design\": {\"l\": \"long\"}}]}", head);
+    ck_assert_int_eq(tt_write_file(path, js), 0);
     ck_assert_int_eq(tn_report_build(ctx, dir, 0, &text), TN_ERR_INVALID);
-    ck_assert_ptr_nonnull(strstr(tn_errmsg(ctx), "\"best_thrust.design.l\" is not a number"));
+    ck_assert_ptr_nonnull(strstr(tn_errmsg(ctx), "\"best[0].design.l\" is not a number"));
+
+    /* an output the best design lacks, and an objective that is not an output */
+    snprintf(js, sizeof js, "%s\"best\": [{\"objective\": \"a_N\", \"design\": {\"l\": 1}, \"outputs\": {}}]}", head);
+    ck_assert_int_eq(tt_write_file(path, js), 0);
+    ck_assert_int_eq(tn_report_build(ctx, dir, 0, &text), TN_ERR_INVALID);
+    ck_assert_ptr_nonnull(strstr(tn_errmsg(ctx), "missing \"best[0].outputs.a_N\""));
+    ck_assert_int_eq(tt_write_file(path, "{\"objectives\": [{\"name\": \"b\"}], \"outputs\": [{\"name\": \"a_N\"}], "
+                                         "\"variables\": []}"), 0);
+    ck_assert_int_eq(tn_report_build(ctx, dir, 0, &text), TN_ERR_INVALID);
+    ck_assert_ptr_nonnull(strstr(tn_errmsg(ctx), "the objective 'b' is not one of the \"outputs\""));
 
     /* a good summary with a ragged history */
     char cmd[2400];

@@ -147,7 +147,7 @@ START_TEST(quick_study_files) {
         ck_assert_msg(access(p, R_OK) == 0, "missing %s", p);
     }
     char *hist = file_without(dir, "history.csv", 0);
-    ck_assert_ptr_nonnull(strstr(hist, "iteration,samples,hv_mW,delta_hv_mW,train_loss,val_loss,epochs,wall_s\n1,81,"));
+    ck_assert_ptr_nonnull(strstr(hist, "iteration,samples,hv,delta_hv,train_loss,val_loss,epochs,wall_s\n1,81,"));
     int rows = 0;
     for (char *p = hist; *p; p++) rows += *p == '\n';
     ck_assert_msg(rows >= 3 && rows <= 5, "history rows: %d", rows);
@@ -157,10 +157,14 @@ START_TEST(quick_study_files) {
     json_error_t je;
     json_t *s = json_load_file(p, 0, &je);
     ck_assert_ptr_nonnull(s);
-    json_t *bt = json_object_get(s, "best_thrust");
+    json_t *bt = json_array_get(json_object_get(s, "best"), 0);
     ck_assert(json_is_object(bt));
+    ck_assert_str_eq(json_string_value(json_object_get(bt, "objective")), "thrust_mN");
+    ck_assert_int_eq((int)json_array_size(json_object_get(s, "best")), 2);
+    ck_assert_str_eq(json_string_value(json_object_get(s, "hv_unit")), "0.01 mN*cm/s");
     ck_assert(json_is_real(json_object_get(json_object_get(bt, "design"), "l")));
-    ck_assert(json_is_real(json_object_get(bt, "thrust_mN")));
+    ck_assert(json_is_real(json_object_get(json_object_get(bt, "outputs"), "power_mW")));
+    bt = json_object_get(bt, "outputs");
     json_t *ps = json_object_get(json_object_get(s, "pareto_stats"), "velocity_cms");
     ck_assert(json_real_value(json_object_get(ps, "min")) <= json_real_value(json_object_get(ps, "mean")));
     ck_assert(json_real_value(json_object_get(ps, "mean")) <= json_real_value(json_object_get(ps, "max")));
@@ -175,7 +179,7 @@ START_TEST(quick_study_files) {
     ck_assert_int_gt(samples, 81);
     json_decref(s);
     char *pareto = file_without(dir, "pareto.csv", 0);
-    ck_assert_ptr_nonnull(strstr(pareto, "l,c,f,A,thrust_mN_pred,velocity_cms_pred,thrust_mN_sim,velocity_cms_sim,power_mW\n"));
+    ck_assert_ptr_nonnull(strstr(pareto, "l,c,f,A,thrust_mN_pred,velocity_cms_pred,thrust_mN_sim,velocity_cms_sim,power_mW_sim\n"));
     free(pareto);
     /* Run again without --resume: refused, folder untouched. */
     char cmd[4096], *err = NULL;
