@@ -522,6 +522,23 @@ static void set_cmap1(void) {
     plscmap1l(1, 5, pos, r, g, b, NULL);
 }
 
+/* A vertical colour bar of cmap1 from p0 to p1, labelled, at position (PL_POSITION_*) of the
+ * current viewport. */
+static void colour_bar(const char *label, double p0, double p1, int position) {
+    PLFLT w, h;
+    PLINT lopt[1] = { PL_COLORBAR_LABEL_RIGHT };
+    const char *labels[1] = { label };
+    const char *axopt[1] = { "bcvtm" };
+    PLFLT ticks[1] = { 0.0 };
+    PLINT subt[1] = { 0 }, nval[1] = { 2 };
+    PLFLT vals[2] = { p0, p1 };
+    const PLFLT *values[1] = { vals };
+    plcol0(C_FG);
+    plwidth(1.0);
+    plcolorbar(&w, &h, PL_COLORBAR_GRADIENT | PL_COLORBAR_ORIENT_TOP, position, 0.02, 0.0, 0.04, 1.0, C_BG, C_FG, 1,
+               0, 0, C_FG, 1.0, 1, lopt, labels, 1, axopt, ticks, subt, nval, values);
+}
+
 /* One panel of figure 5: objective yj against objective xj on the subpage sub, coloured by
  * pw (NAN: grey); the legend and the colour bar on the first panel only. */
 static void fig5_panel(const plot_data *d, int sub, int xj, int yj, int first, const double *pw,
@@ -590,22 +607,7 @@ static void fig5_panel(const plot_data *d, int sub, int xj, int yj, int first, c
         legend(nsim ? 2 : 1, text, col, line, g,
                PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE, size);
     }
-    if (first && pw) {
-        PLFLT w, h;
-        PLINT lopt[1] = { PL_COLORBAR_LABEL_RIGHT };
-        const char *labels[1] = { cl };
-        const char *axopt[1] = { "bcvtm" };
-        PLFLT ticks[1] = { 0.0 };
-        PLINT subt[1] = { 0 }, nval[1] = { 2 };
-        PLFLT vals[2] = { p0, p1 };
-        const PLFLT *values[1] = { vals };
-        plcol0(C_FG);
-        plwidth(1.0);
-        plcolorbar(&w, &h, PL_COLORBAR_GRADIENT | PL_COLORBAR_ORIENT_TOP,
-                   PL_POSITION_RIGHT | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT, 0.02, 0.0,
-                   0.04, 1.0, C_BG, C_FG, 1, 0, 0, C_FG, 1.0, 1, lopt, labels, 1, axopt, ticks,
-                   subt, nval, values);
-    }
+    if (first && pw) colour_bar(cl, p0, p1, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT);
 done:
     free(tp);
     free(vp);
@@ -635,9 +637,25 @@ static void draw_fig5(const plot_data *d) {
         frame(vpt, 0, 1, 0, 1, 0, "", "", "one objective: no front to draw");
         note("a single objective has a single best design (table 3)");
     } else if (m == 2) fig5_panel(d, 1, 0, 1, 1, pw, p0, p1);
-    else
+    else {
         for (int r = 0; r < m - 1; r++)
-            for (int c = 0; c <= r; c++) fig5_panel(d, 1 + r * (m - 1) + c, c, r + 1, r == 0, pw, p0, p1);
+            for (int c = 0; c <= r; c++) fig5_panel(d, 1 + r * (m - 1) + c, c, r + 1, 0, pw, p0, p1);
+        /* the legend and the colour bar in the empty top-right panel */
+        pladv(m - 1);
+        plvpor(0.12, 0.30, 0.12, 0.91);
+        plwind(0, 1, 0, 1);
+        if (pw) {
+            char cl[160];
+            label_of(d, d->colour, cl, sizeof cl);
+            colour_bar(cl, p0, p1, PL_POSITION_LEFT | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT);
+        }
+        const char *text[2] = { "predicted", "simulated" };
+        int col[2] = { pw ? C_GREY : C_BLUE, C_FG }, line[2] = { 0, 0 };
+        const char *g[2] = { "●", "◇" };
+        const double size[2] = { 1.3, 1.8 };
+        plvpor(0.45, 0.95, 0.12, 0.91);
+        legend(2, text, col, line, g, PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, size);
+    }
     free(pw);
 }
 

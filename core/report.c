@@ -1,5 +1,6 @@
-/* The report of an output folder: the paper's tables 3 and 4, the iteration history and the
- * study's counts, as aligned text or Markdown, built in memory before anything is printed. */
+/* The report of an output folder: tables 3 and 4 for the objectives and outputs summary.json
+ * declares, the iteration history and the study's counts, as aligned text or Markdown, built in
+ * memory before anything is printed. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>

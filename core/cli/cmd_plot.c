@@ -9,8 +9,9 @@
 static const char *const plot_usage =
     "tentacle plot DIR\n"
     "  draws DIR/figures/fig4 to fig7 (.png and .svg) from the output folder DIR: the surrogate's\n"
-    "  losses and |delta HV| per iteration, the final front coloured by power, each design\n"
-    "  variable along the front, and the surrogate's sweeps around each optimum.";
+    "  losses and |delta HV| per iteration, the final front (a matrix of pairwise scatters for 3\n"
+    "  or more objectives) coloured by [plot] colour, each design variable against each objective\n"
+    "  along the front, and the surrogate's sweeps around each objective's optimum.";
 
 int tn_cmd_plot(int argc, char **argv) {
     tn_cli cli;

@@ -1,5 +1,5 @@
-/* tentacle report DIR [--markdown] [--paper]: the paper's tables 3 and 4, the iteration
- * history and the study's counts, from an output folder. */
+/* tentacle report DIR [--markdown] [--paper]: tables 3 and 4 for the declared objectives and
+ * outputs, the iteration history and the study's counts, from an output folder. */
 #include <stdio.h>
 
 #include <tentacle/report.h>
@@ -9,10 +9,11 @@
 
 static const char *const report_usage =
     "tentacle report DIR [--markdown] [--paper]\n"
-    "  prints table 3 (the best simulated design per objective), table 4 (min, max and mean of\n"
-    "  each objective on the final front), the iteration history, the number of samples and\n"
-    "  failures and the stop reason of the output folder DIR. --markdown: as Markdown tables;\n"
-    "  --paper: with the paper's values alongside.";
+    "  prints table 3 (per objective, the best simulated design with every variable and output),\n"
+    "  table 4 (min, max and mean of every output on the simulated front), the iteration history,\n"
+    "  the number of samples and failures and the stop reason of the output folder DIR, with the\n"
+    "  model's declared names and units. --markdown: as Markdown tables; --paper: with the\n"
+    "  paper's values alongside (the paper's model only).";
 
 int tn_cmd_report(int argc, char **argv) {
     static const char *const extra[] = { "--markdown", "--paper", NULL };
