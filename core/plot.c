@@ -642,14 +642,23 @@ static void draw_fig5(const plot_data *d) {
             for (int c = 0; c <= r; c++) fig5_panel(d, 1 + r * (m - 1) + c, c, r + 1, 0, pw, p0, p1);
         /* the legend and the colour bar in the empty top-right panel */
         pladv(m - 1);
-        plvpor(0.12, 0.30, 0.12, 0.91);
-        plwind(0, 1, 0, 1);
-        if (pw) {
+        if (pw) {  /* drawn as filled bands: a vertical bar of cmap1 with its own axis */
             char cl[160];
             label_of(d, d->colour, cl, sizeof cl);
-            colour_bar(cl, p0, p1, PL_POSITION_LEFT | PL_POSITION_INSIDE | PL_POSITION_VIEWPORT);
+            plvpor(0.12, 0.18, 0.12, 0.91);
+            plwind(0, 1, p0, p1);
+            for (int k = 0; k < 64; k++) {
+                double y0 = p0 + (p1 - p0) * k / 64.0, y1 = p0 + (p1 - p0) * (k + 1) / 64.0;
+                PLFLT fx[4] = { 0, 1, 1, 0 }, fy[4] = { y0, y0, y1, y1 };
+                plcol1((k + 0.5) / 64.0);
+                plfill(4, fx, fy);
+            }
+            plcol0(C_FG);
+            plwidth(1.0);
+            plbox("bc", 0, 0, "bcmstv", nice_step(p1 - p0, 5), 0);
+            plmtex("r", 5.0, 0.5, 0.5, cl);
         }
-        const char *text[2] = { "predicted", "simulated" };
+        const char *text[2] = { pw ? "predicted (grey: not simulated)" : "predicted", "simulated" };
         int col[2] = { pw ? C_GREY : C_BLUE, C_FG }, line[2] = { 0, 0 };
         const char *g[2] = { "●", "◇" };
         const double size[2] = { 1.3, 1.8 };
