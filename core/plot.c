@@ -598,7 +598,7 @@ static void fig5_panel(const plot_data *d, int sub, int xj, int yj, int first, c
     }
     if (first) {
         char lt[200];
-        if (pw) snprintf(lt, sizeof lt, "predicted (colour: %s)", cl);
+        if (pw) snprintf(lt, sizeof lt, "predicted (colour: %s; grey: not simulated)", cl);
         else snprintf(lt, sizeof lt, "predicted");
         const char *text[2] = { lt, "simulated" };
         int col[2] = { C_BLUE, C_FG }, line[2] = { 0, 0 };
