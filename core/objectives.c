@@ -86,7 +86,7 @@ static int unitless(const char *u) { return !u || !*u || strcmp(u, "-") == 0 || 
 void tn_objectives_hv_unit(const tn_objectives *o, double scale, char *buf, size_t n) {
     size_t len = 0;
     buf[0] = 0;
-    if (scale != 1) len += (size_t)snprintf(buf, n, "%g", scale);
+    if (scale != 1) len += (size_t)snprintf(buf, n, "%g", 1 / scale);
     int any = 0;
     for (int j = 0; j < o->n && len < n; j++) {
         if (unitless(o->unit[j])) continue;

@@ -105,14 +105,14 @@ static void read_ini(tn_context *ctx, const char *dir, plot_data *d) {
     snprintf(path, sizeof path, "%s/study.ini", dir);
     d->tol = 0.01;
     if (access(path, R_OK) != 0) {
-        tn_log(ctx, TN_LOG_WARN, "plot: no '%s': the tolerance line is drawn at 0.01 %s", path, d->hv_unit);
+        tn_log(ctx, TN_LOG_WARN, "plot: no '%s': the tolerance line is drawn at 0.01 [%s]", path, d->hv_unit);
         return;
     }
     tn_config *cfg = tn_config_new();
     tn_context *sub = tn_context_clone(ctx);
     if (!cfg || !sub || tn_config_read_file(cfg, sub, path)) {
         tn_log(ctx, TN_LOG_WARN, "plot: cannot read '%s' (%s): the tolerance line is drawn at "
-               "0.01 %s", path, sub ? tn_errmsg(sub) : "out of memory", d->hv_unit);
+               "0.01 [%s]", path, sub ? tn_errmsg(sub) : "out of memory", d->hv_unit);
     } else {
         const tn_config_entry *e = tn_config_find(cfg, "active", "hv_tolerance");
         if (e) {
@@ -497,7 +497,7 @@ static void draw_fig4(const plot_data *d) {
     series_marks(n, it, dh, 1, C_BLUE, "●", 1.0);
     {
         char tl[200];
-        snprintf(tl, sizeof tl, "tol. %g %s", d->tol, d->hv_unit);
+        snprintf(tl, sizeof tl, "tol. %g [%s]", d->tol, d->hv_unit);
         const char *text[2] = { "|#gDHV|", tl };
         int col[2] = { C_BLUE, C_RED }, line[2] = { 1, 2 };
         const char *g[2] = { "●", NULL };

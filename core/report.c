@@ -419,7 +419,8 @@ static void counts(FILE *f, const rep_summary *s, int flags) {
     fprintf(f, "\n%siterations: %ld\n", b, s->iterations);
     if (isfinite(s->hv)) {
         fmt_num(buf, sizeof buf, "%.4f", s->hv);
-        fprintf(f, "%sfinal hypervolume: %s%s%s\n", b, buf, s->hv_unit[0] ? " " : "", s->hv_unit);
+        if (s->hv_unit[0]) fprintf(f, "%sfinal hypervolume: %s [%s]\n", b, buf, s->hv_unit);
+        else fprintf(f, "%sfinal hypervolume: %s\n", b, buf);
     }
     fprintf(f, "%sstop reason: %s\n", b, s->stop);
     if (isfinite(s->wall)) fprintf(f, "%swall time: %.1f s\n", b, s->wall);

@@ -171,7 +171,7 @@ static int run_loop(study *S, int resume) {
         int stop = 0;
         if (tn_study_should_stop(nh, hv, ao->hv_tolerance, ao->patience)) {
             snprintf(S->stop_reason, sizeof S->stop_reason,
-                     "the hypervolume changed by less than %g %s for %d consecutive iterations", ao->hv_tolerance,
+                     "the hypervolume changed by less than %g [%s] for %d consecutive iterations", ao->hv_tolerance,
                      S->hv_unit, ao->patience);
             stop = 1;
         } else if (k >= ao->max_iterations) {
@@ -195,7 +195,7 @@ static int run_loop(study *S, int resume) {
         fmt_clock(tn_now() - S->t0, clock, sizeof clock);
         if (isnan(h.delta)) snprintf(d, sizeof d, "%s", "-");
         else snprintf(d, sizeof d, "%.4g", h.delta);
-        fprintf(stderr, "iter %3d | %5d samples | hv %.5g %s | dHV %s | train %.3g val %.3g | %4d epochs | front %3d | %5.1f s | %s\n",
+        fprintf(stderr, "iter %3d | %5d samples | hv %.5g [%s] | dHV %s | train %.3g val %.3g | %4d epochs | front %3d | %5.1f s | %s\n",
                 k, h.samples, h.hv, S->hv_unit, d, h.train_loss, h.val_loss, h.epochs, S->front.n, S->hist[S->niter - 1].wall_s, clock);
         if ((rc = write_history(S))) return rc;
         if (stop) return tn_store_meta_set(S->st, S->ctx, "stopped", "1");

@@ -37,8 +37,9 @@ TN_API int tn_objectives_resolve(tn_context *ctx, const tn_output_desc *outs, in
 /** The index of output name among the objectives, or -1. */
 TN_API int tn_objectives_find(const tn_objectives *o, const char *name);
 
-/** Writes the hypervolume's unit, the product of the objectives' units times scale: "mN*cm/s"
- * for scale 1, "0.01 mN*cm/s" for 0.01 ("-" units count as 1; "-" when all are). */
+/** Writes the unit of a hypervolume reported as scale x the volume in the product of the
+ * objectives' units, i.e. that product / scale: "mN*cm/s" for scale 1, "100 mN*cm/s" (= mW)
+ * for 0.01 ("-" units count as 1; "-" when all are). */
 TN_API void tn_objectives_hv_unit(const tn_objectives *o, double scale, char *buf, size_t n);
 
 /** Writes "name [unit]" for a declared name and unit, dropping a name's trailing "_xxx" when

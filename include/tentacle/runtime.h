@@ -45,7 +45,8 @@ typedef struct tn_active_opts {
     int max_iterations;
     int verify;           /* front designs simulated at the end; 0: all */
     int polish;           /* polish the two ends with the nlopt optimizer */
-    double hv_scale;      /* the hypervolume = hv_scale x the volume in the objectives' units */
+    double hv_scale;      /* the hypervolume = hv_scale x the volume in the objectives' units;
+                           * its unit is their product / hv_scale (tn_objectives_hv_unit) */
     tn_dlist hv_reference; /* the reference point in the objectives' units; empty: all 0 */
     int sweep_points;     /* points per variable in the one-at-a-time sweeps (figure 7) */
 } tn_active_opts;

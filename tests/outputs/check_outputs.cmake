@@ -76,9 +76,9 @@ study(three "hv_reference = 0 0 2\n"
   "  best +p \\[m\\] +q \\[-\\] +f \\[Hz\\] +A \\[deg\\] +alpha \\[N\\] +beta \\[m/s\\] +gamma \\[-\\] +delta \\[J\\]\n"
   "alpha;beta;gamma")
 expect_in("${REPORT}" "  delta [J] ")
-expect_in("${REPORT}" "hv [0.01 N*m/s]")
+expect_in("${REPORT}" "hv [100 N*m/s]")
 file(READ ${WORK}/three/summary.json js)
-expect_in("${js}" "\"hv_unit\": \"0.01 N*m/s\"")
+expect_in("${js}" "\"hv_unit\": \"100 N*m/s\"")
 expect_in("${js}" "\"sense\": \"min\"")
 if(HAVE_PLOT)  # fig5 a 2 x 2 matrix of pairwise scatters (1800 x 1440), fig6 and fig7 3 rows of 4 (1600 x 1200)
   if(NOT SIZE_fig5 STREQUAL "00000708000005a0" OR NOT SIZE_fig6 STREQUAL "00000640000004b0"
