@@ -13,8 +13,9 @@
 static const char *const plot_usage =
     "tentacle plot DIR\n"
     "  draws DIR/figures/fig4 to fig7 (.png and .svg) from the output folder DIR: the surrogate's\n"
-    "  losses and |delta HV| per iteration, the final front coloured by power, each design\n"
-    "  variable along the front, and the surrogate's sweeps around each optimum; and\n"
+    "  losses and |delta HV| per iteration, the final front (a matrix of pairwise scatters for 3\n"
+    "  or more objectives) coloured by [plot] colour, each design variable against each objective\n"
+    "  along the front, and the surrogate's sweeps around each objective's optimum; and\n"
     "  best_thrust_fig1, _fig2, _shapes and best_velocity_... (figures 1 and 2 and the shapes\n"
     "  of the two best designs, simulated with DIR/study.ini; --plugin-path for its plugins).";
 

@@ -48,7 +48,8 @@ int tn_cmd_run(int argc, char **argv) {
                     tn_errmsg(cli.ctx), dir, dir);
             status = 1;
         } else if (prc) {
-            fprintf(stderr, "tentacle: run: no figures: %s\n", tn_errmsg(cli.ctx));
+            fprintf(stderr, "tentacle: run: the study is in %s but its figures could not be made: %s\n", dir,
+                    tn_errmsg(cli.ctx));
             status = 1;
         }
         if (!prc) printf("run: the study is in %s (%.1f s); `tentacle report %s` prints its tables\n", dir, tn_now() - t0, dir);
