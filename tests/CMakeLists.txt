@@ -95,3 +95,10 @@ endforeach()
 # The CVODE plugin's band solver, compiled into its test (the plugin keeps it internal).
 target_sources(test_band PRIVATE ${PROJECT_SOURCE_DIR}/plugins/integrator/sundials/cvode_band.c)
 target_link_libraries(test_band PRIVATE tn_sundials)
+
+# The integrator tests run the GSL and SUNDIALS plugins.
+foreach(t test_bench_integrators test_gsl_integrators)
+  if(TARGET ${t} AND TARGET tn_plugin_gsl)
+    add_dependencies(${t} tn_plugin_gsl tn_plugin_sundials)
+  endif()
+endforeach()
