@@ -597,7 +597,7 @@ static void fig5_panel(const plot_data *d, int sub, int xj, int yj, int first, c
         series_marks(n, ts, vs, 0, C_FG, "◇", 1.8);
     }
     if (first) {
-        char lt[200];
+        char lt[240];
         if (pw) snprintf(lt, sizeof lt, "predicted (colour: %s; grey: not simulated)", cl);
         else snprintf(lt, sizeof lt, "predicted");
         const char *text[2] = { lt, "simulated" };
@@ -754,7 +754,7 @@ static void draw_fig7(const plot_data *d) {
             const char *name = d->nsv ? d->sweep_var[k] : "variable";
             if (!bounds_of(d, name, &x0, &x1)) range_of(m, x, 0, &x0, &x1);
             range_of(m, y, 0, &y0, &y1);
-            char title[128];
+            char title[200];
             char xl[160];
             snprintf(title, sizeof title, "predicted %s, %s varied", stem, name);
             label_of(d, name, xl, sizeof xl);
