@@ -153,7 +153,7 @@ START_TEST(infinite_hypervolume) {
     int rc = run_in("hv_inf", "run " SMALL " --set active.max_iterations=1 --set active.hv_scale=1e308", dir, sizeof dir,
                     NULL, &err);
     ck_assert_msg(rc == 1, "rc %d: %s", rc, err);
-    ck_assert_str_eq(last_line(err), "tentacle: iteration 1: the hypervolume is inf mW, not a finite figure (active.hv_scale = 1e+308)");
+    ck_assert_str_eq(last_line(err), "tentacle: iteration 1: the hypervolume is inf [1e-308 mN*cm/s], not a finite figure (active.hv_scale = 1e+308)");
     char p[1400];
     snprintf(p, sizeof p, "%s/summary.json", dir);
     ck_assert_int_ne(access(p, F_OK), 0);

@@ -143,7 +143,7 @@ START_TEST(test_cli) {
     ck_assert_int_eq(tt_run(cmd, NULL, NULL), 0);
     /* figures 4 to 7, and figures 1 and 2 and the shapes of the two best designs */
     check_figures(dir, 20);
-    static const char *const best[2] = { "best_thrust", "best_velocity" };
+    static const char *const best[2] = { "best_thrust_mN", "best_velocity_cms" };
     static const char *const fig[3] = { "fig1", "fig2", "shapes" };
     for (int i = 0; i < 2; i++)
         for (int j = 0; j < 3; j++) {

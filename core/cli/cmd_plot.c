@@ -16,8 +16,8 @@ static const char *const plot_usage =
     "  losses and |delta HV| per iteration, the final front (a matrix of pairwise scatters for 3\n"
     "  or more objectives) coloured by [plot] colour, each design variable against each objective\n"
     "  along the front, and the surrogate's sweeps around each objective's optimum; and\n"
-    "  best_thrust_fig1, _fig2, _shapes and best_velocity_... (figures 1 and 2 and the shapes\n"
-    "  of the two best designs, simulated with DIR/study.ini; --plugin-path for its plugins).";
+    "  best_OBJECTIVE_fig1, _fig2 and _shapes for each objective (figures 1 and 2 and the shapes\n"
+    "  of each objective's best design, simulated with DIR/study.ini; --plugin-path for its plugins).";
 
 int tn_cmd_plot(int argc, char **argv) {
     tn_cli cli;

@@ -39,9 +39,9 @@ TN_API int tn_plot_sim(tn_context *ctx, const tn_runtime *rt, tn_sim *sim, const
                        const char *dir, const char *prefix, const char *gif,
                        const tn_anim_opts *anim, int quiet, tn_sim_result *res);
 
-/** Draws figures 1 and 2 and the shapes of a study's best-thrust and best-velocity designs
- * (summary.json of the output folder dir) into dir/figures/ as best_thrust_fig1.png, ...,
- * simulating each with the runtime rt (the study's configuration). */
+/** Draws figures 1 and 2 and the shapes of a study's best design for each objective
+ * (summary.json's best[] in the output folder dir) into dir/figures/ as
+ * best_OBJECTIVE_fig1.png, ..., simulating each with the runtime rt (the study's configuration). */
 TN_API int tn_plot_best(tn_context *ctx, const tn_runtime *rt, const char *dir);
 
 /** Writes an animated GIF (looping forever) of n frames of w x h pixels, 8-bit indices into

@@ -114,7 +114,7 @@ run run-pulse.log "$P/bin/tentacle" run --set waveform.plugin=pulse $CHEAP -o "$
     fail "tentacle run --set waveform.plugin=pulse (log: $W/run-pulse.log)"
 [ -f "$W/study-pulse/summary.json" ] || fail "the pulse study wrote no summary.json (in $W/study-pulse)"
 [ -f "$W/study-pulse/samples.csv" ] || fail "the pulse study wrote no samples.csv (in $W/study-pulse)"
-[ -s "$W/study-pulse/figures/best_thrust_fig1.png" ] && [ -s "$W/study-pulse/figures/best_velocity_fig2.png" ] ||
+[ -s "$W/study-pulse/figures/best_thrust_mN_fig1.png" ] && [ -s "$W/study-pulse/figures/best_velocity_cms_fig2.png" ] ||
     fail "the pulse study drew no figures 1 and 2 of its best designs (in $W/study-pulse/figures)"
 head -n 1 "$W/study-pulse/samples.csv" | tr ',' '\n' | grep -qx width ||
     fail "the pulse study's samples.csv has no width column: $(head -n 1 "$W/study-pulse/samples.csv")"
