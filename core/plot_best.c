@@ -46,6 +46,12 @@ int tn_plot_best(tn_context *ctx, const tn_runtime *rt, const char *dir) {
     }
     const size_t nb = json_array_size(best);
     const tn_space *sp = tn_runtime_space(rt);
+    if (sp->nmodel == sp->dim) { /* a waveform without variables: no period to draw */
+        json_decref(root);
+        fprintf(stderr, "tentacle: plot: no figures of the best designs: the waveform has no design variables "
+                        "(figures 1 and 2 draw periods of its frequency, its first variable)\n");
+        return 0;
+    }
     double x[TN_MAX_OUTPUTS][TN_MAX_DIM];
     char name[TN_MAX_OUTPUTS][64];
     int rc = 0;

@@ -73,7 +73,7 @@ static void sweep_folder(const char *dir) {
             for (char *c = text; c < hdr_end; col++) {
                 char *e = strpbrk(c, ",\n");
                 int len = (int)(e - c);
-                if ((f == 2 && len == 11 && strncmp(c, "delta_hv_mW", 11) == 0) ||
+                if ((f == 2 && len == 8 && strncmp(c, "delta_hv", 8) == 0) ||
                     (f == 3 && len > 4 && strncmp(e - 4, "_sim", 4) == 0))
                     allowed[col] = 1;
                 c = e + 1;

@@ -314,7 +314,7 @@ START_TEST(figures_unwritable_exits_1) {
              "run " FX " --set active.batch=4 --set active.max_iterations=1 --set active.verify=2 --set surrogate.hidden=4 "
              "--set surrogate.max_epochs=20 --set optimizer.population=8 --set optimizer.generations=4 -o %s", dir);
     ck_assert_int_eq(tentacle(args, &err), 1);
-    ck_assert_msg(strstr(err, "tentacle: run: no figures: cannot write '"), "%s", err);
+    ck_assert_msg(strstr(err, "but its figures could not be made: cannot write '"), "%s", err);
     free(err);
     snprintf(p, sizeof p, "%s/summary.json", dir);
     ck_assert_int_eq(access(p, F_OK), 0);
