@@ -161,8 +161,9 @@ static int handle(void *user, const char *section, const char *key, const char *
     snprintf(id, sizeof id, "%s\x1f%s", section, key);
     json_t *first = json_object_get(r->seen, id);
     if (first) {
-        r->status = tn_error(r->ctx, TN_ERR_INVALID, "%s:%d: [%s] %s = %s: the key is given twice (first at line %d)",
-                             r->name, r->line, section, key, value, (int)json_integer_value(first));
+        r->status = tn_error(r->ctx, TN_ERR_INVALID, "%s:%d: [%s] %s = %.200s%s: the key is given twice (first at line %d)",
+                             r->name, r->line, section, key, value, strlen(value) > 200 ? "..." : "",
+                             (int)json_integer_value(first));
         return 1;
     }
     if (json_object_set_new(r->seen, id, json_integer(r->line)) != 0) {
