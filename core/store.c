@@ -464,13 +464,12 @@ static void csv_text(FILE *f, const char *t) {
 
 /* The records of an existing CSV file after its header (quoted newlines inside a field do not
  * count), or -1 when there is none. */
-static long csv_rows(tn_context *ctx, const char *path) {
+static long csv_rows(const char *path) {
     size_t len;
     int rc;
     tn_context *quiet = tn_context_new(1);
     char *text = quiet ? tn_file_read(quiet, path, TN_MAX_TABLE_BYTES, &len, &rc) : NULL;
     tn_context_free(quiet);
-    (void)ctx;
     if (!text) return -1;
     long lines = 0;
     int quoted = 0;
@@ -531,7 +530,7 @@ int tn_store_export_csv(tn_store *st, tn_context *ctx, const char *path) {
         return db_error(ctx, st, "cannot read its samples; samples.csv is left as it was");
     }
     /* Never fewer rows than the table the user already has, without a word. */
-    long before = csv_rows(ctx, path);
+    long before = csv_rows(path);
     if (before > id) {
         unlink(tmp);
         return tn_error(ctx, TN_ERR_STORE, "%s holds %ld samples and the store %s only %ld: %s is left as it was",
