@@ -60,6 +60,8 @@ static int apply_entry(tn_context *ctx, const tn_option *table, void *state, con
     if (!o) {
         const char *near = tn_option_closest(table, e->key);
         if (near) tn_error(ctx, TN_ERR_INVALID, "unknown key for %s (did you mean '%s'?)", owner, near);
+        else if (strcmp(owner, "study") == 0 || strcmp(owner, "design") == 0 || strcmp(owner, "active") == 0)
+            tn_error(ctx, TN_ERR_INVALID, "unknown key for [%s] (`tentacle config` prints its keys)", owner);
         else tn_error(ctx, TN_ERR_INVALID, "unknown key for %s (see `tentacle plugins %s`)", owner, owner);
         return entry_error(ctx, e, TN_ERR_INVALID);
     }

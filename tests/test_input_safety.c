@@ -104,6 +104,13 @@ START_TEST(control_characters_refused) {
 }
 END_TEST
 
+/* 16: an unknown key of a core section points at a command that exists. */
+START_TEST(core_section_hint) {
+    expect("config --set study.plugin=x", 2,
+           "--set #1: [study] plugin = x: unknown key for [study] (`tentacle config` prints its keys)");
+}
+END_TEST
+
 /* 13: two -c files are refused. */
 START_TEST(two_config_files_refused) {
     expect("config -c " TN_TEST_SOURCE_DIR "/../examples/studies/quick.ini -c " TN_TEST_SOURCE_DIR "/../examples/studies/quick.ini",
@@ -197,6 +204,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, special_and_huge_files_refused);
     tcase_add_test(tc, control_characters_refused);
     tcase_add_test(tc, two_config_files_refused);
+    tcase_add_test(tc, core_section_hint);
     tcase_add_test(tc, malformed_lines_refused);
     tcase_add_test(tc, interrupt_stops_parsing_and_plotting);
     tcase_add_test(tc, parsing_is_linear);
