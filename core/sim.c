@@ -54,6 +54,9 @@ struct tn_sim {
     int neq;
     double *y;
     int ycap;
+    /* the quadratures (the last nquad components) at the start and at the last observation */
+    int nquad;
+    double q0[TN_SIM_MAX_QUAD], q1[TN_SIM_MAX_QUAD];
     /* observation schedule of the current solve */
     const double *tobs;
     int nobs;
@@ -103,8 +106,17 @@ static int sim_jac(void *user, double t, const double *y, const double *f, doubl
     return s->mops->jac(s->model->state, t, y, f, J, ld);
 }
 
+static void note_quadratures(tn_sim *s, int k, const double *y) {
+    for (int i = 0; i < s->nquad; i++) {
+        double q = y[s->neq - s->nquad + i];
+        if (k == 0 && s->nobs > 1) s->q0[i] = q; /* the window opens at the first observation */
+        s->q1[i] = q;
+    }
+}
+
 static int sim_observe(void *user, int k, double t, const double *y) {
     tn_sim *s = user;
+    note_quadratures(s, k, y);
     return s->mops->observe(s->model->state, k, t, y);
 }
 
@@ -186,6 +198,11 @@ void tn_sim_free(tn_sim *s) {
     free(s->tm_obs);
     free(s->tm_row);
     free(s);
+}
+
+int tn_sim_quadratures(const tn_sim *s, double *span) {
+    for (int i = 0; i < s->nquad; i++) span[i] = s->q1[i] - s->q0[i];
+    return s->nquad;
 }
 
 const tn_output_desc *tn_sim_outputs(const tn_sim *s, int *n) {
@@ -270,6 +287,9 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
     }
     s->neq = sh.neq;
+    s->nquad = sh.nquad < TN_SIM_MAX_QUAD ? sh.nquad : 0;
+    s->nobs = sh.nobs;
+    for (int i = 0; i < s->nquad; i++) s->q0[i] = s->q1[i] = s->y[sh.neq - sh.nquad + i];
     tn_ode ode = { sh.neq, s, sim_rhs, s->mops->jac ? sim_jac : NULL, sh.jac_mu, sh.jac_ml, sh.max_step, sh.nquad };
     tn_integ_stats st;
     memset(&st, 0, sizeof st);

@@ -185,14 +185,21 @@ int tn_study_finish(study *S) {
     json_object_set_new(root, "verified", json_integer(nv));
     json_object_set_new(root, "iterations", json_integer(S->niter));
     tn_samples all;
-    long nsamples = 0, nfailed = 0;
+    long nsamples = 0, nfailed = 0, ntimeout = 0;
     if (!rc && tn_store_read(S->st, S->ctx, &all) == 0) {
         nsamples = all.n;
-        for (int i = 0; i < all.n; i++) nfailed += all.status[i] != 0;
+        for (int i = 0; i < all.n; i++) {
+            nfailed += all.status[i] != 0;
+            ntimeout += all.status[i] == TN_ERR_TIMEOUT;
+        }
         tn_samples_free(&all);
     }
     json_object_set_new(root, "samples", json_integer(nsamples));
     json_object_set_new(root, "failed", json_integer(nfailed));
+    json_object_set_new(root, "timed_out", json_integer(ntimeout));
+    if (ntimeout)
+        fprintf(stderr, "run: study.sim_timeout stopped %ld simulations: a wall-time limit makes the results depend on the machine's "
+                "speed and load (integrator.max_steps is a deterministic budget)\n", ntimeout);
     json_object_set_new(root, "hv_mW", S->niter ? json_real(S->hist[S->niter - 1].hv) : json_null());
     json_object_set_new(root, "stop_reason", json_string(S->stop_reason[0] ? S->stop_reason : "resumed after the stop"));
     json_object_set_new(root, "surrogate", json_string(tn_surr_plugin_name(S->surr)));

@@ -3,7 +3,8 @@
  * that bring no new design counted and stopping the study, K-fold metrics on the pooled
  * out-of-fold predictions, a constant output predicted exactly, a target listed twice refused,
  * an absurd length refused with its value, bench optimizers refusing -c and --set, nlopt settings
- * checked against the study's objectives before any simulation; and a sweep of the studies' files and logs for NaN or infinite figures. */
+ * checked against the study's objectives before any simulation, simulate's warning on a mean
+ * below its quadrature tolerance, the simulations a wall-time limit stopped counted; and a sweep of the studies' files and logs for NaN or infinite figures. */
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
 #include <stdio.h>
@@ -388,6 +389,57 @@ START_TEST(optimizer_checked_first) {
 }
 END_TEST
 
+/* Item 14: at the tiny-thrust corner the mean thrust came out of the wrong size (and sign at
+ * rtol 1e-8) with no word: its quadrature lies below the tolerance that governs it. */
+START_TEST(quadrature_warning) {
+    char *out = NULL, *err = NULL;
+    ck_assert_int_eq(tt_run(BIN " simulate l=0.1 f=0.01 A=5 c=0 --set integrator.rtol=1e-8", &out, &err), 0);
+    ck_assert_msg(strstr(err, "tentacle: simulate: warning: quadrature 1 of 2 (an integral the model's means come from) is "
+                              "3.94e-05 over the averaging window, below its absolute tolerance 1e-06 (integrator.atol, as "
+                              "atol_quadrature is 0) summed over the 67 steps (6.7e-05)") != NULL, "%s", err);
+    ck_assert_ptr_null(strstr(err, "quadrature 2 of 2"));
+    free(out);
+    free(err);
+    /* with the quadratures' own tolerance small enough, and on an ordinary design: no warning */
+    ck_assert_int_eq(tt_run(BIN " simulate l=0.1 f=0.01 A=5 c=0 --set integrator.rtol=1e-8 --set integrator.atol_quadrature=1e-13",
+                            &out, &err), 0);
+    ck_assert_msg(strstr(err, "warning") == NULL, "%s", err);
+    free(out);
+    free(err);
+    ck_assert_int_eq(tt_run(BIN " simulate l=0.4 c=0.4 f=0.5 A=60", &out, &err), 0);
+    ck_assert_msg(strstr(err, "warning") == NULL, "%s", err);
+    free(out);
+    free(err);
+}
+END_TEST
+
+/* Item 13: the simulations a wall-time limit stopped were not counted. The faulty model's slow
+ * designs (l above 0.35) sleep, so they time out whatever the machine. */
+START_TEST(timeouts_counted) {
+    char dir[1200], *err = NULL;
+    run_in("timeouts",
+           "run --plugin-path " TN_TEST_FIXTURE_DIR "/faults --set model.plugin=fx-faulty --set sampler.levels=3 "
+           "--set study.progress=false --set model.mode=slow --set model.t_end=50 --set study.sim_timeout=0.1 "
+           "--set active.max_iterations=0 --set active.polish=false --set surrogate.hidden=8 --set surrogate.max_epochs=50 "
+           "--set optimizer.population=16 --set optimizer.generations=10 --set active.verify=4",
+           dir, sizeof dir, NULL, &err);
+    char p[1400];
+    snprintf(p, sizeof p, "%s/summary.json", dir);
+    json_error_t je;
+    json_t *s = json_load_file(p, 0, &je);
+    ck_assert_msg(s != NULL, "%s", err);
+    long timed = (long)json_integer_value(json_object_get(s, "timed_out"));
+    ck_assert_int_eq(timed, json_integer_value(json_object_get(s, "failed")));
+    ck_assert_int_ge(timed, 9);
+    char want[256];
+    snprintf(want, sizeof want, "run: study.sim_timeout stopped %ld simulations: a wall-time limit makes the results depend on "
+             "the machine's speed and load (integrator.max_steps is a deterministic budget)\n", timed);
+    ck_assert_msg(strstr(err, want) != NULL, "%s", err);
+    json_decref(s);
+    free(err);
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("degenerate");
     TCase *tc = tcase_create("degenerate");
@@ -403,6 +455,8 @@ static Suite *suite(void) {
     tcase_add_test(tc, absurd_length);
     tcase_add_test(tc, bench_refuses_config);
     tcase_add_test(tc, optimizer_checked_first);
+    tcase_add_test(tc, quadrature_warning);
+    tcase_add_test(tc, timeouts_counted);
     suite_add_tcase(s, tc);
     return s;
 }

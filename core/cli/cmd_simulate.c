@@ -10,6 +10,7 @@
 
 #include <jansson.h>
 
+#include <tentacle/options.h>
 #include <tentacle/sim.h>
 
 #include "commands.h"
@@ -111,6 +112,46 @@ static void print_plain(const tn_cli *cli, const tn_sim *sim, const tn_sim_resul
            tn_runtime_plugin(cli->rt, TN_KIND_INTEGRATOR)->name);
 }
 
+/* The integrator's configured double option name, or NAN when it has none. */
+static double integ_option(const tn_cli *cli, const char *name) {
+    tn_instance *in = NULL;
+    tn_context *sub = tn_context_clone(cli->ctx);
+    double v = NAN;
+    if (sub && tn_runtime_instance(cli->rt, sub, TN_KIND_INTEGRATOR, &in) == 0) {
+        const tn_option *o = tn_option_find(in->desc->options, name);
+        char buf[64];
+        if (o && o->type == TN_OPT_DOUBLE && tn_option_format(o, in->state, buf, sizeof buf) > 0) v = strtod(buf, NULL);
+    }
+    tn_instance_free(in);
+    tn_context_free(sub);
+    return v;
+}
+
+/* Warns when a quadrature the model's means come from changed by less than the absolute
+ * tolerance that governs it (the integrator's atol_quadrature, or its atol when that is 0)
+ * summed over the steps, the bound of its accumulated local errors: such a mean is not
+ * controlled, and may be wrong even in sign. */
+static void warn_quadratures(const tn_cli *cli, const tn_sim *sim, long steps) {
+    double span[TN_SIM_MAX_QUAD];
+    int nq = tn_sim_quadratures(sim, span);
+    if (nq <= 0) return;
+    double tol = integ_option(cli, "atol_quadrature");
+    const char *which = "integrator.atol_quadrature";
+    if (!(tol > 0)) {
+        tol = integ_option(cli, "atol");
+        which = "integrator.atol, as atol_quadrature is 0";
+    }
+    if (!(tol > 0)) return;
+    double bound = tol * (double)(steps > 1 ? steps : 1);
+    for (int i = 0; i < nq; i++)
+        if (fabs(span[i]) < bound)
+            fprintf(stderr, "tentacle: simulate: warning: quadrature %d of %d (an integral the model's means come from) is %.3g "
+                    "over the averaging window, below its absolute tolerance %g (%s) summed over the %ld steps (%.3g): the "
+                    "means from it are not controlled and may be wrong even in sign; a smaller --set "
+                    "integrator.atol_quadrature=... controls them\n",
+                    i + 1, nq, span[i], tol, which, steps, bound);
+}
+
 int tn_cmd_simulate(int argc, char **argv) {
     tn_cli cli;
     static const char *const extra[] = { "--timeseries=", NULL };
@@ -147,6 +188,7 @@ int tn_cmd_simulate(int argc, char **argv) {
         }
     } else {
         tn_sim_run(sim, x, &res);
+        if (res.status == 0) warn_quadratures(&cli, sim, res.steps);
     }
     if (cli.json) print_json(&cli, sp, x, sim, &res);
     else if (res.status == 0) print_plain(&cli, sim, &res);

@@ -47,6 +47,14 @@ TN_API const tn_output_desc *tn_sim_outputs(const tn_sim *sim, int *n);
  * is described in res (status, message, t_reached) and the call returns res->status. */
 TN_API int tn_sim_run(tn_sim *sim, const double *design, tn_sim_result *res);
 
+#define TN_SIM_MAX_QUAD 16
+
+/** After tn_sim_run (not tn_sim_series): the number of the model's quadratures (0 if it
+ * declares none, or more than TN_SIM_MAX_QUAD), and in span the change of each over the
+ * observed window (from the first to the last observation, or from the start when there is
+ * one): the integrals the model's means come from, in the state's units. */
+TN_API int tn_sim_quadratures(const tn_sim *sim, double *span);
+
 /** As tn_sim_run, also writing a CSV time series of npoints rows on a uniform grid from t0 to
  * t1 (npoints <= 0: 60,000 per minute of simulated time): the column t [s], then the model's
  * series columns. TN_ERR_UNSUPPORTED if the model has no series op. */
