@@ -57,9 +57,14 @@ static int has_nonfinite(const char *text, const char **where) {
     return 0;
 }
 
+static void sweep_text(const char *what, const char *text) {
+    const char *w;
+    ck_assert_msg(!has_nonfinite(text, &w), "%s prints a non-finite figure: ...%.80s", what, w);
+}
+
 /* Checks that no figure of a study folder is NaN or infinite: summary.json, sweeps.csv,
  * history.csv (but delta_hv_mW of iteration 1, which has no previous one: "nan") and
- * pareto.csv (but the _sim cells of front designs not simulated: "nan"). */
+ * pareto.csv (but the _sim cells of front designs not simulated: "nan"), and the report. */
 static void sweep_folder(const char *dir) {
     static const char *const files[] = { "summary.json", "sweeps.csv", "history.csv", "pareto.csv" };
     for (int f = 0; f < 4; f++) {
@@ -106,12 +111,13 @@ static void sweep_folder(const char *dir) {
         }
         free(text);
     }
+    char cmd[1400], *out = NULL;
+    snprintf(cmd, sizeof cmd, BIN " report %s", dir);
+    ck_assert_int_eq(tt_run(cmd, &out, NULL), 0);
+    sweep_text("report", out);
+    free(out);
 }
 
-static void sweep_text(const char *what, const char *text) {
-    const char *w;
-    ck_assert_msg(!has_nonfinite(text, &w), "%s prints a non-finite figure: ...%.80s", what, w);
-}
 
 static int count_files(const char *dir) {
     char p[1400];
