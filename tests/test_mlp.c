@@ -1,6 +1,8 @@
 /* The mlp surrogate through the core wrapper: input gradients against finite differences for
  * each activation, learning a smooth function of four variables, the same fit for the same
- * seed, save and load to the last bit, and no variances. */
+ * seed, save and load to the last bit, no variances, and the plugin's own products giving the
+ * bits of CBLAS's. */
+#include <dlfcn.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -208,6 +210,79 @@ START_TEST(save_load_bit_exact)
 }
 END_TEST
 
+/* Fits n samples with the given layout and kernels; writes the model file's text to *model
+ * and the predictions and input gradients of 131 points (a chunk of 128 and an odd rest) to
+ * mean and grad. */
+static void fit_with(const char *kernels, const char *hidden, const char *batch, int n,
+                     char **model, double *mean, double *grad)
+{
+    tn_space s = space4();
+    const char *kv[] = { "kernels", kernels, "hidden", hidden, "batch_size", batch,
+                         "max_epochs", "4", NULL };
+    tn_surr *sur = NULL;
+    ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
+    double *x = malloc(sizeof(double) * (size_t)n * 4), *y = malloc(sizeof(double) * (size_t)n * 2);
+    gsl_rng *r = tn_rng_new(ctx, "data", 4);
+    sample(&s, r, n, x, y);
+    gsl_rng_free(r);
+    tn_fit_report rep;
+    ck_assert_msg(tn_surr_fit(sur, ctx, n, x, y, 2, outnames, 5, &rep) == 0, "%s",
+                  tn_errmsg(ctx));
+    ck_assert_int_eq(rep.epochs, 4);
+    double px[131 * 4], py[131 * 2];
+    r = tn_rng_new(ctx, "points", 5);
+    sample(&s, r, 131, px, py);
+    gsl_rng_free(r);
+    ck_assert_int_eq(tn_surr_predict(sur, ctx, 131, px, mean, NULL, grad), 0);
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s.model", tt_tmpdir("mlp_kernels"), kernels);
+    ck_assert_msg(tn_surr_save(sur, ctx, path) == 0, "%s", tn_errmsg(ctx));
+    *model = tt_read_file(path);
+    ck_assert_ptr_nonnull(*model);
+    free(x);
+    free(y);
+    tn_surr_free(sur);
+}
+
+/* The OpenBLAS core in use ("Haswell", ...), or NULL if not known. */
+static const char *openblas_core(void)
+{
+    void *h = dlopen("libopenblas.so.0", RTLD_LAZY | RTLD_NOLOAD);
+    if (!h)
+        return NULL;
+    char *(*corename)(void) = (char *(*)(void))dlsym(h, "openblas_get_corename");
+    const char *name = corename ? corename() : NULL;
+    dlclose(h);
+    return name;
+}
+
+/* kernels = fused (the default) and kernels = blas give the same model file, predictions and
+ * gradients to the last bit, for layouts of wide, narrow and odd layers, batches that leave an
+ * odd remainder, and a batch wider than the network's cache tile. */
+START_TEST(fused_kernels_match_blas)
+{
+    static const char *const hidden[] = { "64 64", "16 12", "5 33 7", "1", "64 64", "3 65" };
+    static const char *const batch[] = { "64", "64", "17", "64", "333", "8" };
+    static const int n[] = { 378, 250, 199, 101, 500, 61 };
+    char *ma = NULL, *mb = NULL;
+    double mean_a[131 * 2], mean_b[131 * 2], grad_a[131 * 8], grad_b[131 * 8];
+    fit_with("blas", hidden[_i], batch[_i], n[_i], &ma, mean_a, grad_a);
+    fit_with("fused", hidden[_i], batch[_i], n[_i], &mb, mean_b, grad_b);
+    const char *core = openblas_core();
+    if (!core || (strcmp(core, "Haswell") && strcmp(core, "Zen"))) {
+        printf("mlp kernels: OpenBLAS core %s, not Haswell's kernel: bits not compared\n",
+               core ? core : "unknown");
+    } else {
+        ck_assert_msg(strcmp(ma, mb) == 0, "hidden %s: the model files differ", hidden[_i]);
+        ck_assert(memcmp(mean_a, mean_b, sizeof mean_a) == 0);
+        ck_assert(memcmp(grad_a, grad_b, sizeof grad_a) == 0);
+    }
+    ck_assert_ptr_nonnull(strstr(ma, "params "));
+    free(ma);
+    free(mb);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("mlp");
@@ -219,6 +294,7 @@ static Suite *suite(void)
     tcase_add_test(tc, same_seed_same_fit);
     tcase_add_test(tc, learns_smooth_function);
     tcase_add_test(tc, save_load_bit_exact);
+    tcase_add_loop_test(tc, fused_kernels_match_blas, 0, 6);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -21,10 +21,14 @@ typedef struct mlp {
     int batch_size;
     double validation;
     int patience, max_epochs;
+    int kernels;
     /* the fitted network and the last fit's losses */
     mlp_net net;
     double *train_loss, *val_loss;
 } mlp;
+
+static const char *const mlp_kernel_names[] = { "fused", "blas", NULL };
+enum { MLP_KERNELS_FUSED = 0, MLP_KERNELS_BLAS = 1 };
 
 static const tn_option mlp_options[] = {
     TN_OPT_DLIST_(mlp, hidden, "hidden", "64 64", 1, 4096, 1, MLP_MAX_HIDDEN, NULL,
@@ -43,6 +47,9 @@ static const tn_option mlp_options[] = {
     TN_OPT_INT_(mlp, patience, "patience", "50", 1, 1000000,
                 "epochs without a better validation loss before stopping"),
     TN_OPT_INT_(mlp, max_epochs, "max_epochs", "2000", 1, 10000000, "epochs at most"),
+    TN_OPT_ENUM_(mlp, kernels, "kernels", "fused", mlp_kernel_names,
+                 "the matrix products: the plugin's own (AVX2 where the processor has it) or "
+                 "CBLAS; the same bits where OpenBLAS uses its Haswell kernel"),
     TN_OPT_END
 };
 
@@ -150,6 +157,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     if (!m->train_loss || !m->val_loss || !b->idx || !b->bx || !b->by || !b->g || !b->m1 ||
         !b->m2 || !b->best || mlp_work_alloc(&b->w, net, cap))
         return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for %d samples", n);
+    b->w.blas = m->kernels == MLP_KERNELS_BLAS;
 
     /* The seeded split, then the initial weights, both from the rng. */
     for (int i = 0; i < n; i++)
@@ -252,6 +260,7 @@ static int mlp_fit(void *self, tn_context *ctx, int n, int din, int dout, const 
  * whatever the number of threads, so that the results are too). */
 typedef struct pred_job {
     const mlp_net *net;
+    int blas;
     int n, cap, first, step;
     const double *x;
     double *mean, *grad;
@@ -269,6 +278,7 @@ static void *predict_chunks(void *arg) {
         j->rc = TN_ERR_NOMEM;
         return NULL;
     }
+    w.blas = j->blas;
     for (int start = j->first * j->cap; start < j->n; start += j->step * j->cap) {
         int B = j->n - start < j->cap ? j->n - start : j->cap;
         const double *bx = j->x + (long)start * din;
@@ -313,7 +323,7 @@ static int mlp_predict(const void *self, tn_context *ctx, int n, const double *x
     pthread_t th[MLP_MAX_THREADS];
     int started[MLP_MAX_THREADS] = { 0 };
     for (int t = 0; t < T; t++) {
-        pred_job jb = { net, n, cap, t, T, x, mean, grad, 0 };
+        pred_job jb = { net, m->kernels == MLP_KERNELS_BLAS, n, cap, t, T, x, mean, grad, 0 };
         jobs[t] = jb;
     }
     /* The chunks are small products: OpenBLAS's own threads would only fight these. */

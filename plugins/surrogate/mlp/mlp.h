@@ -22,13 +22,36 @@ typedef struct mlp_net {
     double *p;
 } mlp_net;
 
-/* Buffers for batches of up to cap rows. */
+/* Buffers for batches of up to cap rows; blas: the products through CBLAS rather than
+ * mlp_gemm (set by the caller after mlp_work_alloc; the same bits either way). */
 typedef struct mlp_work {
     int cap;
+    int blas;
     double *z[MLP_MAX_LAYERS + 1];  /* pre-activations of layers 1..nl */
     double *a[MLP_MAX_LAYERS + 1];  /* activations (a[nl] aliases z[nl]; a[0] is the input) */
     double *d0, *d1;                /* back-propagated deltas, cap x the widest layer */
+    double *wt;                     /* a layer's weights transposed, the widest squared */
 } mlp_work;
+
+/* C (M x N, rows ldc apart) = [C +] A B, where A(i,k) = A[i ars + k acs] and B(k,j) =
+ * B[k ldb + j]: each element one sum over k in ascending order by fused multiply-adds from
+ * zero, then added to C (add) or to zero, as OpenBLAS's Haswell dgemm kernel does. */
+void mlp_gemm(int M, int N, int K, const double *A, long ars, long acs, const double *B,
+              long ldb, double *C, long ldc, int add);
+
+/* The network's products with the bits of cblas_dgemm (alpha 1), through mlp_gemm except the
+ * odd last row and the sums of over 256 terms OpenBLAS orders otherwise, or all through CBLAS
+ * if blas: z (B x m) = in (B x k) W^T (wt: m k doubles of scratch); g (m x k) += dz^T
+ * (m x B) in (B x k); da (B x k) = dz (B x m) W (m x k). */
+void mlp_prod_forward(int blas, int B, int m, int k, const double *in, const double *W,
+                      double *wt, double *z);
+void mlp_prod_wgrad(int blas, int m, int k, int B, const double *dz, const double *in,
+                    double *g);
+void mlp_prod_back(int blas, int B, int k, int m, const double *dz, const double *W,
+                   double *da);
+
+/* The kernel mlp_gemm uses on this processor: "avx2" or "scalar". */
+const char *mlp_gemm_kernel(void);
 
 /* Lays out a network of the given sizes and allocates its parameters (zeroed). */
 int mlp_net_alloc(mlp_net *net, int nl, const int *size, int act);

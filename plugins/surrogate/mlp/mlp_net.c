@@ -1,9 +1,8 @@
-/* mlp: the network's forward and backward passes, batched through CBLAS. */
+/* mlp: the network's forward and backward passes, batched through the plugin's own small
+ * products (mlp_gemm.c) or, with kernels = blas, CBLAS: the same bits either way. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include <cblas.h>
 
 #include "mlp.h"
 
@@ -61,7 +60,8 @@ int mlp_work_alloc(mlp_work *w, const mlp_net *net, int cap)
     }
     w->d0 = malloc(sizeof(double) * (size_t)cap * (size_t)widest);
     w->d1 = malloc(sizeof(double) * (size_t)cap * (size_t)widest);
-    if (!w->d0 || !w->d1)
+    w->wt = malloc(sizeof(double) * (size_t)widest * (size_t)widest);
+    if (!w->d0 || !w->d1 || !w->wt)
         goto fail;
     return 0;
 fail:
@@ -78,6 +78,7 @@ void mlp_work_free(mlp_work *w)
     }
     free(w->d0);
     free(w->d1);
+    free(w->wt);
     memset(w, 0, sizeof *w);
 }
 
@@ -139,8 +140,7 @@ void mlp_forward(const mlp_net *net, mlp_work *w, int B, const double *x)
         const double *W = net->p + net->woff[l], *b = net->p + net->boff[l];
         double *z = w->z[l];
         /* z (B x m) = in (B x k) W^T (k x m), then the bias and the activation */
-        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, B, m, k, 1.0, in, k, W, k, 0.0, z,
-                    m);
+        mlp_prod_forward(w->blas, B, m, k, in, W, w->wt, z);
         bias_activate(net->act, B, m, b, z, l < net->nl ? w->a[l] : NULL);
         in = w->a[l];
     }
@@ -155,8 +155,7 @@ void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, doubl
         const double *in = l > 1 ? w->a[l - 1] : x;
         if (g) {
             /* dW (m x k) += dz^T (m x B) in (B x k); db += the column sums of dz */
-            cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, m, k, B, 1.0, dz, m, in, k, 1.0,
-                        g + net->woff[l], k);
+            mlp_prod_wgrad(w->blas, m, k, B, dz, in, g + net->woff[l]);
             double *db = g + net->boff[l];
             for (int i = 0; i < B; i++) {
                 const double *row = dz + (long)i * m;
@@ -168,8 +167,7 @@ void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, doubl
             break;
         /* da (B x k) = dz (B x m) W (m x k) */
         double *target = l == 1 ? dx : da;
-        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, B, k, m, 1.0, dz, m, W, k, 0.0,
-                    target, k);
+        mlp_prod_back(w->blas, B, k, m, dz, W, target);
         if (l == 1)
             break;
         activate_grad(net->act, (long)B * k, w->z[l - 1], w->a[l - 1], da);
