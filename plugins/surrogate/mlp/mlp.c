@@ -102,6 +102,26 @@ static double eval_mse(const mlp_net *net, mlp_work *w, int n, const int *idx, c
     return s / ((double)n * dout);
 }
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define WIDE __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define WIDE
+#endif
+
+/* One Adam update of the np parameters p from the gradient g and the moments m1, m2 (c1, c2:
+ * the bias corrections). In AVX-512 or AVX2 too where the processor has them, chosen at load
+ * time; without contraction into fused multiply-adds (C11 mode), the same bits at any width. */
+WIDE static void adam_step(long np, const double *g, double *m1, double *m2, double *p,
+                           double lr, double b1, double b2, double eps, double c1, double c2)
+{
+    for (long k = 0; k < np; k++) {
+        double gk = g[k];
+        m1[k] = b1 * m1[k] + (1.0 - b1) * gk;
+        m2[k] = b2 * m2[k] + (1.0 - b2) * gk * gk;
+        p[k] -= lr * (m1[k] * c1) / (sqrt(m2[k] * c2) + eps);
+    }
+}
+
 typedef struct fit_buf {
     int *idx;
     double *bx, *by, *g, *m1, *m2, *best;
@@ -192,13 +212,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
             t++;
             const double c1 = 1.0 / (1.0 - pow(b1, (double)t));
             const double c2 = 1.0 / (1.0 - pow(b2, (double)t));
-            double *p = net->p;
-            for (long k = 0; k < np; k++) {
-                double gk = b->g[k];
-                b->m1[k] = b1 * b->m1[k] + (1.0 - b1) * gk;
-                b->m2[k] = b2 * b->m2[k] + (1.0 - b2) * gk * gk;
-                p[k] -= lr * (b->m1[k] * c1) / (sqrt(b->m2[k] * c2) + eps);
-            }
+            adam_step(np, b->g, b->m1, b->m2, net->p, lr, b1, b2, eps, c1, c2);
         }
         double tl = sum / ((double)ntrain * dout);
         if (!isfinite(tl))

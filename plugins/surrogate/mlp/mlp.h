@@ -50,7 +50,7 @@ void mlp_prod_wgrad(int blas, int m, int k, int B, const double *dz, const doubl
 void mlp_prod_back(int blas, int B, int k, int m, const double *dz, const double *W,
                    double *da);
 
-/* The kernel mlp_gemm uses on this processor: "avx2" or "scalar". */
+/* The kernel mlp_gemm uses on this processor: "avx512", "avx2" or "scalar". */
 const char *mlp_gemm_kernel(void);
 
 /* Lays out a network of the given sizes and allocates its parameters (zeroed). */

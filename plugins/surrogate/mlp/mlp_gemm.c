@@ -2,7 +2,7 @@
  * kernel: each element of the product is one sum over k in ascending order, one fused
  * multiply-add a term, then added to C (or to zero). The same bits as cblas_dgemm with
  * alpha = 1 on a processor where OpenBLAS picks that kernel (tests/test_mlp.c compares both),
- * without its per-call packing. AVX2 register tiles where the processor has AVX2 and FMA
+ * without its per-call packing. AVX-512 or AVX2 register tiles where the processor has them
  * (chosen at load time), else the same sums one element at a time through fma().
  * OpenBLAS sums the last column of an odd-width (column-major) product in another order, and
  * splits sums of more than 256 terms (its GEMM_Q): the network's three products leave that
@@ -19,6 +19,7 @@
 #include <immintrin.h>
 #define MLP_HAVE_AVX2 1
 #define AVX2 __attribute__((target("avx2,fma")))
+#define AVX512 __attribute__((target("avx512f,avx2,fma")))
 #endif
 
 /* The portable kernel: the same sums, one element at a time. */
@@ -156,6 +157,61 @@ AVX2 static void gemm_avx2(int M, int N, int K, const double *A, long ars, long 
         row1(i, N, K, A, ars, acs, B, ldb, C, ldc, add);
 }
 
+/* Rows i..i+R (R = 8 or 4) of C, columns j0.. by tiles of 16 (AVX-512); returns the first
+ * column left. */
+#define TILE16(R)                                                                              \
+    AVX512 static int rows##R##x16(int i, int N, int K, const double *A, long ars, long acs,   \
+                                   const double *B, long ldb, double *C, long ldc, int add)     \
+    {                                                                                          \
+        int j = 0;                                                                             \
+        for (; j + 16 <= N; j += 16) {                                                         \
+            __m512d c0[R], c1[R];                                                              \
+            for (int r = 0; r < R; r++)                                                        \
+                c0[r] = c1[r] = _mm512_setzero_pd();                                           \
+            const double *b = B + j;                                                           \
+            const double *a = A + i * ars;                                                     \
+            for (int k = 0; k < K; k++, b += ldb, a += acs) {                                  \
+                __m512d b0 = _mm512_loadu_pd(b), b1 = _mm512_loadu_pd(b + 8);                  \
+                for (int r = 0; r < R; r++) {                                                  \
+                    __m512d x = _mm512_set1_pd(a[r * ars]);                                    \
+                    c0[r] = _mm512_fmadd_pd(x, b0, c0[r]);                                     \
+                    c1[r] = _mm512_fmadd_pd(x, b1, c1[r]);                                     \
+                }                                                                              \
+            }                                                                                  \
+            for (int r = 0; r < R; r++) {                                                      \
+                double *c = C + (i + r) * ldc + j;                                             \
+                __m512d z = _mm512_setzero_pd();                                               \
+                _mm512_storeu_pd(c, _mm512_add_pd(c0[r], add ? _mm512_loadu_pd(c) : z));       \
+                _mm512_storeu_pd(c + 8, _mm512_add_pd(c1[r], add ? _mm512_loadu_pd(c + 8) : z)); \
+            }                                                                                  \
+        }                                                                                      \
+        return j;                                                                              \
+    }
+TILE16(8)
+TILE16(4)
+
+/* The AVX-512 kernel: tiles of 8 x 16 and 4 x 16, the rest by the AVX2 kernel's tiles (the
+ * same sums either way). */
+AVX512 static void gemm_avx512(int M, int N, int K, const double *A, long ars, long acs,
+                               const double *B, long ldb, double *C, long ldc, int add)
+{
+    int i = 0;
+    for (; i + 8 <= M; i += 8) {
+        int j = rows8x16(i, N, K, A, ars, acs, B, ldb, C, ldc, add);
+        if (j < N)
+            gemm_avx2(8, N - j, K, A + i * ars, ars, acs, B + j, ldb, C + i * ldc + j, ldc,
+                      add);
+    }
+    for (; i + 4 <= M; i += 4) {
+        int j = rows4x16(i, N, K, A, ars, acs, B, ldb, C, ldc, add);
+        if (j < N)
+            gemm_avx2(4, N - j, K, A + i * ars, ars, acs, B + j, ldb, C + i * ldc + j, ldc,
+                      add);
+    }
+    if (i < M)
+        gemm_avx2(M - i, N, K, A + i * ars, ars, acs, B, ldb, C + i * ldc, ldc, add);
+}
+
 typedef void gemm_fn(int, int, int, const double *, long, long, const double *, long, double *,
                      long, int);
 static gemm_fn *gemm_impl = gemm_scalar;
@@ -165,6 +221,8 @@ __attribute__((constructor)) static void gemm_select(void)
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
         gemm_impl = gemm_avx2;
+    if (gemm_impl == gemm_avx2 && __builtin_cpu_supports("avx512f"))
+        gemm_impl = gemm_avx512;
 }
 
 #endif
@@ -182,7 +240,7 @@ void mlp_gemm(int M, int N, int K, const double *A, long ars, long acs, const do
 const char *mlp_gemm_kernel(void)
 {
 #ifdef MLP_HAVE_AVX2
-    return gemm_impl == gemm_avx2 ? "avx2" : "scalar";
+    return gemm_impl == gemm_avx512 ? "avx512" : gemm_impl == gemm_avx2 ? "avx2" : "scalar";
 #else
     return "scalar";
 #endif
@@ -193,8 +251,8 @@ void mlp_prod_forward(int blas, int B, int m, int k, const double *in, const dou
 {
     int fused = blas || k > MLP_GEMM_MAX_K ? 0 : B & ~1;
     if (fused) {
-        for (int j = 0; j < m; j++)
-            for (int c = 0; c < k; c++)
+        for (int c = 0; c < k; c++)
+            for (int j = 0; j < m; j++)
                 wt[(long)c * m + j] = W[(long)j * k + c];
         mlp_gemm(fused, m, k, in, k, 1, wt, m, z, m, 0);
     }

@@ -82,36 +82,49 @@ void mlp_work_free(mlp_work *w)
     memset(w, 0, sizeof *w);
 }
 
-/* z += b (a row of m per point), then a = act(z); a may be NULL (the linear output layer). */
-static void bias_activate(int act, int B, int m, const double *b, double *z, double *a)
+/* The element-wise loops in AVX-512 or AVX2 too where the processor has them, chosen at load
+ * time; no contraction into fused multiply-adds (C11 mode), so the same bits at any width. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define WIDE __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define WIDE
+#endif
+
+/* z += b (a row of m per point), then a = act(z); a may be NULL (the linear output layer).
+ * The libm calls have loops of their own, so that the arithmetic around them vectorises. */
+WIDE static void bias_activate(int act, int B, int m, const double *b, double *z, double *a)
 {
     for (int i = 0; i < B; i++) {
         double *zr = z + (long)i * m;
         for (int j = 0; j < m; j++)
             zr[j] += b[j];
-        if (!a)
-            continue;
-        double *ar = a + (long)i * m;
-        switch (act) {
-        case MLP_RELU:
-            for (int j = 0; j < m; j++)
-                ar[j] = zr[j] > 0 ? zr[j] : 0;
-            break;
-        case MLP_SILU:
-            for (int j = 0; j < m; j++)
-                ar[j] = zr[j] / (1.0 + exp(-zr[j]));
-            break;
-        default:
-            /* tanh through exp: within 4e-16 of libm's tanh and about ten times faster */
-            for (int j = 0; j < m; j++)
-                ar[j] = 1.0 - 2.0 / (exp(2.0 * zr[j]) + 1.0);
-            break;
-        }
+    }
+    if (!a)
+        return;
+    const long n = (long)B * m;
+    switch (act) {
+    case MLP_RELU:
+        for (long i = 0; i < n; i++)
+            a[i] = z[i] > 0 ? z[i] : 0;
+        break;
+    case MLP_SILU:
+        for (long i = 0; i < n; i++)
+            a[i] = exp(-z[i]);
+        for (long i = 0; i < n; i++)
+            a[i] = z[i] / (1.0 + a[i]);
+        break;
+    default:
+        /* tanh through exp: within 4e-16 of libm's tanh and about ten times faster */
+        for (long i = 0; i < n; i++)
+            a[i] = exp(2.0 * z[i]);
+        for (long i = 0; i < n; i++)
+            a[i] = 1.0 - 2.0 / (a[i] + 1.0);
+        break;
     }
 }
 
 /* d *= act'(z) (a = act(z)). */
-static void activate_grad(int act, long n, const double *z, const double *a, double *d)
+WIDE static void activate_grad(int act, long n, const double *z, const double *a, double *d)
 {
     switch (act) {
     case MLP_RELU:
@@ -129,6 +142,16 @@ static void activate_grad(int act, long n, const double *z, const double *a, dou
         for (long i = 0; i < n; i++)
             d[i] *= 1.0 - a[i] * a[i];
         break;
+    }
+}
+
+/* db += the column sums of dz (B x m), row after row. */
+WIDE static void bias_grad(int B, int m, const double *dz, double *db)
+{
+    for (int i = 0; i < B; i++) {
+        const double *row = dz + (long)i * m;
+        for (int j = 0; j < m; j++)
+            db[j] += row[j];
     }
 }
 
@@ -156,12 +179,7 @@ void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, doubl
         if (g) {
             /* dW (m x k) += dz^T (m x B) in (B x k); db += the column sums of dz */
             mlp_prod_wgrad(w->blas, m, k, B, dz, in, g + net->woff[l]);
-            double *db = g + net->boff[l];
-            for (int i = 0; i < B; i++) {
-                const double *row = dz + (long)i * m;
-                for (int j = 0; j < m; j++)
-                    db[j] += row[j];
-            }
+            bias_grad(B, m, dz, g + net->boff[l]);
         }
         if (l == 1 && !dx)
             break;
