@@ -26,7 +26,7 @@ static const char *const fit_usage =
     "  measured, fitted on the other nine tenths) or, with --folds K, by K-fold cross-validation\n"
     "  (means over the folds; the model written is then fitted on all samples). --targets: the\n"
     "  outputs to fit (default: the model's objectives). --bench: also times predicting 100,000\n"
-    "  points.";
+    "  points and prints the training's epochs per second.";
 
 #define FIT_MAX_OUT 16
 
@@ -271,6 +271,7 @@ static int bench_predict(tn_cli *cli, const tn_surr *s, double *secs, double *cp
 
 typedef struct fit_times {
     double train_s, train_cpu_s, predict_s, predict_cpu_s; /* predict: < 0 if not measured */
+    double model_s, model_cpu_s; /* the fit of the model written (rep's epochs) */
 } fit_times;
 
 static void print_json(const char *name, const fit_data *d, const fit_metrics *m,
@@ -299,6 +300,11 @@ static void print_json(const char *name, const fit_data *d, const fit_metrics *m
     if (ft->predict_s >= 0) {
         json_object_set_new(root, "predict_100k_s", json_real(ft->predict_s));
         json_object_set_new(root, "predict_100k_cpu_s", json_real(ft->predict_cpu_s));
+        if (rep->train_loss && ft->model_s > 0 && ft->model_cpu_s > 0) {
+            json_object_set_new(root, "epochs_per_s", json_real(rep->epochs / ft->model_s));
+            json_object_set_new(root, "epochs_per_cpu_s",
+                                json_real(rep->epochs / ft->model_cpu_s));
+        }
     }
     json_object_set_new(root, "model", json_string(model));
     char *text = json_dumps(root, JSON_COMPACT | JSON_REAL_PRECISION(8));
@@ -331,6 +337,9 @@ static void print_text(const char *name, const fit_data *d, const fit_metrics *m
     if (ft->predict_s >= 0)
         printf("  predicting 100,000 points: %.4f s (%.4f s CPU)\n", ft->predict_s,
                ft->predict_cpu_s);
+    if (ft->predict_s >= 0 && rep->train_loss && ft->model_s > 0 && ft->model_cpu_s > 0)
+        printf("  training the model written: %.1f epochs per second (%.1f per CPU second)\n",
+               rep->epochs / ft->model_s, rep->epochs / ft->model_cpu_s);
     printf("model: %s\n", model);
 }
 
@@ -412,7 +421,7 @@ int tn_cmd_fit(int argc, char **argv)
     memset(&m, 0, sizeof m);
     tn_fit_report rep;
     memset(&rep, 0, sizeof rep);
-    fit_times ft = { 0, 0, -1, -1 };
+    fit_times ft = { 0, 0, -1, -1, 0, 0 };
     int ntest = 0;
     const char *name = NULL;
     if (!rc && !folds) {
@@ -421,6 +430,8 @@ int tn_cmd_fit(int argc, char **argv)
             fprintf(stderr, "fit: fitting on %d samples...\n", d.n - ntest);
         rc = fit_fold(&cli, &d, perm, 0, ntest, seed, &model, &m, &ft.train_s, &ft.train_cpu_s,
                       &rep);
+        ft.model_s = ft.train_s;
+        ft.model_cpu_s = ft.train_cpu_s;
     } else if (!rc) {
         fit_metrics fm;
         for (int f = 0; !rc && f < folds; f++) {
@@ -445,6 +456,8 @@ int tn_cmd_fit(int argc, char **argv)
             if (!cli.quiet && !cli.json)
                 fprintf(stderr, "fit: the final model on all %d samples...\n", d.n);
             rc = fit_fold(&cli, &d, perm, 0, 0, seed, &model, &unused, &ts, &tc, &rep);
+            ft.model_s = ts;
+            ft.model_cpu_s = tc;
         }
         ntest = d.n / folds;
     }

@@ -53,6 +53,13 @@ void mlp_prod_back(int blas, int B, int k, int m, const double *dz, const double
 /* The kernel mlp_gemm uses on this processor: "avx512", "avx2" or "scalar". */
 const char *mlp_gemm_kernel(void);
 
+/* y[i] = exp(x[i]) for i < n, libm's bits (y may be x). */
+void mlp_exp(long n, const double *x, double *y);
+
+/* The code mlp_exp uses: "avx512", "avx2" (vector code checked against libm at load) or
+ * "libm". */
+const char *mlp_exp_kernel(void);
+
 /* Lays out a network of the given sizes and allocates its parameters (zeroed). */
 int mlp_net_alloc(mlp_net *net, int nl, const int *size, int act);
 void mlp_net_free(mlp_net *net);

@@ -91,7 +91,8 @@ void mlp_work_free(mlp_work *w)
 #endif
 
 /* z += b (a row of m per point), then a = act(z); a may be NULL (the linear output layer).
- * The libm calls have loops of their own, so that the arithmetic around them vectorises. */
+ * exp has a loop of its own (mlp_exp, libm's bits), so that the arithmetic around it
+ * vectorises. */
 WIDE static void bias_activate(int act, int B, int m, const double *b, double *z, double *a)
 {
     for (int i = 0; i < B; i++) {
@@ -109,14 +110,16 @@ WIDE static void bias_activate(int act, int B, int m, const double *b, double *z
         break;
     case MLP_SILU:
         for (long i = 0; i < n; i++)
-            a[i] = exp(-z[i]);
+            a[i] = -z[i];
+        mlp_exp(n, a, a);
         for (long i = 0; i < n; i++)
             a[i] = z[i] / (1.0 + a[i]);
         break;
     default:
         /* tanh through exp: within 4e-16 of libm's tanh and about ten times faster */
         for (long i = 0; i < n; i++)
-            a[i] = exp(2.0 * z[i]);
+            a[i] = 2.0 * z[i];
+        mlp_exp(n, a, a);
         for (long i = 0; i < n; i++)
             a[i] = 1.0 - 2.0 / (a[i] + 1.0);
         break;
