@@ -77,9 +77,13 @@ static void shuffle(int *v, int n, gsl_rng *rng)
 static void gather(int B, const int *idx, int din, int dout, const double *x, const double *y,
                    double *bx, double *by)
 {
+    /* rows of a few numbers: loops rather than calls to memcpy */
     for (int i = 0; i < B; i++) {
-        memcpy(bx + (long)i * din, x + (long)idx[i] * din, sizeof(double) * (size_t)din);
-        memcpy(by + (long)i * dout, y + (long)idx[i] * dout, sizeof(double) * (size_t)dout);
+        const double *xr = x + (long)idx[i] * din, *yr = y + (long)idx[i] * dout;
+        for (int d = 0; d < din; d++)
+            bx[(long)i * din + d] = xr[d];
+        for (int d = 0; d < dout; d++)
+            by[(long)i * dout + d] = yr[d];
     }
 }
 

@@ -41,11 +41,31 @@ static void gemm_scalar(int M, int N, int K, const double *A, long ars, long acs
 #ifdef MLP_HAVE_AVX2
 
 /* The tail columns j0..N of rows i0..i0+R of C, one element at a time (fma() is one
- * instruction here). */
+ * instruction here), four rows at once so that four sums advance together. */
 AVX2 static void tail_cols(int i0, int R, int j0, int N, int K, const double *A, long ars,
                            long acs, const double *B, long ldb, double *C, long ldc, int add)
 {
-    for (int i = i0; i < i0 + R; i++) {
+    int i = i0;
+    for (; i + 4 <= i0 + R; i += 4) {
+        const double *a = A + i * ars;
+        for (int j = j0; j < N; j++) {
+            double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+            for (int k = 0; k < K; k++) {
+                double b = B[k * ldb + j];
+                long o = k * acs;
+                s0 = fma(a[o], b, s0);
+                s1 = fma(a[o + ars], b, s1);
+                s2 = fma(a[o + 2 * ars], b, s2);
+                s3 = fma(a[o + 3 * ars], b, s3);
+            }
+            double *c = C + i * ldc + j;
+            c[0] = add ? s0 + c[0] : s0 + 0.0;
+            c[ldc] = add ? s1 + c[ldc] : s1 + 0.0;
+            c[2 * ldc] = add ? s2 + c[2 * ldc] : s2 + 0.0;
+            c[3 * ldc] = add ? s3 + c[3 * ldc] : s3 + 0.0;
+        }
+    }
+    for (; i < i0 + R; i++) {
         const double *a = A + i * ars;
         double *c = C + i * ldc;
         for (int j = j0; j < N; j++) {
