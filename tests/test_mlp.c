@@ -213,12 +213,12 @@ END_TEST
 /* Fits n samples with the given layout and kernels; writes the model file's text to *model
  * and the predictions and input gradients of 131 points (a chunk of 128 and an odd rest) to
  * mean and grad. */
-static void fit_with(const char *kernels, const char *hidden, const char *batch, int n,
-                     char **model, double *mean, double *grad)
+static void fit_with(const char *kernels, const char *hidden, const char *batch,
+                     const char *activation, int n, char **model, double *mean, double *grad)
 {
     tn_space s = space4();
     const char *kv[] = { "kernels", kernels, "hidden", hidden, "batch_size", batch,
-                         "max_epochs", "4", NULL };
+                         "activation", activation, "max_epochs", "4", NULL };
     tn_surr *sur = NULL;
     ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
     double *x = malloc(sizeof(double) * (size_t)n * 4), *y = malloc(sizeof(double) * (size_t)n * 2);
@@ -256,18 +256,20 @@ static const char *openblas_core(void)
     return name;
 }
 
-/* kernels = fused (the default) and kernels = blas give the same model file, predictions and
- * gradients to the last bit, for layouts of wide, narrow and odd layers, batches that leave an
- * odd remainder, and a batch wider than the network's cache tile. */
+/* kernels = fused (the default: the plugin's products and vector exp) and kernels = blas
+ * (CBLAS and libm's exp) give the same model file, predictions and gradients to the last bit,
+ * for layouts of wide, narrow and odd layers, batches that leave an odd remainder, a batch of
+ * more than 256 rows (OpenBLAS splits such sums), and each activation. */
 START_TEST(fused_kernels_match_blas)
 {
     static const char *const hidden[] = { "64 64", "16 12", "5 33 7", "1", "64 64", "3 65" };
     static const char *const batch[] = { "64", "64", "17", "64", "333", "8" };
     static const int n[] = { 378, 250, 199, 101, 500, 61 };
+    static const char *const act[] = { "tanh", "tanh", "silu", "relu", "tanh", "silu" };
     char *ma = NULL, *mb = NULL;
     double mean_a[131 * 2], mean_b[131 * 2], grad_a[131 * 8], grad_b[131 * 8];
-    fit_with("blas", hidden[_i], batch[_i], n[_i], &ma, mean_a, grad_a);
-    fit_with("fused", hidden[_i], batch[_i], n[_i], &mb, mean_b, grad_b);
+    fit_with("blas", hidden[_i], batch[_i], act[_i], n[_i], &ma, mean_a, grad_a);
+    fit_with("fused", hidden[_i], batch[_i], act[_i], n[_i], &mb, mean_b, grad_b);
     const char *core = openblas_core();
     if (!core || (strcmp(core, "Haswell") && strcmp(core, "Zen"))) {
         printf("mlp kernels: OpenBLAS core %s, not Haswell's kernel: bits not compared\n",

@@ -48,8 +48,9 @@ static const tn_option mlp_options[] = {
                 "epochs without a better validation loss before stopping"),
     TN_OPT_INT_(mlp, max_epochs, "max_epochs", "2000", 1, 10000000, "epochs at most"),
     TN_OPT_ENUM_(mlp, kernels, "kernels", "fused", mlp_kernel_names,
-                 "the matrix products: the plugin's own (AVX2 where the processor has it) or "
-                 "CBLAS; the same bits where OpenBLAS uses its Haswell kernel"),
+                 "the products and exp: the plugin's own (AVX-512 or AVX2 where the processor "
+                 "has them) or CBLAS and libm's scalar exp; the same bits where OpenBLAS uses its "
+                 "Haswell kernel"),
     TN_OPT_END
 };
 

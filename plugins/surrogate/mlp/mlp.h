@@ -22,8 +22,9 @@ typedef struct mlp_net {
     double *p;
 } mlp_net;
 
-/* Buffers for batches of up to cap rows; blas: the products through CBLAS rather than
- * mlp_gemm (set by the caller after mlp_work_alloc; the same bits either way). */
+/* Buffers for batches of up to cap rows; blas: the products through CBLAS and exp through
+ * libm's scalar calls rather than mlp_gemm and mlp_exp (set by the caller after
+ * mlp_work_alloc; the same bits either way). */
 typedef struct mlp_work {
     int cap;
     int blas;
@@ -53,8 +54,10 @@ void mlp_prod_back(int blas, int B, int k, int m, const double *dz, const double
 /* The kernel mlp_gemm uses on this processor: "avx512", "avx2" or "scalar". */
 const char *mlp_gemm_kernel(void);
 
-/* y[i] = exp(x[i]) for i < n, libm's bits (y may be x). */
+/* y[i] = exp(x[i]) for i < n, libm's bits (y may be x); mlp_exp_libm calls libm's exp for
+ * each. */
 void mlp_exp(long n, const double *x, double *y);
+void mlp_exp_libm(long n, const double *x, double *y);
 
 /* The code mlp_exp uses: "avx512", "avx2" (vector code checked against libm at load) or
  * "libm". */

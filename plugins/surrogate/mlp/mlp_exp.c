@@ -13,8 +13,7 @@
 #include "mlp.h"
 #include "mlp_exp_table.h"
 
-/* y may be x. */
-static void exp_libm(long n, const double *x, double *y)
+void mlp_exp_libm(long n, const double *x, double *y)
 {
     for (long i = 0; i < n; i++)
         y[i] = exp(x[i]);
@@ -116,7 +115,7 @@ __attribute__((target("avx512f,avx2,fma"))) static void exp_avx512(long n, const
 }
 
 typedef void exp_fn(long, const double *, double *);
-static exp_fn *exp_impl = exp_libm;
+static exp_fn *exp_impl = mlp_exp_libm;
 
 /* 1 if f gives libm's bits on arguments reaching every table entry from both sides of zero,
  * tiny, large and special ones included. */
@@ -164,7 +163,7 @@ const char *mlp_exp_kernel(void)
 
 void mlp_exp(long n, const double *x, double *y)
 {
-    exp_libm(n, x, y);
+    mlp_exp_libm(n, x, y);
 }
 
 const char *mlp_exp_kernel(void)

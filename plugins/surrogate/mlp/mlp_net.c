@@ -93,7 +93,8 @@ void mlp_work_free(mlp_work *w)
 /* z += b (a row of m per point), then a = act(z); a may be NULL (the linear output layer).
  * exp has a loop of its own (mlp_exp, libm's bits), so that the arithmetic around it
  * vectorises. */
-WIDE static void bias_activate(int act, int B, int m, const double *b, double *z, double *a)
+WIDE static void bias_activate(int act, int blas, int B, int m, const double *b, double *z,
+                               double *a)
 {
     for (int i = 0; i < B; i++) {
         double *zr = z + (long)i * m;
@@ -111,7 +112,7 @@ WIDE static void bias_activate(int act, int B, int m, const double *b, double *z
     case MLP_SILU:
         for (long i = 0; i < n; i++)
             a[i] = -z[i];
-        mlp_exp(n, a, a);
+        (blas ? mlp_exp_libm : mlp_exp)(n, a, a);
         for (long i = 0; i < n; i++)
             a[i] = z[i] / (1.0 + a[i]);
         break;
@@ -119,7 +120,7 @@ WIDE static void bias_activate(int act, int B, int m, const double *b, double *z
         /* tanh through exp: within 4e-16 of libm's tanh and about ten times faster */
         for (long i = 0; i < n; i++)
             a[i] = 2.0 * z[i];
-        mlp_exp(n, a, a);
+        (blas ? mlp_exp_libm : mlp_exp)(n, a, a);
         for (long i = 0; i < n; i++)
             a[i] = 1.0 - 2.0 / (a[i] + 1.0);
         break;
@@ -167,7 +168,7 @@ void mlp_forward(const mlp_net *net, mlp_work *w, int B, const double *x)
         double *z = w->z[l];
         /* z (B x m) = in (B x k) W^T (k x m), then the bias and the activation */
         mlp_prod_forward(w->blas, B, m, k, in, W, w->wt, z);
-        bias_activate(net->act, B, m, b, z, l < net->nl ? w->a[l] : NULL);
+        bias_activate(net->act, w->blas, B, m, b, z, l < net->nl ? w->a[l] : NULL);
         in = w->a[l];
     }
 }
