@@ -1,7 +1,9 @@
 /* mlp: a multi-layer perceptron surrogate, the paper's recipe: two hidden layers, MSE loss,
  * Adam (learning rate 1e-3), early stopping on a seeded 10% validation split with the best
- * weights restored. The products run through CBLAS (OpenBLAS); fit runs OpenBLAS on one
- * thread, so that the result depends only on the data, the options and the seed. */
+ * weights restored. The products run through the plugin's kernels with CBLAS's bits
+ * (mlp_gemm.c) or CBLAS itself (kernels = blas); fit and predict set OpenBLAS to one thread
+ * and restore the caller's setting, so that the result depends only on the data, the options
+ * and the seed. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
