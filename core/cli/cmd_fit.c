@@ -26,7 +26,8 @@ static const char *const fit_usage =
     "  measured, fitted on the other nine tenths) or, with --folds K, by K-fold cross-validation\n"
     "  (R^2, RMSE and the maximum over the pooled out-of-fold predictions, K <= the samples;\n"
     "  the model written is then fitted on all samples). --targets: the outputs to fit, each\n"
-    "  once (default: the study's objectives, [study] objectives). --bench: also times predicting 100,000 points.";
+    "  once (default: the study's objectives, [study] objectives). --bench: also times predicting 100,000\n"
+    "  points and prints the training's epochs per second.";
 
 #define FIT_MAX_OUT 16
 
@@ -283,6 +284,7 @@ static int bench_predict(tn_cli *cli, const tn_surr *s, double *secs, double *cp
 
 typedef struct fit_times {
     double train_s, train_cpu_s, predict_s, predict_cpu_s; /* predict: < 0 if not measured */
+    double model_s, model_cpu_s; /* the fit of the model written (rep's epochs) */
 } fit_times;
 
 static void print_json(const char *name, const fit_data *d, const fit_metrics *m,
@@ -314,6 +316,11 @@ static void print_json(const char *name, const fit_data *d, const fit_metrics *m
     if (ft->predict_s >= 0) {
         json_object_set_new(root, "predict_100k_s", json_real(ft->predict_s));
         json_object_set_new(root, "predict_100k_cpu_s", json_real(ft->predict_cpu_s));
+        if (rep->train_loss && ft->model_s > 0 && ft->model_cpu_s > 0) {
+            json_object_set_new(root, "epochs_per_s", json_real(rep->epochs / ft->model_s));
+            json_object_set_new(root, "epochs_per_cpu_s",
+                                json_real(rep->epochs / ft->model_cpu_s));
+        }
     }
     json_object_set_new(root, "model", json_string(model));
     char *text = json_dumps(root, JSON_COMPACT | JSON_REAL_PRECISION(8));
@@ -361,6 +368,9 @@ static void print_text(const char *name, const fit_data *d, const fit_metrics *m
     if (ft->predict_s >= 0)
         printf("  predicting 100,000 points: %.4f s (%.4f s CPU)\n", ft->predict_s,
                ft->predict_cpu_s);
+    if (ft->predict_s >= 0 && rep->train_loss && ft->model_s > 0 && ft->model_cpu_s > 0)
+        printf("  training the model written: %.1f epochs per second (%.1f per CPU second)\n",
+               rep->epochs / ft->model_s, rep->epochs / ft->model_cpu_s);
     printf("model: %s\n", model);
 }
 
@@ -442,7 +452,7 @@ int tn_cmd_fit(int argc, char **argv)
     memset(&m, 0, sizeof m);
     tn_fit_report rep;
     memset(&rep, 0, sizeof rep);
-    fit_times ft = { 0, 0, -1, -1 };
+    fit_times ft = { 0, 0, -1, -1, 0, 0 };
     int ntest = 0;
     const char *name = NULL;
     double *pred = NULL;
@@ -456,6 +466,8 @@ int tn_cmd_fit(int argc, char **argv)
                       &ft.train_cpu_s, &rep);
         if (!rc)
             measure(&d, perm, 0, ntest, pred, &m);
+        ft.model_s = ft.train_s;
+        ft.model_cpu_s = ft.train_cpu_s;
     } else if (!rc) {
         /* every sample is held out once; the metrics are computed once over all of them */
         for (int f = 0; !rc && f < folds; f++) {
@@ -476,6 +488,8 @@ int tn_cmd_fit(int argc, char **argv)
             if (!cli.quiet && !cli.json)
                 fprintf(stderr, "fit: the final model on all %d samples...\n", d.n);
             rc = fit_fold(&cli, &d, perm, 0, 0, seed, &model, pred, &ts, &tc, &rep);
+            ft.model_s = ts;
+            ft.model_cpu_s = tc;
         }
         ntest = d.n / folds;
     }

@@ -1,7 +1,9 @@
 /* mlp: a multi-layer perceptron surrogate, the paper's recipe: two hidden layers, MSE loss,
  * Adam (learning rate 1e-3), early stopping on a seeded 10% validation split with the best
- * weights restored. The products run through CBLAS (OpenBLAS); fit runs OpenBLAS on one
- * thread, so that the result depends only on the data, the options and the seed. */
+ * weights restored. The products run through the plugin's kernels with CBLAS's bits
+ * (mlp_gemm.c) or CBLAS itself (kernels = blas); fit and predict set OpenBLAS to one thread
+ * and restore the caller's setting, so that the result depends only on the data, the options
+ * and the seed. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
@@ -21,10 +23,14 @@ typedef struct mlp {
     int batch_size;
     double validation;
     int patience, max_epochs;
+    int kernels;
     /* the fitted network and the last fit's losses */
     mlp_net net;
     double *train_loss, *val_loss;
 } mlp;
+
+static const char *const mlp_kernel_names[] = { "fused", "blas", NULL };
+enum { MLP_KERNELS_FUSED = 0, MLP_KERNELS_BLAS = 1 };
 
 static const tn_option mlp_options[] = {
     TN_OPT_DLIST_(mlp, hidden, "hidden", "64 64", 1, 4096, 1, MLP_MAX_HIDDEN, NULL,
@@ -43,6 +49,10 @@ static const tn_option mlp_options[] = {
     TN_OPT_INT_(mlp, patience, "patience", "50", 1, 1000000,
                 "epochs without a better validation loss before stopping"),
     TN_OPT_INT_(mlp, max_epochs, "max_epochs", "2000", 1, 10000000, "epochs at most"),
+    TN_OPT_ENUM_(mlp, kernels, "kernels", "fused", mlp_kernel_names,
+                 "the products and exp: the plugin's own (AVX-512 or AVX2 where the processor "
+                 "has them) or CBLAS and libm's scalar exp; the same bits where OpenBLAS uses its "
+                 "Haswell kernel"),
     TN_OPT_END
 };
 
@@ -70,9 +80,13 @@ static void shuffle(int *v, int n, gsl_rng *rng)
 static void gather(int B, const int *idx, int din, int dout, const double *x, const double *y,
                    double *bx, double *by)
 {
+    /* rows of a few numbers: loops rather than calls to memcpy */
     for (int i = 0; i < B; i++) {
-        memcpy(bx + (long)i * din, x + (long)idx[i] * din, sizeof(double) * (size_t)din);
-        memcpy(by + (long)i * dout, y + (long)idx[i] * dout, sizeof(double) * (size_t)dout);
+        const double *xr = x + (long)idx[i] * din, *yr = y + (long)idx[i] * dout;
+        for (int d = 0; d < din; d++)
+            bx[(long)i * din + d] = xr[d];
+        for (int d = 0; d < dout; d++)
+            by[(long)i * dout + d] = yr[d];
     }
 }
 
@@ -93,6 +107,26 @@ static double eval_mse(const mlp_net *net, mlp_work *w, int n, const int *idx, c
         }
     }
     return s / ((double)n * dout);
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define WIDE __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define WIDE
+#endif
+
+/* One Adam update of the np parameters p from the gradient g and the moments m1, m2 (c1, c2:
+ * the bias corrections). In AVX-512 or AVX2 too where the processor has them, chosen at load
+ * time; without contraction into fused multiply-adds (C11 mode), the same bits at any width. */
+WIDE static void adam_step(long np, const double *g, double *m1, double *m2, double *p,
+                           double lr, double b1, double b2, double eps, double c1, double c2)
+{
+    for (long k = 0; k < np; k++) {
+        double gk = g[k];
+        m1[k] = b1 * m1[k] + (1.0 - b1) * gk;
+        m2[k] = b2 * m2[k] + (1.0 - b2) * gk * gk;
+        p[k] -= lr * (m1[k] * c1) / (sqrt(m2[k] * c2) + eps);
+    }
 }
 
 typedef struct fit_buf {
@@ -150,6 +184,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     if (!m->train_loss || !m->val_loss || !b->idx || !b->bx || !b->by || !b->g || !b->m1 ||
         !b->m2 || !b->best || mlp_work_alloc(&b->w, net, cap))
         return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for %d samples", n);
+    b->w.blas = m->kernels == MLP_KERNELS_BLAS;
 
     /* The seeded split, then the initial weights, both from the rng. */
     for (int i = 0; i < n; i++)
@@ -184,13 +219,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
             t++;
             const double c1 = 1.0 / (1.0 - pow(b1, (double)t));
             const double c2 = 1.0 / (1.0 - pow(b2, (double)t));
-            double *p = net->p;
-            for (long k = 0; k < np; k++) {
-                double gk = b->g[k];
-                b->m1[k] = b1 * b->m1[k] + (1.0 - b1) * gk;
-                b->m2[k] = b2 * b->m2[k] + (1.0 - b2) * gk * gk;
-                p[k] -= lr * (b->m1[k] * c1) / (sqrt(b->m2[k] * c2) + eps);
-            }
+            adam_step(np, b->g, b->m1, b->m2, net->p, lr, b1, b2, eps, c1, c2);
         }
         double tl = sum / ((double)ntrain * dout);
         if (!isfinite(tl))
@@ -252,6 +281,7 @@ static int mlp_fit(void *self, tn_context *ctx, int n, int din, int dout, const 
  * whatever the number of threads, so that the results are too). */
 typedef struct pred_job {
     const mlp_net *net;
+    int blas;
     int n, cap, first, step;
     const double *x;
     double *mean, *grad;
@@ -269,6 +299,7 @@ static void *predict_chunks(void *arg) {
         j->rc = TN_ERR_NOMEM;
         return NULL;
     }
+    w.blas = j->blas;
     for (int start = j->first * j->cap; start < j->n; start += j->step * j->cap) {
         int B = j->n - start < j->cap ? j->n - start : j->cap;
         const double *bx = j->x + (long)start * din;
@@ -313,7 +344,7 @@ static int mlp_predict(const void *self, tn_context *ctx, int n, const double *x
     pthread_t th[MLP_MAX_THREADS];
     int started[MLP_MAX_THREADS] = { 0 };
     for (int t = 0; t < T; t++) {
-        pred_job jb = { net, n, cap, t, T, x, mean, grad, 0 };
+        pred_job jb = { net, m->kernels == MLP_KERNELS_BLAS, n, cap, t, T, x, mean, grad, 0 };
         jobs[t] = jb;
     }
     /* The chunks are small products: OpenBLAS's own threads would only fight these. */

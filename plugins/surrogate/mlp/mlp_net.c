@@ -1,9 +1,8 @@
-/* mlp: the network's forward and backward passes, batched through CBLAS. */
+/* mlp: the network's forward and backward passes, batched through the plugin's own small
+ * products (mlp_gemm.c) or, with kernels = blas, CBLAS: the same bits either way. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include <cblas.h>
 
 #include "mlp.h"
 
@@ -61,7 +60,8 @@ int mlp_work_alloc(mlp_work *w, const mlp_net *net, int cap)
     }
     w->d0 = malloc(sizeof(double) * (size_t)cap * (size_t)widest);
     w->d1 = malloc(sizeof(double) * (size_t)cap * (size_t)widest);
-    if (!w->d0 || !w->d1)
+    w->wt = malloc(sizeof(double) * (size_t)widest * (size_t)widest);
+    if (!w->d0 || !w->d1 || !w->wt)
         goto fail;
     return 0;
 fail:
@@ -78,39 +78,57 @@ void mlp_work_free(mlp_work *w)
     }
     free(w->d0);
     free(w->d1);
+    free(w->wt);
     memset(w, 0, sizeof *w);
 }
 
-/* z += b (a row of m per point), then a = act(z); a may be NULL (the linear output layer). */
-static void bias_activate(int act, int B, int m, const double *b, double *z, double *a)
+/* The element-wise loops in AVX-512 or AVX2 too where the processor has them, chosen at load
+ * time; no contraction into fused multiply-adds (C11 mode), so the same bits at any width. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define WIDE __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define WIDE
+#endif
+
+/* z += b (a row of m per point), then a = act(z); a may be NULL (the linear output layer).
+ * exp has a loop of its own (mlp_exp, libm's bits), so that the arithmetic around it
+ * vectorises. */
+WIDE static void bias_activate(int act, int blas, int B, int m, const double *b, double *z,
+                               double *a)
 {
     for (int i = 0; i < B; i++) {
         double *zr = z + (long)i * m;
         for (int j = 0; j < m; j++)
             zr[j] += b[j];
-        if (!a)
-            continue;
-        double *ar = a + (long)i * m;
-        switch (act) {
-        case MLP_RELU:
-            for (int j = 0; j < m; j++)
-                ar[j] = zr[j] > 0 ? zr[j] : 0;
-            break;
-        case MLP_SILU:
-            for (int j = 0; j < m; j++)
-                ar[j] = zr[j] / (1.0 + exp(-zr[j]));
-            break;
-        default:
-            /* tanh through exp: within 4e-16 of libm's tanh and about ten times faster */
-            for (int j = 0; j < m; j++)
-                ar[j] = 1.0 - 2.0 / (exp(2.0 * zr[j]) + 1.0);
-            break;
-        }
+    }
+    if (!a)
+        return;
+    const long n = (long)B * m;
+    switch (act) {
+    case MLP_RELU:
+        for (long i = 0; i < n; i++)
+            a[i] = z[i] > 0 ? z[i] : 0;
+        break;
+    case MLP_SILU:
+        for (long i = 0; i < n; i++)
+            a[i] = -z[i];
+        (blas ? mlp_exp_libm : mlp_exp)(n, a, a);
+        for (long i = 0; i < n; i++)
+            a[i] = z[i] / (1.0 + a[i]);
+        break;
+    default:
+        /* tanh through exp: within 4e-16 of libm's tanh and about ten times faster */
+        for (long i = 0; i < n; i++)
+            a[i] = 2.0 * z[i];
+        (blas ? mlp_exp_libm : mlp_exp)(n, a, a);
+        for (long i = 0; i < n; i++)
+            a[i] = 1.0 - 2.0 / (a[i] + 1.0);
+        break;
     }
 }
 
 /* d *= act'(z) (a = act(z)). */
-static void activate_grad(int act, long n, const double *z, const double *a, double *d)
+WIDE static void activate_grad(int act, long n, const double *z, const double *a, double *d)
 {
     switch (act) {
     case MLP_RELU:
@@ -131,6 +149,16 @@ static void activate_grad(int act, long n, const double *z, const double *a, dou
     }
 }
 
+/* db += the column sums of dz (B x m), row after row. */
+WIDE static void bias_grad(int B, int m, const double *dz, double *db)
+{
+    for (int i = 0; i < B; i++) {
+        const double *row = dz + (long)i * m;
+        for (int j = 0; j < m; j++)
+            db[j] += row[j];
+    }
+}
+
 void mlp_forward(const mlp_net *net, mlp_work *w, int B, const double *x)
 {
     const double *in = x;
@@ -139,9 +167,8 @@ void mlp_forward(const mlp_net *net, mlp_work *w, int B, const double *x)
         const double *W = net->p + net->woff[l], *b = net->p + net->boff[l];
         double *z = w->z[l];
         /* z (B x m) = in (B x k) W^T (k x m), then the bias and the activation */
-        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, B, m, k, 1.0, in, k, W, k, 0.0, z,
-                    m);
-        bias_activate(net->act, B, m, b, z, l < net->nl ? w->a[l] : NULL);
+        mlp_prod_forward(w->blas, B, m, k, in, W, w->wt, z);
+        bias_activate(net->act, w->blas, B, m, b, z, l < net->nl ? w->a[l] : NULL);
         in = w->a[l];
     }
 }
@@ -155,21 +182,14 @@ void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, doubl
         const double *in = l > 1 ? w->a[l - 1] : x;
         if (g) {
             /* dW (m x k) += dz^T (m x B) in (B x k); db += the column sums of dz */
-            cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, m, k, B, 1.0, dz, m, in, k, 1.0,
-                        g + net->woff[l], k);
-            double *db = g + net->boff[l];
-            for (int i = 0; i < B; i++) {
-                const double *row = dz + (long)i * m;
-                for (int j = 0; j < m; j++)
-                    db[j] += row[j];
-            }
+            mlp_prod_wgrad(w->blas, m, k, B, dz, in, g + net->woff[l]);
+            bias_grad(B, m, dz, g + net->boff[l]);
         }
         if (l == 1 && !dx)
             break;
         /* da (B x k) = dz (B x m) W (m x k) */
         double *target = l == 1 ? dx : da;
-        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, B, k, m, 1.0, dz, m, W, k, 0.0,
-                    target, k);
+        mlp_prod_back(w->blas, B, k, m, dz, W, target);
         if (l == 1)
             break;
         activate_grad(net->act, (long)B * k, w->z[l - 1], w->a[l - 1], da);
