@@ -1,4 +1,4 @@
-/* The plugin kinds: names and the ops-table sizes the core reads. */
+/* The plugin kinds: names, the frozen 2.0 sizes of their ops tables and their required ops. */
 #include <string.h>
 
 #include <tentacle/integrator.h>
@@ -23,12 +23,93 @@ int tn_kind_from_name(const char *name) {
 
 size_t tn_kind_ops_min_size(int kind) {
     switch (kind) {
-    case TN_KIND_MODEL: return sizeof(tn_model_ops);
-    case TN_KIND_WAVEFORM: return sizeof(tn_waveform_ops);
-    case TN_KIND_INTEGRATOR: return sizeof(tn_integrator_ops);
-    case TN_KIND_SAMPLER: return sizeof(tn_sampler_ops);
-    case TN_KIND_SURROGATE: return sizeof(tn_surrogate_ops);
-    case TN_KIND_OPTIMIZER: return sizeof(tn_optimizer_ops);
+    case TN_KIND_MODEL: return TN_MODEL_OPS_MIN_SIZE;
+    case TN_KIND_WAVEFORM: return TN_WAVEFORM_OPS_MIN_SIZE;
+    case TN_KIND_INTEGRATOR: return TN_INTEGRATOR_OPS_MIN_SIZE;
+    case TN_KIND_SAMPLER: return TN_SAMPLER_OPS_MIN_SIZE;
+    case TN_KIND_SURROGATE: return TN_SURROGATE_OPS_MIN_SIZE;
+    case TN_KIND_OPTIMIZER: return TN_OPTIMIZER_OPS_MIN_SIZE;
     default: return 0;
     }
+}
+
+/* The first required op of a table that is NULL, or NULL if all are there. The table's size
+ * has been checked to cover the 2.0 layout, so every required member can be read. */
+#define REQUIRE(ops, field) \
+    if (!(ops)->field) return #field
+
+static const char *missing_op(int kind, const void *table) {
+    switch (kind) {
+    case TN_KIND_MODEL: {
+        const tn_model_ops *o = table;
+        REQUIRE(o, outputs);
+        REQUIRE(o, setup);
+        REQUIRE(o, initial);
+        REQUIRE(o, rhs);
+        REQUIRE(o, observe);
+        REQUIRE(o, finish);
+        return NULL;
+    }
+    case TN_KIND_WAVEFORM: {
+        const tn_waveform_ops *o = table;
+        REQUIRE(o, setup);
+        REQUIRE(o, eval);
+        return NULL;
+    }
+    case TN_KIND_INTEGRATOR: {
+        const tn_integrator_ops *o = table;
+        REQUIRE(o, solve);
+        return NULL;
+    }
+    case TN_KIND_SAMPLER: {
+        const tn_sampler_ops *o = table;
+        REQUIRE(o, count);
+        REQUIRE(o, sample);
+        return NULL;
+    }
+    case TN_KIND_SURROGATE: {
+        const tn_surrogate_ops *o = table;
+        REQUIRE(o, fit);
+        REQUIRE(o, predict);
+        REQUIRE(o, save);
+        REQUIRE(o, load);
+        return NULL;
+    }
+    case TN_KIND_OPTIMIZER: {
+        const tn_optimizer_ops *o = table;
+        REQUIRE(o, minimize);
+        return NULL;
+    }
+    default: return NULL;
+    }
+}
+
+int tn_kind_check_ops(tn_context *ctx, const tn_plugin_desc *d) {
+    const char *kname = tn_kind_name((int)d->kind);
+    if (!kname)
+        return tn_error(ctx, TN_ERR_PLUGIN, "unknown plugin kind %u (known: model, waveform, integrator, sampler, surrogate, optimizer)",
+                        d->kind);
+    if (!d->ops) return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' has no ops table", kname, d->name);
+    size_t ops_size = *(const size_t *)d->ops, need = tn_kind_ops_min_size((int)d->kind);
+    if (ops_size < need)
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' has an ops table of %zu bytes, smaller than the %zu bytes of ABI %d.0",
+                        kname, d->name, ops_size, need, TN_ABI_MAJOR);
+    const char *op = missing_op((int)d->kind, d->ops);
+    if (op)
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' has no required op '%s' (NULL in its ops table)",
+                        kname, d->name, op);
+    if (d->kind == TN_KIND_MODEL) {
+        const tn_model_ops *o = d->ops;
+        if (o->n_outputs < 1 || o->n_outputs > TN_MAX_OUTPUTS)
+            return tn_error(ctx, TN_ERR_PLUGIN, "model plugin '%s' has n_outputs = %d, outside [1, %d]",
+                            d->name, o->n_outputs, TN_MAX_OUTPUTS);
+        for (int i = 0; i < o->n_outputs; i++)
+            if (!o->outputs[i].name || !*o->outputs[i].name)
+                return tn_error(ctx, TN_ERR_PLUGIN, "model plugin '%s' has no name for output %d", d->name, i);
+        if (!o->series != !o->series_columns)
+            return tn_error(ctx, TN_ERR_PLUGIN, "model plugin '%s' has %s without %s (give both or neither)",
+                            d->name, o->series ? "series" : "series_columns",
+                            o->series ? "series_columns" : "series");
+    }
+    return 0;
 }

@@ -17,9 +17,18 @@ typedef struct reg_entry {
     char *dir;  /* the folder it was found in, for "first match wins" */
 } reg_entry;
 
+typedef struct reg_refusal {
+    int kind;     /* 0 if the file was refused before a descriptor was read */
+    char *name;   /* NULL likewise */
+    char *file;
+    char *reason; /* the whole message, "FILE: refused: ..." */
+} reg_refusal;
+
 struct tn_registry {
     reg_entry *e;
     int n, cap;
+    reg_refusal *r;
+    int nr, capr;
     void **handles;
     int nh, caph;
 };
@@ -33,6 +42,12 @@ void tn_registry_free(tn_registry *reg) {
         free(reg->e[i].dir);
     }
     free(reg->e);
+    for (int i = 0; i < reg->nr; i++) {
+        free(reg->r[i].name);
+        free(reg->r[i].file);
+        free(reg->r[i].reason);
+    }
+    free(reg->r);
     for (int i = 0; i < reg->nh; i++) dlclose(reg->handles[i]);
     free(reg->handles);
     free(reg);
@@ -59,6 +74,82 @@ static const reg_entry *find_entry(const tn_registry *reg, int kind, const char 
     return NULL;
 }
 
+/* Remembers a refusal (the message in ctx) for `tentacle plugins` and the runtime. */
+static void note_refusal(tn_registry *reg, const tn_context *ctx, const tn_plugin_desc *d, const char *file) {
+    if (reg->nr == reg->capr) {
+        int cap = reg->capr ? 2 * reg->capr : 8;
+        reg_refusal *r = realloc(reg->r, (size_t)cap * sizeof *r);
+        if (!r) return;
+        reg->r = r;
+        reg->capr = cap;
+    }
+    int named = d && d->struct_size >= TN_PLUGIN_DESC_MIN_SIZE && d->name;
+    reg_refusal *r = &reg->r[reg->nr++];
+    r->kind = named ? (int)d->kind : 0;
+    r->name = named ? strdup(d->name) : NULL;
+    r->file = strdup(file);
+    r->reason = strdup(tn_errmsg(ctx));
+}
+
+int tn_registry_refused_count(const tn_registry *reg) { return reg->nr; }
+
+const char *tn_registry_refused_at(const tn_registry *reg, int i, int *kind, const char **name,
+                                   const char **file) {
+    if (kind) *kind = reg->r[i].kind;
+    if (name) *name = reg->r[i].name;
+    if (file) *file = reg->r[i].file;
+    return reg->r[i].reason;
+}
+
+const char *tn_registry_refusal(const tn_registry *reg, int kind, const char *name) {
+    for (int i = 0; i < reg->nr; i++)
+        if (reg->r[i].kind == kind && reg->r[i].name && strcmp(reg->r[i].name, name) == 0)
+            return reg->r[i].reason;
+    return NULL;
+}
+
+/* The size of the state field an option of this type writes. */
+static size_t field_size(tn_opt_type t) {
+    switch (t) {
+    case TN_OPT_BOOL: case TN_OPT_INT: case TN_OPT_ENUM: return sizeof(int);
+    case TN_OPT_DOUBLE: return sizeof(double);
+    case TN_OPT_STRING: return TN_STR_MAX;
+    case TN_OPT_DLIST: return sizeof(tn_dlist);
+    }
+    return 0;
+}
+
+/* Checks a descriptor's option table as the core will use it: unique names, known types,
+ * fields inside the state, every default parsing and in range. The message names the option
+ * and says that the fault is the plugin's. */
+static int check_options(tn_context *ctx, const tn_plugin_desc *d, const char *kname) {
+    if (!d->options) return 0;
+    char *scratch = calloc(1, d->state_size ? d->state_size : 1);
+    if (!scratch) return tn_error(ctx, TN_ERR_NOMEM, "out of memory checking plugin '%s'", d->name);
+    int rc = 0;
+    for (const tn_option *o = d->options; o->name && !rc; o++) {
+        for (const tn_option *p = d->options; p < o; p++)
+            if (strcmp(p->name, o->name) == 0) {
+                rc = tn_error(ctx, TN_ERR_PLUGIN, "option '%s' is declared twice", o->name);
+                break;
+            }
+        if (rc) break;
+        size_t fs = field_size(o->type);
+        if (!fs) rc = tn_error(ctx, TN_ERR_PLUGIN, "option '%s' has an unknown type %d", o->name, (int)o->type);
+        else if (o->offset + fs > d->state_size)
+            rc = tn_error(ctx, TN_ERR_PLUGIN, "option '%s' writes bytes %zu to %zu, outside the state of %zu bytes",
+                          o->name, o->offset, o->offset + fs, d->state_size);
+        else if (o->def && tn_option_parse(ctx, o, scratch, o->def))
+            rc = tn_error_prefix(ctx, "option '%s' has the default '%s'", o->name, o->def);
+    }
+    free(scratch);
+    if (!rc) return 0;
+    char why[1024];
+    snprintf(why, sizeof why, "%s", tn_errmsg(ctx));
+    return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' has a faulty option table (a fault of the plugin, not of the configuration): %s",
+                    kname, d->name, why);
+}
+
 /* Checks one descriptor; on refusal records "FILE: refused: reason". */
 static int check_desc(const tn_registry *reg, tn_context *ctx, const tn_plugin_desc *d,
                       const char *file) {
@@ -77,12 +168,7 @@ static int check_desc(const tn_registry *reg, tn_context *ctx, const tn_plugin_d
                         file, d->kind);
     if (!d->name || !*d->name)
         return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: the %s plugin has no name", file, kname);
-    if (!d->ops)
-        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: %s plugin '%s' has no ops table", file, kname, d->name);
-    size_t ops_size = *(const size_t *)d->ops, need = tn_kind_ops_min_size((int)d->kind);
-    if (ops_size < need)
-        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: %s plugin '%s' has an ops table of %zu bytes, smaller than the %zu bytes this core reads",
-                        file, kname, d->name, ops_size, need);
+    if (tn_kind_check_ops(ctx, d) || check_options(ctx, d, kname)) return tn_error_prefix(ctx, "%s: refused", file);
     const reg_entry *dup = find_entry(reg, (int)d->kind, d->name);
     if (dup)
         return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: a %s plugin named '%s' is already loaded from %s",
@@ -112,23 +198,38 @@ static int push(tn_registry *reg, const tn_plugin_desc *d, const char *file, con
 
 int tn_registry_add(tn_registry *reg, tn_context *ctx, const tn_plugin_desc *desc, const char *origin) {
     int rc = check_desc(reg, ctx, desc, origin);
+    if (rc) note_refusal(reg, ctx, desc, origin);
     return rc ? rc : push(reg, desc, origin, NULL);
 }
 
 static int load_in(tn_registry *reg, tn_context *ctx, const char *path, const char *dir) {
     void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!h) return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: cannot be loaded: %s", path, dlerror());
+    if (!h) {
+        tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: cannot be loaded: %s", path, dlerror());
+        note_refusal(reg, ctx, NULL, path);
+        return TN_ERR_PLUGIN;
+    }
     void *sym = dlsym(h, TN_PLUGIN_ENTRY_NAME);
     if (!sym) {
+        /* A C++ plugin without extern "C" exports the entry under its mangled name. */
+        int mangled = dlsym(h, "_Z15tn_plugin_entryv") != NULL;
         dlclose(h);
-        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: no entry symbol '%s'", path, TN_PLUGIN_ENTRY_NAME);
+        if (mangled)
+            tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: no entry symbol '%s', but a C++-mangled '_Z15tn_plugin_entryv' (define it with TN_PLUGIN_DEFINE, or declare it extern \"C\")",
+                     path, TN_PLUGIN_ENTRY_NAME);
+        else
+            tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: no entry symbol '%s'", path, TN_PLUGIN_ENTRY_NAME);
+        note_refusal(reg, ctx, NULL, path);
+        return TN_ERR_PLUGIN;
     }
     tn_plugin_entry_fn entry;
     memcpy(&entry, &sym, sizeof entry);
     const tn_plugin_desc *const *list = entry();
     if (!list || !list[0]) {
         dlclose(h);
-        return tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: its entry returned no descriptor", path);
+        tn_error(ctx, TN_ERR_PLUGIN, "%s: refused: its entry returned no descriptor", path);
+        note_refusal(reg, ctx, NULL, path);
+        return TN_ERR_PLUGIN;
     }
     /* First match wins: a file whose plugin was already found in an earlier folder is skipped. */
     if (dir) {
@@ -145,7 +246,8 @@ static int load_in(tn_registry *reg, tn_context *ctx, const char *path, const ch
     int first = reg->n, rc = 0;
     for (int i = 0; list[i] && !rc; i++) {
         rc = check_desc(reg, ctx, list[i], path);
-        if (!rc) rc = push(reg, list[i], path, dir);
+        if (rc) note_refusal(reg, ctx, list[i], path);
+        else rc = push(reg, list[i], path, dir);
     }
     if (rc) {
         while (reg->n > first) {

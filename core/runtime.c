@@ -109,6 +109,11 @@ static int choose_plugins(tn_runtime *rt, tn_context *ctx) {
                 if ((int)p->kind == k && len < sizeof known)
                     len += (size_t)snprintf(known + len, sizeof known - len, "%s%s", len ? ", " : "", p->name);
             }
+            const char *why = tn_registry_refusal(rt->reg, k, name);
+            if (why) {
+                tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' is unavailable: %s", kname, name, why);
+                return e ? entry_error(ctx, e, TN_ERR_PLUGIN) : TN_ERR_PLUGIN;
+            }
             if (e) {
                 tn_error(ctx, TN_ERR_INVALID, "unknown %s plugin '%s' (known: %s)", kname, name, len ? known : "none found");
                 return entry_error(ctx, e, TN_ERR_INVALID);

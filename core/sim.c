@@ -270,11 +270,11 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
     }
     s->neq = sh.neq;
-    tn_ode ode = { sh.neq, s, sim_rhs, s->mops->jac ? sim_jac : NULL, sh.jac_mu, sh.jac_ml, sh.max_step, sh.nquad };
+    tn_ode ode = { sh.neq, s, sim_rhs, TN_HAS_OP(s->mops, jac) ? sim_jac : NULL, sh.jac_mu, sh.jac_ml, sh.max_step, sh.nquad };
     tn_integ_stats st;
     memset(&st, 0, sizeof st);
     if (csv) {
-        if (!s->mops->series || !s->mops->series_columns) {
+        if (!TN_HAS_OP(s->mops, series) || !TN_HAS_OP(s->mops, series_columns)) {
             tn_error(s->ctx, TN_ERR_UNSUPPORTED, "model %s has no time series", s->model->desc->name);
             return fail(s, res, TN_ERR_UNSUPPORTED);
         }

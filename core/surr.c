@@ -41,7 +41,7 @@ static int check_ops(tn_context *ctx, const tn_plugin_desc *desc)
         return tn_error(ctx, TN_ERR_PLUGIN, "'%s' is not a surrogate plugin",
                         desc && desc->name ? desc->name : "(null)");
     const tn_surrogate_ops *ops = desc->ops;
-    if (!ops || ops->struct_size < sizeof(tn_surrogate_ops) || !ops->fit || !ops->predict ||
+    if (!ops || ops->struct_size < TN_SURROGATE_OPS_MIN_SIZE || !ops->fit || !ops->predict ||
         !ops->save || !ops->load)
         return tn_error(ctx, TN_ERR_PLUGIN,
                         "surrogate plugin '%s' lacks fit, predict, save or load", desc->name);

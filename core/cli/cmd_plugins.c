@@ -116,6 +116,11 @@ int tn_cmd_plugins(int argc, char **argv) {
                     printf("%-10s %-16s %-8s %-44s %s\n", tn_kind_name(k), d->name, d->version ? d->version : "",
                            d->summary ? d->summary : "", file);
             }
+        if (tn_registry_refused_count(reg)) {
+            printf("\nREFUSED (not loaded)\n");
+            for (int i = 0; i < tn_registry_refused_count(reg); i++)
+                printf("  %s\n", tn_registry_refused_at(reg, i, NULL, NULL, NULL));
+        }
         if (tn_registry_count(reg) == 0) {
             fprintf(stderr, "tentacle: no plugins found (use --plugin-path or TENTACLE_PLUGIN_PATH)\n");
             rc = 1;
@@ -129,6 +134,15 @@ int tn_cmd_plugins(int argc, char **argv) {
                 if (strcmp(d->name, cli.rest[j]) == 0) {
                     print_one(d, file);
                     found = 1;
+                }
+            }
+            for (int i = 0; !found && i < tn_registry_refused_count(reg); i++) {
+                const char *name;
+                const char *why = tn_registry_refused_at(reg, i, NULL, &name, NULL);
+                if (name && strcmp(name, cli.rest[j]) == 0) {
+                    fprintf(stderr, "tentacle: plugin '%s' is unavailable: %s\n", name, why);
+                    found = -1;
+                    rc = 2;
                 }
             }
             if (!found) {

@@ -29,34 +29,55 @@ typedef struct tn_ode_shape {
     int jac_mu, jac_ml;  /* the Jacobian's upper and lower bandwidths; -1 if dense */
     double max_step;     /* the largest step the model's numerics call for; 0: none (the
                           * legacy model reproduces a code that capped it at 1 ms) */
-    int nquad;           /* ABI 1.1: the last nquad components are quadratures (integrals the
-                          * outputs come from), for an integrator's own absolute tolerance */
+    int nquad;           /* the last nquad components are quadratures (integrals the outputs
+                          * come from), for an integrator's own absolute tolerance; 0: none */
 } tn_ode_shape;
 
+/* Each op gets the instance's state as self (one design at a time: the core calls setup,
+ * initial, then rhs/jac/observe/series during one integration, then finish). Ops on one
+ * instance are never called from two threads at once; different instances may run at once.
+ * Return codes: 0, or a negative status with tn_error(ctx, ...) where a ctx is given (the
+ * simulation is recorded as failed with that message); rhs and jac may also return TN_RETRY. */
 typedef struct tn_model_ops {
-    size_t struct_size; /* sizeof(tn_model_ops) */
-    const tn_output_desc *outputs; /* n_outputs entries */
-    int n_outputs;
-    /** Prepares for one design: vars holds the model's design variables in the order of its
-     * descriptor's design table. Fills shape. */
+    size_t struct_size; /* sizeof(tn_model_ops) as the plugin was built */
+    /* ---- REQUIRED (2.0): the loader refuses a NULL one, naming it ---- */
+    const tn_output_desc *outputs; /* n_outputs entries, owned by the plugin (static) */
+    int n_outputs;                 /* 1..TN_MAX_OUTPUTS */
+    /** Prepares for one design: vars holds the model's design variables (units of its
+     * descriptor's design table) in that table's order; wave is the waveform to follow, valid
+     * until finish. Fills shape (shape->tobs stays owned by the model, valid until the next
+     * setup). 0 or a negative status with tn_error. */
     int (*setup)(void *self, tn_context *ctx, const double *vars, tn_waveform_ref wave,
                  tn_ode_shape *shape);
-    /** The initial state at shape.t0. */
+    /** Writes the initial state at shape.t0 into y0 (shape.neq values). 0 or a negative
+     * status (no ctx: the core reports the status). */
     int (*initial)(void *self, double *y0);
-    /** dy/dt. 0, TN_RETRY (positive: recoverable, the integrator retries a smaller step) or a
-     * negative status. Hot path: no allocation, no error formatting on success. */
+    /** Writes dy/dt at t [s] into ydot (neq values; y is neq values, read only). 0, TN_RETRY
+     * (positive: recoverable, the integrator retries a smaller step) or a negative status.
+     * Hot path: no allocation, no error formatting on success. */
     int (*rhs)(void *self, double t, const double *y, double *ydot);
-    /** Optional (NULL): the Jacobian df/dy, written by the model into a column-major dense
-     * matrix J with leading dimension ld (ld >= neq); zero it first is the caller's job. */
-    int (*jac)(void *self, double t, const double *y, const double *f, double *J, int ld);
-    /** Called at each observation time with the state. */
+    /** Called at each observation time shape.tobs[k] (k = 0..nobs-1, in order) with the
+     * state y (neq values, read only). 0 or a negative status (stops the simulation). */
     int (*observe)(void *self, int k, double t, const double *y);
-    /** The outputs (n_outputs values) after the last observation. */
+    /** Writes the n_outputs outputs (units of outputs[i].unit) after the last observation.
+     * 0 or a negative status with tn_error (recorded as the simulation's reason). */
     int (*finish)(void *self, tn_context *ctx, double *outputs);
-    /** Optional: the columns of a time-series row (ends with NULL) and a row at (t, y). */
+    /* ---- OPTIONAL (2.0): NULL if absent; the core reads them through TN_HAS_OP ---- */
+    /** The Jacobian df/dy at (t, y) with f = rhs(t, y), written into the column-major dense
+     * matrix J (neq x neq, leading dimension ld >= neq), which the caller has zeroed; within
+     * the band (shape.jac_mu, jac_ml) if banded. 0, TN_RETRY or a negative status. */
+    int (*jac)(void *self, double t, const double *y, const double *f, double *J, int ld);
+    /** The columns of a time-series row, ended by NULL (at most 64), owned by the plugin.
+     * Given together with series, or neither (the loader refuses one without the other). */
     const char *const *series_columns;
+    /** Writes one time-series row at (t, y): one value per series_columns entry. 0 or a
+     * negative status. */
     int (*series)(void *self, double t, const double *y, double *row);
+    /* ---- appended after 2.0: read only through TN_HAS_OP ---- */
 } tn_model_ops;
+
+/* The smallest model ops table the core accepts: the 2.0 layout, frozen. */
+#define TN_MODEL_OPS_MIN_SIZE TN_SIZE_THROUGH(tn_model_ops, series)
 
 #ifdef __cplusplus
 }

@@ -34,12 +34,19 @@ typedef struct tn_opt_result {
 } tn_opt_result;
 
 typedef struct tn_optimizer_ops {
-    size_t struct_size; /* sizeof(tn_optimizer_ops) */
-    /** Minimises the problem; draws random numbers from rng only. Fills res (allocated with
-     * malloc, freed by tn_opt_result_free). */
+    size_t struct_size; /* sizeof(tn_optimizer_ops) as the plugin was built */
+    /* ---- REQUIRED (2.0): the loader refuses a NULL one, naming it ---- */
+    /** Minimises the problem p (owned by the caller) by calling p->eval on batches; draws
+     * random numbers from rng only. Fills res (arrays allocated with malloc, owned by the
+     * caller, freed by tn_opt_result_free). 0, a negative status p->eval returned, or a
+     * negative status with tn_error. Called from one thread (p->eval may use several). */
     int (*minimize)(void *self, tn_context *ctx, const tn_problem *p, gsl_rng *rng,
                     tn_opt_result *res);
+    /* ---- OPTIONAL: none in 2.0; ops appended later are read only through TN_HAS_OP ---- */
 } tn_optimizer_ops;
+
+/* The smallest optimizer ops table the core accepts: the 2.0 layout, frozen. */
+#define TN_OPTIMIZER_OPS_MIN_SIZE TN_SIZE_THROUGH(tn_optimizer_ops, minimize)
 
 /** Frees the arrays of a result and zeroes it. */
 TN_API void tn_opt_result_free(tn_opt_result *res);

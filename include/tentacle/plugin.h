@@ -3,11 +3,27 @@
  * A plugin is a shared object whose only exported symbol is TN_PLUGIN_ENTRY_NAME, a function
  * returning a NULL-terminated array of const descriptors (one, or a family such as the CVODE
  * methods). Each descriptor starts with the ABI version and its own size; its ops table starts
- * with its own size too. Structs only ever grow at the end: a loader reads the fields its size
- * covers and refuses one smaller than the fields it must read.
+ * with its own size too.
  *
- *     static const tn_plugin_desc my_desc = { TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_WAVEFORM, ... };
- *     TN_PLUGIN_DEFINE(&my_desc)
+ * Versions. A plugin built for another major is refused; one built for a newer minor than the
+ * core's is refused (it may need what this core lacks). Structs only ever grow at the end
+ * within a major: a minor may append members, never move or remove one. The smallest
+ * descriptor and ops table the core accepts are frozen at the 2.0 layout (TN_*_OPS_MIN_SIZE),
+ * so a plugin built for 2.0 keeps loading when later minors append ops; a plugin built with a
+ * larger struct than the core knows loads too, and the core ignores what it does not know.
+ *
+ * Required and optional ops. Each kind header splits its ops table into a REQUIRED section
+ * (the loader refuses a plugin whose required op is NULL, naming the op) and an OPTIONAL one
+ * (NULL if the plugin lacks it). The core reads an optional op, and any op appended after 2.0,
+ * only through TN_HAS_OP, which checks both that the table's size covers it and that it is
+ * not NULL (as SQLite reads iVersion before a newer member of its vfs).
+ *
+ * Threads. The core gives each thread its own instance (state) and context: an op may be
+ * called on different instances from several threads at once, never on one instance from two
+ * threads at once, unless its header says so. Ops must not keep static mutable data.
+ *
+ *     static const tn_plugin_desc my_desc = { TN_PLUGIN_DESC_HEAD, TN_KIND_WAVEFORM, ... };
+ *     TN_PLUGIN_DEFINE(&my_desc);
  */
 #ifndef TENTACLE_PLUGIN_H
 #define TENTACLE_PLUGIN_H
@@ -24,8 +40,19 @@
 extern "C" {
 #endif
 
-#define TN_ABI_MAJOR 1
-#define TN_ABI_MINOR 1 /* 1: tn_ode_shape.nquad, tn_ode.nquad */
+#define TN_ABI_MAJOR 2
+#define TN_ABI_MINOR 0 /* 2.0: required/optional ops, frozen minimum sizes, tn_rng */
+
+/** Nonzero if the ops table ops (a pointer to a kind's ops struct, starting with struct_size)
+ * covers the member field and that member is not NULL. The only way the core reads an optional
+ * op or one appended after 2.0. */
+#define TN_HAS_OP(ops, field)                                                                \
+    ((ops)->struct_size >= (size_t)((const char *)&(ops)->field - (const char *)(ops)) +    \
+                               sizeof((ops)->field) &&                                       \
+     (ops)->field != NULL)
+
+/** The size of a struct up to and including its member field (the frozen 2.0 sizes). */
+#define TN_SIZE_THROUGH(type, field) (offsetof(type, field) + sizeof(((type *)0)->field))
 
 typedef enum tn_kind {
     TN_KIND_MODEL = 1,
@@ -52,15 +79,16 @@ typedef struct tn_plugin_desc {
     uint32_t abi_major;
     uint32_t abi_minor;
     uint32_t struct_size;        /* sizeof(tn_plugin_desc) as the plugin was built */
-    /* --- version 1.0 --- */
+    /* --- version 2.0 --- required: kind, name, ops; the rest may be NULL or 0 --- */
     uint32_t kind;               /* a tn_kind */
-    const char *name;            /* unique among loaded plugins */
+    const char *name;            /* unique among the loaded plugins of its kind */
     const char *version;         /* the plugin's own version, "1.0.0" */
     const char *summary;         /* one line */
-    const tn_option *options;    /* NULL or a TN_OPT_END-terminated table */
+    const tn_option *options;    /* NULL or a TN_OPT_END-terminated table, checked at load:
+                                  * unique names, every default parses and lies in range */
     size_t state_size;           /* private state: allocated, zeroed and freed by the core */
     /** Called after the options are applied; may check them together and allocate. 0, or a
-     * negative status with tn_error. NULL if nothing to do. */
+     * negative status with tn_error. NULL if nothing to do. Once per instance, one thread. */
     int (*init)(void *state, tn_context *ctx);
     /** Releases what init allocated (not the state itself). NULL if nothing to do. */
     void (*fini)(void *state);
@@ -68,23 +96,32 @@ typedef struct tn_plugin_desc {
     const tn_design_var *design; /* NULL or a table ended by a NULL name */
 } tn_plugin_desc;
 
-/* The first fields of every descriptor. */
-#define TN_PLUGIN_DESC_HEAD \
-    .abi_major = TN_ABI_MAJOR, .abi_minor = TN_ABI_MINOR, .struct_size = sizeof(tn_plugin_desc)
+/* The first fields of every descriptor, positional so that C++ before C++20 accepts it; the
+ * kind comes next: { TN_PLUGIN_DESC_HEAD, TN_KIND_MODEL, "name", ... }. In C the rest may be
+ * designated: { TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_MODEL, ... }. */
+#define TN_PLUGIN_DESC_HEAD TN_ABI_MAJOR, TN_ABI_MINOR, (uint32_t)sizeof(tn_plugin_desc)
 
-/* The smallest descriptor the loader accepts: every field of ABI 1.0. */
-#define TN_PLUGIN_DESC_MIN_SIZE (offsetof(tn_plugin_desc, design) + sizeof(void *))
+/* The smallest descriptor the loader accepts: every field of ABI 2.0 (frozen). */
+#define TN_PLUGIN_DESC_MIN_SIZE TN_SIZE_THROUGH(tn_plugin_desc, design)
 
 #define TN_PLUGIN_ENTRY_NAME "tn_plugin_entry"
 typedef const tn_plugin_desc *const *(*tn_plugin_entry_fn)(void);
 
-/* Defines the entry function of a plugin with one or more descriptors. */
-#define TN_PLUGIN_DEFINE(...)                                                   \
-    TN_PLUGIN_EXPORT const tn_plugin_desc *const *tn_plugin_entry(void);        \
-    TN_PLUGIN_EXPORT const tn_plugin_desc *const *tn_plugin_entry(void) {       \
-        static const tn_plugin_desc *const list[] = { __VA_ARGS__, NULL };      \
-        return list;                                                            \
-    }
+#ifdef __cplusplus
+#define TN_EXTERN_C extern "C"
+#else
+#define TN_EXTERN_C
+#endif
+
+/* Defines the entry function of a plugin with one or more descriptors (with C linkage in C++
+ * too). It ends with a declaration, so a trailing `;` is allowed and warns under no flag. */
+#define TN_PLUGIN_DEFINE(...)                                                              \
+    TN_EXTERN_C TN_PLUGIN_EXPORT const tn_plugin_desc *const *tn_plugin_entry(void);       \
+    TN_EXTERN_C TN_PLUGIN_EXPORT const tn_plugin_desc *const *tn_plugin_entry(void) {      \
+        static const tn_plugin_desc *const list[] = { __VA_ARGS__, NULL };                 \
+        return list;                                                                       \
+    }                                                                                      \
+    TN_EXTERN_C const tn_plugin_desc *const *tn_plugin_entry(void)
 
 /** The name of a kind ("model", ...), or NULL for an unknown kind. */
 TN_API const char *tn_kind_name(int kind);
@@ -92,8 +129,14 @@ TN_API const char *tn_kind_name(int kind);
 /** The kind with this name, or 0. */
 TN_API int tn_kind_from_name(const char *name);
 
-/** The smallest size of a kind's ops table that the core accepts, or 0 for an unknown kind. */
+/** The smallest size of a kind's ops table that the core accepts (its frozen 2.0 layout,
+ * TN_*_OPS_MIN_SIZE), or 0 for an unknown kind. */
 TN_API size_t tn_kind_ops_min_size(int kind);
+
+/** Checks a descriptor's ops table against its kind's contract: the size covers the 2.0
+ * layout and no required op is NULL. 0, or TN_ERR_PLUGIN with a message naming the op
+ * ("has no required op 'rhs'"); the caller adds the file. */
+TN_API int tn_kind_check_ops(tn_context *ctx, const tn_plugin_desc *desc);
 
 #ifdef __cplusplus
 }

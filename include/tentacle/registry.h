@@ -17,9 +17,12 @@ TN_API tn_registry *tn_registry_new(void);
 TN_API void tn_registry_free(tn_registry *reg);
 
 /** Loads one shared object. Refuses, naming the file and the reason, and closing the handle:
- * no entry symbol, another ABI major, a newer minor, a descriptor or ops table smaller than
- * the core must read, an unknown kind, a missing name or ops, a name already loaded for the
- * kind. Returns TN_ERR_PLUGIN on refusal. */
+ * no entry symbol (saying so when a C++-mangled one is there), another ABI major, a newer
+ * minor, a descriptor or ops table smaller than the 2.0 layout, an unknown kind, a missing
+ * name or ops, a NULL required op (named), a faulty option table (a default that does not
+ * parse or lies out of range, a name declared twice, a field outside the state), a name
+ * already loaded for the kind. Returns TN_ERR_PLUGIN on refusal and remembers it
+ * (tn_registry_refused_at). */
 TN_API int tn_registry_load(tn_registry *reg, tn_context *ctx, const char *path);
 
 /** Loads every "*.so" of a folder, in name order. A refused file is logged as a warning and
@@ -44,6 +47,18 @@ TN_API const tn_plugin_desc *tn_registry_find(const tn_registry *reg, int kind, 
 
 /** The plugin of any kind with this name (the first), or NULL. */
 TN_API const tn_plugin_desc *tn_registry_find_any(const tn_registry *reg, const char *name);
+
+/** The number of refusals remembered (each file or descriptor refused by load or scan). */
+TN_API int tn_registry_refused_count(const tn_registry *reg);
+
+/** The i-th refusal's message ("FILE: refused: reason"); kind, name and file (each may be
+ * NULL) receive the refused plugin's kind and name (0 and NULL if the file was refused before
+ * a descriptor could be read) and the file. Valid until the registry is freed. */
+TN_API const char *tn_registry_refused_at(const tn_registry *reg, int i, int *kind,
+                                          const char **name, const char **file);
+
+/** The message of the refusal of a plugin of this kind and name, or NULL if none was refused. */
+TN_API const char *tn_registry_refusal(const tn_registry *reg, int kind, const char *name);
 
 /** Registers a descriptor linked into the program (tests, built-ins); same checks as load. */
 TN_API int tn_registry_add(tn_registry *reg, tn_context *ctx, const tn_plugin_desc *desc,

@@ -25,21 +25,31 @@ typedef struct tn_fit_report {
     double log_likelihood;     /* NaN where it does not apply */
 } tn_fit_report;
 
+/* fit, save and load are called from one thread; predict reads self only and may be called
+ * from several threads at once on one fitted instance. Returns: 0 or a negative status with
+ * tn_error (predict: TN_ERR_UNSUPPORTED for a var or grad it cannot give). */
 typedef struct tn_surrogate_ops {
-    size_t struct_size; /* sizeof(tn_surrogate_ops) */
-    /** Fits n samples: x is n x din, y is n x dout, both row-major and scaled. rng is seeded
-     * by the core (for splits and initial weights). */
+    size_t struct_size; /* sizeof(tn_surrogate_ops) as the plugin was built */
+    /* ---- REQUIRED (2.0): the loader refuses a NULL one, naming it ---- */
+    /** Fits n samples: x is n x din, y is n x dout, both row-major, scaled and owned by the
+     * caller. rng is seeded by the core (for splits and initial weights). Fills report, whose
+     * arrays stay owned by the plugin until the next fit. */
     int (*fit)(void *self, tn_context *ctx, int n, int din, int dout, const double *x,
                const double *y, gsl_rng *rng, tn_fit_report *report);
-    /** Predicts n points: mean n x dout; var (n x dout) and grad (n x dout x din) may be NULL,
-     * and a plugin that cannot give them returns TN_ERR_UNSUPPORTED when asked. */
+    /** Predicts n points x (n x din, scaled): mean n x dout; var (n x dout) and grad
+     * (n x dout x din, d mean / d x in scaled units) may be NULL. Buffers owned by the caller. */
     int (*predict)(const void *self, tn_context *ctx, int n, const double *x, double *mean,
                    double *var, double *grad);
-    /** Writes the fitted model to f (the core writes the header and scaling around it). */
+    /** Writes the fitted model to f (the core writes the header and scaling around it and
+     * owns f); load must read it back to bit-identical predictions. */
     int (*save)(const void *self, tn_context *ctx, FILE *f);
-    /** Reads what save wrote. */
+    /** Reads what save wrote, from f (owned by the core), into a fresh instance. */
     int (*load)(void *self, tn_context *ctx, FILE *f);
+    /* ---- OPTIONAL: none in 2.0; ops appended later are read only through TN_HAS_OP ---- */
 } tn_surrogate_ops;
+
+/* The smallest surrogate ops table the core accepts: the 2.0 layout, frozen. */
+#define TN_SURROGATE_OPS_MIN_SIZE TN_SIZE_THROUGH(tn_surrogate_ops, load)
 
 /* Helpers for a plugin's save and load: tagged values in a whitespace-separated text stream,
  * doubles as C99 hex floats so that they read back to the same bits. */

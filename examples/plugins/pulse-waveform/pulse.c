@@ -111,4 +111,4 @@ static const tn_plugin_desc pulse_desc = {
     .design = pulse_design,
 };
 
-TN_PLUGIN_DEFINE(&pulse_desc)
+TN_PLUGIN_DEFINE(&pulse_desc);

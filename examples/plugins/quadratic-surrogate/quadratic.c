@@ -249,4 +249,4 @@ static const tn_plugin_desc quad_desc = {
     .design = NULL,
 };
 
-TN_PLUGIN_DEFINE(&quad_desc)
+TN_PLUGIN_DEFINE(&quad_desc);

@@ -157,7 +157,7 @@ int tn_sun_march(void *self, const tn_sun_stepper *sp, tn_context *ctx, const ch
     return 0;
 }
 
-TN_PLUGIN_DEFINE(&tn_cvode_bdf_desc, &tn_cvode_adams_desc, &tn_arkode_erk_desc, &tn_arkode_dirk_desc)
+TN_PLUGIN_DEFINE(&tn_cvode_bdf_desc, &tn_cvode_adams_desc, &tn_arkode_erk_desc, &tn_arkode_dirk_desc);
 
 N_Vector tn_sun_abstol(const tn_ode *ode, N_Vector like, double atol, double atol_q) {
     if (!(atol_q > 0) || ode->nquad <= 0) return NULL;

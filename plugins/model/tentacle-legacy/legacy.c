@@ -204,4 +204,4 @@ static const tn_plugin_desc legacy_desc = {
     .design = legacy_design,
 };
 
-TN_PLUGIN_DEFINE(&legacy_desc)
+TN_PLUGIN_DEFINE(&legacy_desc);

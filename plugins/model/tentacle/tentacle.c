@@ -209,4 +209,4 @@ static const tn_plugin_desc model_desc = {
     .design = model_design,
 };
 
-TN_PLUGIN_DEFINE(&model_desc)
+TN_PLUGIN_DEFINE(&model_desc);

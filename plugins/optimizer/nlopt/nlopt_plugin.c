@@ -268,4 +268,4 @@ static const tn_plugin_desc nlo_desc = {
     .ops = &nlo_ops,
 };
 
-TN_PLUGIN_DEFINE(&nlo_desc)
+TN_PLUGIN_DEFINE(&nlo_desc);

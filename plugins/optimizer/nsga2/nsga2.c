@@ -197,4 +197,4 @@ static const tn_plugin_desc nsga2_desc = {
     .ops = &nsga2_ops,
 };
 
-TN_PLUGIN_DEFINE(&nsga2_desc)
+TN_PLUGIN_DEFINE(&nsga2_desc);

@@ -122,4 +122,4 @@ static const tn_plugin_desc random_desc = {
     .options = count_options, .state_size = sizeof(count_state), .ops = &random_ops, .design = no_design,
 };
 
-TN_PLUGIN_DEFINE(&factorial_desc, &lhs_desc, &sobol_desc, &random_desc)
+TN_PLUGIN_DEFINE(&factorial_desc, &lhs_desc, &sobol_desc, &random_desc);

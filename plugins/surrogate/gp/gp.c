@@ -467,4 +467,4 @@ static const tn_plugin_desc gp_desc = {
     .ops = &gp_ops,
 };
 
-TN_PLUGIN_DEFINE(&gp_desc)
+TN_PLUGIN_DEFINE(&gp_desc);

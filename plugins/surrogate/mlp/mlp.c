@@ -367,4 +367,4 @@ static const tn_plugin_desc mlp_desc = {
     .ops = &mlp_ops,
 };
 
-TN_PLUGIN_DEFINE(&mlp_desc)
+TN_PLUGIN_DEFINE(&mlp_desc);

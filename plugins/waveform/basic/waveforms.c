@@ -230,4 +230,4 @@ DESC(fourier_desc, "fourier", "A (a0 + sum a_k cos kx + b_k sin kx) from coeffic
 DESC(ramp_desc, "ramp", "smooth asymmetric ramp: rises over duty of the period, falls over the rest",
      NULL, ramp_ops, ramp_design)
 
-TN_PLUGIN_DEFINE(&saw_desc, &sine_desc, &tri_desc, &square_desc, &fourier_desc, &ramp_desc)
+TN_PLUGIN_DEFINE(&saw_desc, &sine_desc, &tri_desc, &square_desc, &fourier_desc, &ramp_desc);
