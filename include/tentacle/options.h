@@ -66,7 +66,7 @@ typedef struct tn_option {
     { name, help, TN_OPT_ENUM, offsetof(S, F), def, 0, 0, choices, 0, 0, NULL }
 #define TN_OPT_DLIST_(S, F, name, def, lo, hi, minlen, maxlen, unit, help) \
     { name, help, TN_OPT_DLIST, offsetof(S, F), def, lo, hi, NULL, minlen, maxlen, unit }
-#define TN_OPT_END { NULL, NULL, 0, 0, NULL, 0, 0, NULL, 0, 0, NULL }
+#define TN_OPT_END { NULL, NULL, (tn_opt_type)0, 0, NULL, 0, 0, NULL, 0, 0, NULL }
 
 /** The option of a table with this name, or NULL. */
 TN_API const tn_option *tn_option_find(const tn_option *table, const char *name);

@@ -16,3 +16,17 @@ elseif(TN_SDK_SH AND TN_SDK_PKG_CONFIG)
 else()
   message(STATUS "tentacle: sdk_examples test skipped (needs sh and pkg-config)")
 endif()
+
+# A C++ plugin out of the tree (check_cxx.sh, tests/sdk/cxx): C++ is enabled only in that
+# project, never in the tree's own build.
+find_program(TN_SDK_CXX NAMES c++ g++ clang++)
+if(TN_ASAN OR TN_UBSAN)
+  message(STATUS "tentacle: sdk_cxx test skipped in a sanitizer build")
+elseif(TN_SDK_SH AND TN_SDK_CXX)
+  add_test(NAME sdk_cxx
+    COMMAND ${TN_SDK_SH} ${CMAKE_CURRENT_SOURCE_DIR}/check_cxx.sh ${CMAKE_COMMAND}
+            ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work ${TN_SDK_CXX})
+  set_tests_properties(sdk_cxx PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "tentacle: sdk_cxx test skipped (needs sh and a C++ compiler)")
+endif()
