@@ -124,15 +124,12 @@ static uint64_t mix64(uint64_t z) {
     return z ^ (z >> 31);
 }
 
-gsl_rng *tn_rng_new(const tn_context *ctx, const char *stream, uint64_t index) {
-    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!r) return NULL;
+tn_rng *tn_rng_new(const tn_context *ctx, const char *stream, uint64_t index) {
     uint64_t h = tn_hash_bytes(TN_HASH_INIT, &ctx->seed, sizeof ctx->seed);
     h = tn_hash_bytes(h, stream, strlen(stream));
     h = tn_hash_bytes(h, &index, sizeof index);
     uint64_t s = mix64(h);
-    gsl_rng_set(r, (unsigned long)(s ? s : 1));
-    return r;
+    return tn_rng_new_seeded((unsigned long)(s ? s : 1));
 }
 
 double tn_now(void) {

@@ -19,12 +19,12 @@ int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n) {
                         in->desc->name, count, sp->dim);
     }
     double *u = malloc((size_t)count * (size_t)sp->dim * sizeof *u);
-    gsl_rng *rng = tn_rng_new(ctx, "sampler", 0);
+    tn_rng *rng = tn_rng_new(ctx, "sampler", 0);
     if (!u || !rng) rc = tn_error(ctx, TN_ERR_NOMEM, "out of memory for %ld points", count);
     if (!rc) rc = ops->sample(in->state, ctx, sp->dim, count, rng, u);
     if (!rc)
         for (long i = 0; i < count; i++) tn_space_from_unit(sp, u + i * sp->dim, u + i * sp->dim);
-    gsl_rng_free(rng);
+    tn_rng_free(rng);
     tn_instance_free(in);
     if (rc) {
         free(u);

@@ -99,9 +99,9 @@ static int training_set(study *S, int k, double **x, double **y, int *n) {
 }
 
 static uint64_t stream_seed(tn_context *ctx, const char *name, int k) {
-    gsl_rng *r = tn_rng_new(ctx, name, (uint64_t)k);
-    uint64_t s = ((uint64_t)gsl_rng_get(r) << 32) ^ gsl_rng_get(r);
-    gsl_rng_free(r);
+    tn_rng *r = tn_rng_new(ctx, name, (uint64_t)k);
+    uint64_t s = ((uint64_t)tn_rng_get(r) << 32) ^ tn_rng_get(r);
+    tn_rng_free(r);
     return s;
 }
 
@@ -130,10 +130,10 @@ static int fit_and_optimise(study *S, int k, hist_row *h) {
     int has_grad = tn_surr_predict(S->surr, S->ctx, 1, S->sp->lo, f, NULL, g) == 0;
     tn_error_clear(S->ctx);
     tn_problem p = { S->sp->dim, S->nobj, S->sp->lo, S->sp->hi, tn_study_objectives, S, has_grad, ref };
-    gsl_rng *rng = tn_rng_new(S->ctx, "optimizer", (uint64_t)k);
+    tn_rng *rng = tn_rng_new(S->ctx, "optimizer", (uint64_t)k);
     tn_opt_result_free(&S->front);
     rc = ((const tn_optimizer_ops *)opt->ops)->minimize(opt->state, S->ctx, &p, rng, &S->front);
-    gsl_rng_free(rng);
+    tn_rng_free(rng);
     tn_instance_free(opt);
     if (rc) return tn_error_prefix(S->ctx, "iteration %d: optimising on the surrogate", k);
     h->iteration = k;
@@ -181,9 +181,9 @@ static int run_loop(study *S, int resume) {
         tn_eval_stats es = { 0, 0, 0, 0, 0 };
         if (!stop) {
             batch = malloc((size_t)ao->batch * S->sp->dim * sizeof *batch);
-            gsl_rng *rng = tn_rng_new(S->ctx, "perturb", (uint64_t)k);
+            tn_rng *rng = tn_rng_new(S->ctx, "perturb", (uint64_t)k);
             rc = tn_study_select(S->sp, S->front.n, S->front.x, S->front.f, S->nobj, ao->batch, ao->sigma.v, rng, batch);
-            gsl_rng_free(rng);
+            tn_rng_free(rng);
             if (rc) rc = tn_error(S->ctx, rc, "iteration %d: choosing the batch from a front of %d points", k, S->front.n);
             if (!rc) rc = tn_evaluate(S->ev, S->ctx, S->st, ao->batch, batch, k, NULL, NULL, &es);
             free(batch);

@@ -47,11 +47,11 @@ static int polish(study *S, int j, double *x) {
     int has_grad = tn_surr_predict(S->surr, S->ctx, 1, S->sp->lo, f, NULL, g) == 0;
     tn_error_clear(S->ctx);
     tn_problem p = { S->sp->dim, S->nobj, S->sp->lo, S->sp->hi, tn_study_objectives, S, has_grad, ref };
-    gsl_rng *rng = tn_rng_new(S->ctx, "polish", (uint64_t)j);
+    tn_rng *rng = tn_rng_new(S->ctx, "polish", (uint64_t)j);
     tn_opt_result r;
     memset(&r, 0, sizeof r);
     rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, S->ctx, &p, rng, &r);
-    gsl_rng_free(rng);
+    tn_rng_free(rng);
     tn_instance_free(in);
     if (!rc && r.n < 1) rc = tn_error(S->ctx, TN_ERR_SOLVER, "nlopt returned no point");
     if (!rc) memcpy(x, r.x, (size_t)S->sp->dim * sizeof(double));

@@ -2,13 +2,12 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include <gsl/gsl_randist.h>
 
 #include <tentacle/pareto.h>
 #include <tentacle/study.h>
 
 int tn_study_select(const tn_space *s, int nf, const double *x, const double *f, int m, int batch,
-                    const double *sigma, gsl_rng *rng, double *out) {
+                    const double *sigma, tn_rng *rng, double *out) {
     if (nf <= 0 || batch <= 0) return TN_ERR_INVALID;
     int *idx = malloc((size_t)nf * sizeof *idx);
     if (!idx) return TN_ERR_NOMEM;
@@ -20,7 +19,7 @@ int tn_study_select(const tn_space *s, int nf, const double *x, const double *f,
     for (int b = 0; b < batch; b++) {
         const double *src = x + (size_t)idx[b % k] * s->dim;
         for (int i = 0; i < s->dim; i++) {
-            double v = src[i] + (sigma[i] > 0 ? gsl_ran_gaussian(rng, sigma[i]) : 0.0);
+            double v = src[i] + (sigma[i] > 0 ? tn_rng_gaussian(rng, sigma[i]) : 0.0);
             out[(size_t)b * s->dim + i] = v < s->lo[i] ? s->lo[i] : (v > s->hi[i] ? s->hi[i] : v);
         }
     }

@@ -196,15 +196,11 @@ int tn_surr_output_index(const tn_surr *s, const char *name)
 /* --- fit and predict --- */
 
 /* Folds the fit seed into the generator's seed: the fit depends only on seed. */
-static gsl_rng *fit_rng(uint64_t seed)
+static tn_rng *fit_rng(uint64_t seed)
 {
-    gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!r)
-        return NULL;
     uint64_t h = tn_hash_bytes(TN_HASH_INIT, "surrogate", 9);
     h = tn_hash_bytes(h, &seed, sizeof seed);
-    gsl_rng_set(r, (unsigned long)((h ^ (h >> 32)) & 0xffffffffUL));
-    return r;
+    return tn_rng_new_seeded((unsigned long)((h ^ (h >> 32)) & 0xffffffffUL));
 }
 
 int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const double *y, int nout,
@@ -250,12 +246,12 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
     }
     double *u = malloc(sizeof(double) * (size_t)n * (size_t)dim);
     double *ys = malloc(sizeof(double) * (size_t)n * (size_t)nout);
-    gsl_rng *rng = fit_rng(seed);
+    tn_rng *rng = fit_rng(seed);
     if (!u || !ys || !rng) {
         free(u);
         free(ys);
         if (rng)
-            gsl_rng_free(rng);
+            tn_rng_free(rng);
         clear_outputs(s);
         return tn_error(ctx, TN_ERR_NOMEM, "surrogate: no memory for %d samples", n);
     }
@@ -269,7 +265,7 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
     rep.final_val_loss = NAN;
     rep.log_likelihood = NAN;
     rc = s->ops->fit(s->inst->state, ctx, n, dim, nout, u, ys, rng, &rep);
-    gsl_rng_free(rng);
+    tn_rng_free(rng);
     free(u);
     free(ys);
     if (rc) {

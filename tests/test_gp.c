@@ -44,11 +44,11 @@ static void target(const tn_space *s, const double *x, double *y)
     y[1] = 100 * exp(-u[0]) - 20 * u[1] * u[2];
 }
 
-static void sample(const tn_space *s, gsl_rng *r, int n, double *x, double *y)
+static void sample(const tn_space *s, tn_rng *r, int n, double *x, double *y)
 {
     for (int i = 0; i < n; i++) {
         for (int d = 0; d < 3; d++)
-            x[i * 3 + d] = s->lo[d] + (s->hi[d] - s->lo[d]) * gsl_rng_uniform(r);
+            x[i * 3 + d] = s->lo[d] + (s->hi[d] - s->lo[d]) * tn_rng_uniform(r);
         target(s, x + i * 3, y + i * 2);
     }
 }
@@ -60,13 +60,13 @@ START_TEST(loglik_gradient_matches_finite_differences)
     const int kernel = _i; /* GP_SQEXP, GP_MATERN52 */
     enum { N = 25, D = 3 };
     double x[N * D], y[N];
-    gsl_rng *r = tn_rng_new(ctx, "lik", (uint64_t)kernel);
+    tn_rng *r = tn_rng_new(ctx, "lik", (uint64_t)kernel);
     for (int i = 0; i < N; i++) {
         for (int d = 0; d < D; d++)
-            x[i * D + d] = gsl_rng_uniform(r);
-        y[i] = sin(4 * x[i * D]) + x[i * D + 1] - 0.5 * x[i * D + 2] + 0.1 * gsl_rng_uniform(r);
+            x[i * D + d] = tn_rng_uniform(r);
+        y[i] = sin(4 * x[i * D]) + x[i * D + 1] - 0.5 * x[i * D + 2] + 0.1 * tn_rng_uniform(r);
     }
-    gsl_rng_free(r);
+    tn_rng_free(r);
     gp_ws ws;
     ck_assert_int_eq(gp_ws_alloc(&ws, N), 0);
     const double theta[D + 2] = { log(0.4), log(0.9), log(1.7), log(1.3), log(0.02) };
@@ -101,9 +101,9 @@ static tn_surr *fit(const char *const *kv, int n, uint64_t seed, double *x, doub
     tn_space s = space3();
     tn_surr *sur = NULL;
     ck_assert_msg(tn_surr_new_desc(ctx, desc, kv, &s, &sur) == 0, "%s", tn_errmsg(ctx));
-    gsl_rng *r = tn_rng_new(ctx, "data", seed);
+    tn_rng *r = tn_rng_new(ctx, "data", seed);
     sample(&s, r, n, x, y);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     ck_assert_msg(tn_surr_fit(sur, ctx, n, x, y, 2, outnames, seed, rep) == 0, "%s",
                   tn_errmsg(ctx));
     return sur;
@@ -197,9 +197,9 @@ START_TEST(save_load_bit_exact_and_subset)
     tn_space s = space3();
     double xt[T * 3], yt[T * 2], m1[T * 2], m2[T * 2], v1[T * 2], v2[T * 2], g1[T * 6],
         g2[T * 6];
-    gsl_rng *r = tn_rng_new(ctx, "points", 4);
+    tn_rng *r = tn_rng_new(ctx, "points", 4);
     sample(&s, r, T, xt, yt);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     ck_assert_int_eq(tn_surr_predict(sur, ctx, T, xt, m1, v1, g1), 0);
     ck_assert_int_eq(tn_surr_predict(back, ctx, T, xt, m2, v2, g2), 0);
     ck_assert(memcmp(m1, m2, sizeof m1) == 0);

@@ -45,11 +45,11 @@ static void target(const tn_space *s, const double *x, double *y)
     y[1] = 2 * v[0] - v[3];
 }
 
-static void sample(const tn_space *s, gsl_rng *r, int n, double *x, double *y)
+static void sample(const tn_space *s, tn_rng *r, int n, double *x, double *y)
 {
     for (int i = 0; i < n; i++) {
         for (int d = 0; d < 4; d++)
-            x[i * 4 + d] = s->lo[d] + (s->hi[d] - s->lo[d]) * gsl_rng_uniform(r);
+            x[i * 4 + d] = s->lo[d] + (s->hi[d] - s->lo[d]) * tn_rng_uniform(r);
         target(s, x + i * 4, y + i * 2);
     }
 }
@@ -64,10 +64,10 @@ static tn_surr *fit_small(const char *activation, int epochs)
     const char *kv[] = { "activation", activation, "max_epochs", ep, "hidden", "16 12", NULL };
     tn_surr *sur = NULL;
     ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
-    gsl_rng *r = tn_rng_new(ctx, "data", 0);
+    tn_rng *r = tn_rng_new(ctx, "data", 0);
     double x[200 * 4], y[200 * 2];
     sample(&s, r, 200, x, y);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     tn_fit_report rep;
     int rc = tn_surr_fit(sur, ctx, 200, x, y, 2, outnames, 3, &rep);
     ck_assert_msg(rc == 0, "fit: %s", tn_errmsg(ctx));
@@ -82,12 +82,12 @@ START_TEST(gradient_matches_finite_differences)
     const char *act = acts[_i];
     tn_surr *sur = fit_small(act, 30);
     tn_space s = space4();
-    gsl_rng *r = tn_rng_new(ctx, "points", 1);
+    tn_rng *r = tn_rng_new(ctx, "points", 1);
     double worst = 0;
     for (int p = 0; p < 20; p++) {
         double x[4], mean[2], grad[8];
         for (int d = 0; d < 4; d++)
-            x[d] = s.lo[d] + (s.hi[d] - s.lo[d]) * (0.05 + 0.9 * gsl_rng_uniform(r));
+            x[d] = s.lo[d] + (s.hi[d] - s.lo[d]) * (0.05 + 0.9 * tn_rng_uniform(r));
         ck_assert_int_eq(tn_surr_predict(sur, ctx, 1, x, mean, NULL, grad), 0);
         for (int d = 0; d < 4; d++) {
             double h = 1e-6 * (s.hi[d] - s.lo[d]);
@@ -106,7 +106,7 @@ START_TEST(gradient_matches_finite_differences)
             }
         }
     }
-    gsl_rng_free(r);
+    tn_rng_free(r);
     ck_assert_msg(worst < 1e-5, "%s: worst relative gradient error %g", act, worst);
     tn_surr_free(sur);
 }
@@ -127,9 +127,9 @@ START_TEST(same_seed_same_fit)
     tn_surr *a = fit_small("tanh", 10), *b = fit_small("tanh", 10);
     tn_space s = space4();
     double x[50 * 4], y[50 * 2], ma[100], mb[100];
-    gsl_rng *r = tn_rng_new(ctx, "points", 2);
+    tn_rng *r = tn_rng_new(ctx, "points", 2);
     sample(&s, r, 50, x, y);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     ck_assert_int_eq(tn_surr_predict(a, ctx, 50, x, ma, NULL, NULL), 0);
     ck_assert_int_eq(tn_surr_predict(b, ctx, 50, x, mb, NULL, NULL), 0);
     ck_assert(memcmp(ma, mb, sizeof ma) == 0);
@@ -150,10 +150,10 @@ START_TEST(learns_smooth_function)
     double *x = malloc(sizeof(double) * N * 4), *y = malloc(sizeof(double) * N * 2);
     double *xt = malloc(sizeof(double) * T * 4), *yt = malloc(sizeof(double) * T * 2);
     double *pt = malloc(sizeof(double) * T * 2);
-    gsl_rng *r = tn_rng_new(ctx, "data", 10);
+    tn_rng *r = tn_rng_new(ctx, "data", 10);
     sample(&s, r, N, x, y);
     sample(&s, r, T, xt, yt);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     tn_fit_report rep;
     double t0 = tn_now();
     ck_assert_msg(tn_surr_fit(sur, ctx, N, x, y, 2, outnames, 1, &rep) == 0, "%s",
@@ -196,9 +196,9 @@ START_TEST(save_load_bit_exact)
     ck_assert_str_eq(tn_surr_outname(back, 1), "g");
     tn_space s = space4();
     double x[64 * 4], y[64 * 2], m1[128], m2[128], g1[512], g2[512];
-    gsl_rng *r = tn_rng_new(ctx, "points", 3);
+    tn_rng *r = tn_rng_new(ctx, "points", 3);
     sample(&s, r, 64, x, y);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     ck_assert_int_eq(tn_surr_predict(sur, ctx, 64, x, m1, NULL, g1), 0);
     ck_assert_int_eq(tn_surr_predict(back, ctx, 64, x, m2, NULL, g2), 0);
     ck_assert(memcmp(m1, m2, sizeof m1) == 0);

@@ -74,9 +74,9 @@ static int solve(const char *const *kv, const tn_problem *p, uint64_t seed, tn_o
     tn_instance *in = NULL;
     int rc = tn_instance_create(ctx, d, kv, &in);
     if (rc) return rc;
-    gsl_rng *r = tn_rng_new(ctx, "optimizer", seed);
+    tn_rng *r = tn_rng_new(ctx, "optimizer", seed);
     rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, ctx, p, r, res);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     tn_instance_free(in);
     return rc;
 }

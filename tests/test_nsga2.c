@@ -34,9 +34,9 @@ static tn_instance *make(const char *const *kv) {
 }
 
 static int run(tn_instance *in, const tn_problem *p, uint64_t seed, tn_opt_result *res) {
-    gsl_rng *r = tn_rng_new(ctx, "optimizer", seed);
+    tn_rng *r = tn_rng_new(ctx, "optimizer", seed);
     int rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, ctx, p, r, res);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     return rc;
 }
 

@@ -32,9 +32,9 @@ static double *sample(const char *name, const char *const *kv, int dim, long *co
     *count = ops->count(in->state, dim);
     double *x = malloc((size_t)*count * dim * sizeof *x);
     tn_context_set_seed(ctx, seed);
-    gsl_rng *r = tn_rng_new(ctx, "sampler", 0);
+    tn_rng *r = tn_rng_new(ctx, "sampler", 0);
     ck_assert_int_eq(ops->sample(in->state, ctx, dim, *count, r, x), 0);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     tn_instance_free(in);
     return x;
 }

@@ -51,7 +51,7 @@ START_TEST(selection_and_perturbation) {
     }
     double sigma0[2] = { 0, 0 }, out[24];
     tn_context *ctx = tn_context_new(5);
-    gsl_rng *r = tn_rng_new(ctx, "perturb", 1);
+    tn_rng *r = tn_rng_new(ctx, "perturb", 1);
     /* With no noise, a batch of 3 takes both ends and the middle. */
     ck_assert_int_eq(tn_study_select(&s, 5, x, f, 2, 3, sigma0, r, out), 0);
     double got[3] = { out[0], out[2], out[4] };
@@ -68,14 +68,14 @@ START_TEST(selection_and_perturbation) {
     ck_assert_int_gt(at_bound, 0);
     /* The same stream gives the same batch. */
     double a[24], b[24];
-    gsl_rng *r1 = tn_rng_new(ctx, "perturb", 9), *r2 = tn_rng_new(ctx, "perturb", 9);
+    tn_rng *r1 = tn_rng_new(ctx, "perturb", 9), *r2 = tn_rng_new(ctx, "perturb", 9);
     double small[2] = { 0.01, 0.1 };
     tn_study_select(&s, 5, x, f, 2, 12, small, r1, a);
     tn_study_select(&s, 5, x, f, 2, 12, small, r2, b);
     ck_assert(memcmp(a, b, sizeof a) == 0);
-    gsl_rng_free(r);
-    gsl_rng_free(r1);
-    gsl_rng_free(r2);
+    tn_rng_free(r);
+    tn_rng_free(r1);
+    tn_rng_free(r2);
     tn_context_free(ctx);
 }
 END_TEST

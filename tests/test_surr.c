@@ -23,7 +23,7 @@ typedef struct probe {
 } probe;
 
 static int probe_fit(void *self, tn_context *ctx, int n, int din, int dout, const double *x,
-                     const double *y, gsl_rng *rng, tn_fit_report *report)
+                     const double *y, tn_rng *rng, tn_fit_report *report)
 {
     (void)ctx;
     (void)rng;
@@ -140,16 +140,16 @@ static tn_surr *fitted(double *x, double *y)
     tn_space s = space();
     tn_surr *sur = NULL;
     ck_assert_msg(tn_surr_new_desc(ctx, &probe_desc, NULL, &s, &sur) == 0, "%s", tn_errmsg(ctx));
-    gsl_rng *r = tn_rng_new(ctx, "data", 0);
+    tn_rng *r = tn_rng_new(ctx, "data", 0);
     for (int i = 0; i < N; i++) {
         for (int d = 0; d < 3; d++) {
-            double t = i == 0 ? 0 : i == 1 ? 1 : gsl_rng_uniform(r);
+            double t = i == 0 ? 0 : i == 1 ? 1 : tn_rng_uniform(r);
             x[i * 3 + d] = s.lo[d] + (s.hi[d] - s.lo[d]) * t;
         }
-        y[i * 2] = 5 + 40 * gsl_rng_uniform(r);
-        y[i * 2 + 1] = -3 + 0.01 * gsl_rng_uniform(r);
+        y[i * 2] = 5 + 40 * tn_rng_uniform(r);
+        y[i * 2 + 1] = -3 + 0.01 * tn_rng_uniform(r);
     }
-    gsl_rng_free(r);
+    tn_rng_free(r);
     ck_assert_msg(tn_surr_fit(sur, ctx, N, x, y, 2, outnames, 9, NULL) == 0, "%s",
                   tn_errmsg(ctx));
     return sur;
@@ -370,15 +370,15 @@ START_TEST(runtime_surrogates_round_trip)
     const tn_space *sp = tn_runtime_space(rt);
     enum { M = 120 };
     double x[M * TN_MAX_DIM], y[M * 2];
-    gsl_rng *r = tn_rng_new(ctx, "rt", 0);
+    tn_rng *r = tn_rng_new(ctx, "rt", 0);
     for (int i = 0; i < M; i++) {
         double u[TN_MAX_DIM];
         for (int d = 0; d < sp->dim; d++)
-            u[d] = gsl_rng_uniform(r);
+            u[d] = tn_rng_uniform(r);
         tn_space_from_unit(sp, u, x + i * sp->dim);
         smooth(sp, x + i * sp->dim, y + i * 2);
     }
-    gsl_rng_free(r);
+    tn_rng_free(r);
     static const char *const plugins[] = { NULL, "gp" };
     static const char *const want[] = { "mlp", "gp" };
     for (int p = 0; p < 2; p++) {
@@ -417,11 +417,11 @@ static const char *synthetic_store(const char *tag, int n)
     tn_store *st = NULL;
     ck_assert_msg(tn_store_open(ctx, dir, TN_STORE_CREATE, rt, outs, 3, &st) == 0, "%s",
                   tn_errmsg(ctx));
-    gsl_rng *r = tn_rng_new(ctx, "store", 0);
+    tn_rng *r = tn_rng_new(ctx, "store", 0);
     for (int i = 0; i < n; i++) {
         double u[TN_MAX_DIM], x[TN_MAX_DIM];
         for (int d = 0; d < sp->dim; d++)
-            u[d] = gsl_rng_uniform(r);
+            u[d] = tn_rng_uniform(r);
         tn_space_from_unit(sp, u, x);
         tn_sim_result res;
         memset(&res, 0, sizeof res);
@@ -435,7 +435,7 @@ static const char *synthetic_store(const char *tag, int n)
         }
         ck_assert_msg(tn_store_put(st, ctx, x, &res, 0, NULL) == 0, "%s", tn_errmsg(ctx));
     }
-    gsl_rng_free(r);
+    tn_rng_free(r);
     tn_store_close(st);
     char ini[1100];
     snprintf(ini, sizeof ini, "%s/study.ini", dir);

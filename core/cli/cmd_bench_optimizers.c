@@ -63,7 +63,7 @@ static int run_nsga2(bench *b, tn_testproblem *tp, bench_row *row) {
     tn_instance *in = NULL;
     int rc = make(b, "nsga2", b->quick ? quick : NULL, &in);
     if (rc) return rc;
-    gsl_rng *rng = tn_rng_new(b->ctx, "bench-optimizers", 0);
+    tn_rng *rng = tn_rng_new(b->ctx, "bench-optimizers", 0);
     tn_opt_result res;
     double t0 = tn_now();
     rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, b->ctx, &tp->problem, rng, &res);
@@ -74,7 +74,7 @@ static int run_nsga2(bench *b, tn_testproblem *tp, bench_row *row) {
         row->evals = res.evals[res.ngen - 1];
         tn_opt_result_free(&res);
     }
-    gsl_rng_free(rng);
+    tn_rng_free(rng);
     tn_instance_free(in);
     return rc;
 }
@@ -132,7 +132,7 @@ static int run_nlopt(bench *b, tn_testproblem *tp, int has_grad, bench_row *row)
                              "local_evals", b->quick ? "300" : "3000", NULL };
         tn_instance *in = NULL;
         if ((rc = make(b, "nlopt", kv, &in))) break;
-        gsl_rng *rng = tn_rng_new(b->ctx, "bench-optimizers", (uint64_t)i + 1);
+        tn_rng *rng = tn_rng_new(b->ctx, "bench-optimizers", (uint64_t)i + 1);
         tn_opt_result res;
         rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, b->ctx, &p, rng, &res);
         if (rc == 0) {
@@ -140,7 +140,7 @@ static int run_nlopt(bench *b, tn_testproblem *tp, int has_grad, bench_row *row)
             evals += res.evals[res.ngen - 1];
             tn_opt_result_free(&res);
         }
-        gsl_rng_free(rng);
+        tn_rng_free(rng);
         tn_instance_free(in);
     }
     row->wall = tn_now() - t0;
@@ -161,9 +161,9 @@ static int run_nlopt(bench *b, tn_testproblem *tp, int has_grad, bench_row *row)
 static double hv_time(bench *b, int n, int m, double *first) {
     double *f = malloc((size_t)n * m * sizeof *f), t[5];
     if (!f) return NAN;
-    gsl_rng *rng = tn_rng_new(b->ctx, "bench-hv", (uint64_t)m);
-    for (int i = 0; i < n * m; i++) f[i] = gsl_rng_uniform(rng);
-    gsl_rng_free(rng);
+    tn_rng *rng = tn_rng_new(b->ctx, "bench-hv", (uint64_t)m);
+    for (int i = 0; i < n * m; i++) f[i] = tn_rng_uniform(rng);
+    tn_rng_free(rng);
     const double ref[3] = { 1.1, 1.1, 1.1 };
     for (int r = 0; r < 5; r++) {
         double t0 = tn_now();

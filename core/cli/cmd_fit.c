@@ -249,10 +249,10 @@ static int bench_predict(tn_cli *cli, const tn_surr *s, double *secs, double *cp
     const tn_space *sp = tn_runtime_space(cli->rt);
     double *x = malloc(sizeof(double) * NP * (size_t)sp->dim);
     double *m = malloc(sizeof(double) * NP * (size_t)tn_surr_nout(s));
-    gsl_rng *r = tn_rng_new(cli->ctx, "fit.bench", 0);
+    tn_rng *r = tn_rng_new(cli->ctx, "fit.bench", 0);
     int rc = (!x || !m || !r) ? tn_error(cli->ctx, TN_ERR_NOMEM, "no memory") : 0;
     for (long i = 0; !rc && i < (long)NP * sp->dim; i++)
-        x[i] = gsl_rng_uniform(r);
+        x[i] = tn_rng_uniform(r);
     for (int i = 0; !rc && i < NP; i++)
         tn_space_from_unit(sp, x + (long)i * sp->dim, x + (long)i * sp->dim);
     if (!rc) /* the caller's arrays exist: do not time their first touch */
@@ -263,7 +263,7 @@ static int bench_predict(tn_cli *cli, const tn_surr *s, double *secs, double *cp
     *secs = tn_now() - t;
     *cpu = cpu_now() - c;
     if (r)
-        gsl_rng_free(r);
+        tn_rng_free(r);
     free(x);
     free(m);
     return rc;
@@ -397,16 +397,15 @@ int tn_cmd_fit(int argc, char **argv)
     const uint64_t seed = (uint64_t)tn_runtime_study(cli.rt)->seed;
     if (!rc) {
         /* the seeded order of the held-out tenth or the folds */
-        gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
-        gsl_rng_set(r, (unsigned long)(seed * 2654435761u + 12345u));
+        tn_rng *r = tn_rng_new_seeded((unsigned long)(seed * 2654435761u + 12345u));
         for (int i = 0; i < d.n; i++)
             perm[i] = i;
         for (int i = d.n - 1; i > 0; i--) {
-            int j = (int)gsl_rng_uniform_int(r, (unsigned long)i + 1), t = perm[i];
+            int j = (int)tn_rng_uniform_int(r, (unsigned long)i + 1), t = perm[i];
             perm[i] = perm[j];
             perm[j] = t;
         }
-        gsl_rng_free(r);
+        tn_rng_free(r);
     }
     fit_metrics m;
     memset(&m, 0, sizeof m);

@@ -6,9 +6,9 @@
 
 #include <stdarg.h>
 #include <stdint.h>
-#include <gsl/gsl_rng.h>
 
 #include "tentacle/export.h"
+#include "tentacle/rng.h"
 #include "tentacle/status.h"
 
 #ifdef __cplusplus
@@ -71,10 +71,7 @@ TN_API int tn_errcode(const tn_context *ctx);
 /** Forgets the recorded error. */
 TN_API void tn_error_clear(tn_context *ctx);
 
-/** A new GSL generator (mt19937) for a named stream: its seed is derived from the context's
- * seed, the stream's name and an index, so that streams are independent and the same for the
- * same seed whatever the threads or ranks. The caller frees it with gsl_rng_free. */
-TN_API gsl_rng *tn_rng_new(const tn_context *ctx, const char *stream, uint64_t index);
+/* The random-number streams (tn_rng_new and the draws) are declared in rng.h. */
 
 /** A 64-bit FNV-1a hash of bytes, continuing from h (start with TN_HASH_INIT). */
 #define TN_HASH_INIT 14695981039346656037ULL

@@ -40,7 +40,7 @@ typedef struct tn_optimizer_ops {
      * random numbers from rng only. Fills res (arrays allocated with malloc, owned by the
      * caller, freed by tn_opt_result_free). 0, a negative status p->eval returned, or a
      * negative status with tn_error. Called from one thread (p->eval may use several). */
-    int (*minimize)(void *self, tn_context *ctx, const tn_problem *p, gsl_rng *rng,
+    int (*minimize)(void *self, tn_context *ctx, const tn_problem *p, tn_rng *rng,
                     tn_opt_result *res);
     /* ---- OPTIONAL: none in 2.0; ops appended later are read only through TN_HAS_OP ---- */
 } tn_optimizer_ops;

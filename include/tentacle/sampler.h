@@ -19,7 +19,7 @@ typedef struct tn_sampler_ops {
      * unit cube [0, 1]^dim; the core maps them to the bounds. Draws from rng only (seeded by
      * the core), so the same seed gives the same points. 0 or a negative status with
      * tn_error. Called from one thread. */
-    int (*sample)(void *self, tn_context *ctx, int dim, long count, gsl_rng *rng, double *x);
+    int (*sample)(void *self, tn_context *ctx, int dim, long count, tn_rng *rng, double *x);
     /* ---- OPTIONAL: none in 2.0; ops appended later are read only through TN_HAS_OP ---- */
 } tn_sampler_ops;
 

@@ -30,7 +30,7 @@ TN_API int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int 
  * the bounds; out is batch x dim. A front smaller than the batch is used several times over,
  * each time with fresh noise. */
 TN_API int tn_study_select(const tn_space *s, int nf, const double *x, const double *f, int m,
-                           int batch, const double *sigma, gsl_rng *rng, double *out);
+                           int batch, const double *sigma, tn_rng *rng, double *out);
 
 /** The stopping rule: nonzero when each of the last patience changes |hv[i] - hv[i-1]| of the
  * n hypervolumes is below tol. */

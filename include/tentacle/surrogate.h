@@ -35,7 +35,7 @@ typedef struct tn_surrogate_ops {
      * caller. rng is seeded by the core (for splits and initial weights). Fills report, whose
      * arrays stay owned by the plugin until the next fit. */
     int (*fit)(void *self, tn_context *ctx, int n, int din, int dout, const double *x,
-               const double *y, gsl_rng *rng, tn_fit_report *report);
+               const double *y, tn_rng *rng, tn_fit_report *report);
     /** Predicts n points x (n x din, scaled): mean n x dout; var (n x dout) and grad
      * (n x dout x din, d mean / d x in scaled units) may be NULL. Buffers owned by the caller. */
     int (*predict)(const void *self, tn_context *ctx, int n, const double *x, double *mean,

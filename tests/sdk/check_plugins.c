@@ -124,9 +124,9 @@ static tn_instance *fitted(tn_context *ctx, const tn_plugin_desc *d, const char 
         return NULL;
     }
     const tn_surrogate_ops *ops = s->ops;
-    gsl_rng *rng = tn_rng_new(ctx, "check", 0);
+    tn_rng *rng = tn_rng_new(ctx, "check", 0);
     int rc = ops->fit(s->state, ctx, n, 3, 2, x, y, rng, rep);
-    gsl_rng_free(rng);
+    tn_rng_free(rng);
     if (rc) {
         CHECK(0, "quadratic: fit of %d samples: %s", n, tn_errmsg(ctx));
         tn_instance_free(s);
@@ -141,12 +141,12 @@ static void check_quadratic(tn_context *ctx, const tn_plugin_desc *d)
 {
     enum { N = 40, M = 7 };
     double x[N * 3], y[N * 2], xt[M * 3], yt[M * 2], gt[M * 6];
-    gsl_rng *rng = tn_rng_new(ctx, "data", 0);
+    tn_rng *rng = tn_rng_new(ctx, "data", 0);
     for (int i = 0; i < N * 3; i++)
-        x[i] = gsl_rng_uniform(rng);
+        x[i] = tn_rng_uniform(rng);
     for (int i = 0; i < M * 3; i++)
-        xt[i] = gsl_rng_uniform(rng);
-    gsl_rng_free(rng);
+        xt[i] = tn_rng_uniform(rng);
+    tn_rng_free(rng);
     for (int i = 0; i < N; i++)
         truth(x + 3 * i, y + 2 * i, NULL);
     for (int i = 0; i < M; i++)

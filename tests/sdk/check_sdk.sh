@@ -37,6 +37,11 @@ for f in bin/tentacle lib/libtentacle.so include/tentacle/plugin.h lib/pkgconfig
     [ -e "$P/$f" ] || fail "the install has no $f (in $P)"
 done
 
+# The plugin headers need no GSL (random streams are tn_rng), and nothing asks plugins for it.
+if grep -n "include <gsl" "$P"/include/tentacle/*.h >"$W/gsl-includes.log"; then
+    fail "installed headers include GSL headers: $(cat "$W/gsl-includes.log")"
+fi
+
 # 2. each example with find_package(tentacle) and tentacle_add_plugin, a fresh folder each
 for ex in pulse-waveform quadratic-surrogate; do
     run "$ex-configure.log" "$CMAKE" -S "$SRC/examples/plugins/$ex" -B "$W/$ex" \
@@ -75,6 +80,7 @@ PC="pkg-config"
 FLAGS=$($PC --cflags --libs tentacle 2>"$W/pkg-config.log") ||
     fail "pkg-config --cflags --libs tentacle with PKG_CONFIG_PATH=$PKG_CONFIG_PATH: $(cat "$W/pkg-config.log")"
 case "$FLAGS" in
+*gsl*) fail "pkg-config --cflags --libs tentacle gives '$FLAGS', which asks for GSL" ;;
 *"-I$P/lib/pkgconfig/../../include"*"-ltentacle"*) ;;
 *) fail "pkg-config --cflags --libs tentacle gives '$FLAGS', expected -I$P/lib/pkgconfig/../../include ... -ltentacle" ;;
 esac

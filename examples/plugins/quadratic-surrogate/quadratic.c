@@ -67,7 +67,7 @@ static void quad_fini(void *state)
 }
 
 static int quad_fit(void *self, tn_context *ctx, int n, int din, int dout, const double *x,
-                    const double *y, gsl_rng *rng, tn_fit_report *report)
+                    const double *y, tn_rng *rng, tn_fit_report *report)
 {
     quad *q = self;
     (void)rng; /* the fit is deterministic */

@@ -134,7 +134,7 @@ static int check_settings(const nlo_state *o, tn_context *ctx, const tn_problem 
     return 0;
 }
 
-static int nlo_minimize(void *self, tn_context *ctx, const tn_problem *p, gsl_rng *rng,
+static int nlo_minimize(void *self, tn_context *ctx, const tn_problem *p, tn_rng *rng,
                           tn_opt_result *res) {
     const nlo_state *o = self;
     memset(res, 0, sizeof *res);
@@ -164,7 +164,7 @@ static int nlo_minimize(void *self, tn_context *ctx, const tn_problem *p, gsl_rn
         }
         x[i] = 0.5 * (p->lo[i] + p->hi[i]);
     }
-    nlopt_srand(gsl_rng_get(rng));
+    nlopt_srand(tn_rng_get(rng));
     int constrained;
     nlopt_algorithm la = local_algorithm(o, p->has_grad, &constrained);
 

@@ -107,7 +107,7 @@ static int final_front(tn_context *ctx, const tn_problem *p, int n, const double
     return k < 0 ? tn_error(ctx, TN_ERR_NOMEM, "nsga2: out of memory for the final front") : 0;
 }
 
-static int nsga2_minimize(void *self, tn_context *ctx, const tn_problem *p, gsl_rng *rng,
+static int nsga2_minimize(void *self, tn_context *ctx, const tn_problem *p, tn_rng *rng,
                           tn_opt_result *res) {
     const nsga2_opts *o = self;
     memset(res, 0, sizeof *res);
@@ -142,7 +142,7 @@ static int nsga2_minimize(void *self, tn_context *ctx, const tn_problem *p, gsl_
 
     for (int i = 0; i < n; i++)
         for (int j = 0; j < d; j++)
-            x[(size_t)i * d + j] = p->lo[j] + (p->hi[j] - p->lo[j]) * gsl_rng_uniform(rng);
+            x[(size_t)i * d + j] = p->lo[j] + (p->hi[j] - p->lo[j]) * tn_rng_uniform(rng);
     if ((rc = evaluate(p, ctx, 0, n, x, f))) goto done;
     long evals = n;
     if ((rc = nsga2_assess(n, m, f, rank, crowd, &w))) goto nomem;

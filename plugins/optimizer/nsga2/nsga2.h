@@ -12,7 +12,7 @@ typedef struct nsga2_opts {
 /* variation.c: fills the n children (n x dim in cx) from the n parents px (with their rank and
  * crowding) by two rounds of shuffled binary tournaments, SBX and polynomial mutation. perm
  * has room for n ints. pmut is the per-variable mutation probability. */
-void nsga2_offspring(const nsga2_opts *o, double pmut, const tn_problem *p, gsl_rng *rng, int n,
+void nsga2_offspring(const nsga2_opts *o, double pmut, const tn_problem *p, tn_rng *rng, int n,
                      const double *px, const int *rank, const double *crowd, double *cx,
                      int *perm);
 

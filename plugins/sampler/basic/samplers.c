@@ -4,8 +4,6 @@
 #include <stdlib.h>
 
 #include <gsl/gsl_qrng.h>
-#include <gsl/gsl_randist.h>
-#include <gsl/gsl_rng.h>
 
 #include <tentacle/sampler.h>
 
@@ -22,7 +20,7 @@ static long factorial_count(const void *self, int dim) {
     return n > 1e8 ? -1 : (long)n;
 }
 
-static int factorial_sample(void *self, tn_context *ctx, int dim, long count, gsl_rng *rng, double *x) {
+static int factorial_sample(void *self, tn_context *ctx, int dim, long count, tn_rng *rng, double *x) {
     const factorial_state *s = self;
     (void)rng;
     if (factorial_count(self, dim) < 0)
@@ -69,21 +67,21 @@ static const tn_option sobol_options[] = {
 
 /* Latin hypercube: in each dimension, one point in each of count strata, at a uniform random
  * place within it; the strata are matched across dimensions by random permutations. */
-static int lhs_sample(void *self, tn_context *ctx, int dim, long count, gsl_rng *rng, double *x) {
+static int lhs_sample(void *self, tn_context *ctx, int dim, long count, tn_rng *rng, double *x) {
     size_t *perm = malloc((size_t)count * sizeof *perm);
     if (!perm) return tn_error(ctx, TN_ERR_NOMEM, "out of memory for %ld points", count);
     for (int d = 0; d < dim; d++) {
         for (long i = 0; i < count; i++) perm[i] = (size_t)i;
-        gsl_ran_shuffle(rng, perm, (size_t)count, sizeof *perm);
+        tn_rng_shuffle(rng, perm, (size_t)count, sizeof *perm);
         for (long i = 0; i < count; i++)
-            x[i * dim + d] = ((double)perm[i] + gsl_rng_uniform(rng)) / (double)count;
+            x[i * dim + d] = ((double)perm[i] + tn_rng_uniform(rng)) / (double)count;
     }
     free(perm);
     (void)self;
     return 0;
 }
 
-static int sobol_sample(void *self, tn_context *ctx, int dim, long count, gsl_rng *rng, double *x) {
+static int sobol_sample(void *self, tn_context *ctx, int dim, long count, tn_rng *rng, double *x) {
     const count_state *s = self;
     (void)rng;
     gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, (unsigned)dim);
@@ -95,10 +93,10 @@ static int sobol_sample(void *self, tn_context *ctx, int dim, long count, gsl_rn
     return 0;
 }
 
-static int random_sample(void *self, tn_context *ctx, int dim, long count, gsl_rng *rng, double *x) {
+static int random_sample(void *self, tn_context *ctx, int dim, long count, tn_rng *rng, double *x) {
     (void)self;
     (void)ctx;
-    for (long i = 0; i < count * dim; i++) x[i] = gsl_rng_uniform(rng);
+    for (long i = 0; i < count * dim; i++) x[i] = tn_rng_uniform(rng);
     return 0;
 }
 

@@ -146,7 +146,7 @@ static double objective(unsigned np, const double *z, double *grad, void *data)
 
 /* Fits one output: the best hyperparameters of the starts into theta (d + 2). */
 static int fit_output(gp *g, tn_context *ctx, int n, int d, const double *x, const double *y,
-                      gsl_rng *rng, gp_ws *ws, double *theta, int *evals, double *ll)
+                      tn_rng *rng, gp_ws *ws, double *theta, int *evals, double *ll)
 {
     const int fixed = g->noise_min == g->noise_max;
     const int np = fixed ? d + 1 : d + 2;
@@ -183,12 +183,12 @@ static int fit_output(gp *g, tn_context *ctx, int n, int d, const double *x, con
     for (int s = 0; s <= g->restarts; s++) {
         for (int k = 0; k < d; k++) {
             double lo = log(0.05), hi = log(2.0);
-            z[k] = s == 0 ? log(0.3) : lo + (hi - lo) * gsl_rng_uniform(rng);
+            z[k] = s == 0 ? log(0.3) : lo + (hi - lo) * tn_rng_uniform(rng);
         }
-        z[d] = s == 0 ? 0.0 : log(0.3) + (log(3.0) - log(0.3)) * gsl_rng_uniform(rng);
+        z[d] = s == 0 ? 0.0 : log(0.3) + (log(3.0) - log(0.3)) * tn_rng_uniform(rng);
         if (!fixed) {
             double lo = log(1e-8), hi = log(1e-2);
-            z[d + 1] = s == 0 ? log(1e-4) : lo + (hi - lo) * gsl_rng_uniform(rng);
+            z[d + 1] = s == 0 ? log(1e-4) : lo + (hi - lo) * tn_rng_uniform(rng);
         }
         for (int k = 0; k < np; k++)
             z[k] = z[k] < lb[k] ? lb[k] : z[k] > ub[k] ? ub[k] : z[k];
@@ -212,10 +212,10 @@ static int fit_output(gp *g, tn_context *ctx, int n, int d, const double *x, con
 
 /* --- fit, predict, save, load --- */
 
-static void shuffle(int *v, int n, gsl_rng *rng)
+static void shuffle(int *v, int n, tn_rng *rng)
 {
     for (int i = n - 1; i > 0; i--) {
-        int j = (int)gsl_rng_uniform_int(rng, (unsigned long)i + 1);
+        int j = (int)tn_rng_uniform_int(rng, (unsigned long)i + 1);
         int t = v[i];
         v[i] = v[j];
         v[j] = t;
@@ -229,7 +229,7 @@ static int cmp_int(const void *a, const void *b)
 }
 
 static int fit_run(gp *g, tn_context *ctx, int n, int din, int dout, const double *x,
-                   const double *y, gsl_rng *rng, tn_fit_report *report, int *idx, double *yo)
+                   const double *y, tn_rng *rng, tn_fit_report *report, int *idx, double *yo)
 {
     /* The seeded subset (in sample order) when there are more than max_points samples. */
     int m = n;
@@ -286,7 +286,7 @@ static int fit_run(gp *g, tn_context *ctx, int n, int din, int dout, const doubl
 }
 
 static int gp_fit(void *self, tn_context *ctx, int n, int din, int dout, const double *x,
-                  const double *y, gsl_rng *rng, tn_fit_report *report)
+                  const double *y, tn_rng *rng, tn_fit_report *report)
 {
     gp *g = self;
     if (din > GP_MAX_DIM)

@@ -56,10 +56,10 @@ static void mlp_fini(void *state)
 }
 
 /* Fisher-Yates shuffle from the rng. */
-static void shuffle(int *v, int n, gsl_rng *rng)
+static void shuffle(int *v, int n, tn_rng *rng)
 {
     for (int i = n - 1; i > 0; i--) {
-        int j = (int)gsl_rng_uniform_int(rng, (unsigned long)i + 1);
+        int j = (int)tn_rng_uniform_int(rng, (unsigned long)i + 1);
         int t = v[i];
         v[i] = v[j];
         v[j] = t;
@@ -114,7 +114,7 @@ static void fit_buf_free(fit_buf *b)
 }
 
 static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const double *x,
-                   const double *y, gsl_rng *rng, tn_fit_report *report, fit_buf *b)
+                   const double *y, tn_rng *rng, tn_fit_report *report, fit_buf *b)
 {
     int nval = (int)floor(m->validation * n + 0.5);
     if (m->validation > 0 && nval < 1)
@@ -229,7 +229,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
 }
 
 static int mlp_fit(void *self, tn_context *ctx, int n, int din, int dout, const double *x,
-                   const double *y, gsl_rng *rng, tn_fit_report *report)
+                   const double *y, tn_rng *rng, tn_fit_report *report)
 {
     mlp *m = self;
     fit_buf b;

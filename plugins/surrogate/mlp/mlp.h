@@ -48,7 +48,7 @@ void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, doubl
 
 /* Glorot (tanh, and the linear output layer) or He (relu, silu) uniform initial weights, zero
  * biases. */
-void mlp_net_init(mlp_net *net, gsl_rng *rng);
+void mlp_net_init(mlp_net *net, tn_rng *rng);
 
 int mlp_net_save(const mlp_net *net, tn_context *ctx, FILE *f);
 int mlp_net_load(mlp_net *net, tn_context *ctx, FILE *f);

@@ -179,7 +179,7 @@ void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, doubl
     }
 }
 
-void mlp_net_init(mlp_net *net, gsl_rng *rng)
+void mlp_net_init(mlp_net *net, tn_rng *rng)
 {
     for (int l = 1; l <= net->nl; l++) {
         const int m = net->size[l], k = net->size[l - 1];
@@ -187,7 +187,7 @@ void mlp_net_init(mlp_net *net, gsl_rng *rng)
         double lim = glorot ? sqrt(6.0 / (k + m)) : sqrt(6.0 / k);
         double *W = net->p + net->woff[l];
         for (long i = 0; i < (long)m * k; i++)
-            W[i] = lim * (2.0 * gsl_rng_uniform(rng) - 1.0);
+            W[i] = lim * (2.0 * tn_rng_uniform(rng) - 1.0);
         memset(net->p + net->boff[l], 0, sizeof(double) * (size_t)m);
     }
 }
