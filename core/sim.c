@@ -6,8 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <cblas.h>
-
 #include "tentacle/integrator.h"
 #include "tentacle/sim.h"
 
@@ -128,11 +126,9 @@ static int series_observe(void *user, int k, double t, const double *y) {
 int tn_sim_new_with(const tn_runtime *rt, tn_context *ctx, const char *integrator,
                     const char *const *kv, tn_sim **out) {
     *out = NULL;
-    /* Simulations call no BLAS, but OpenBLAS's idle pool threads spin (sched_yield) for a
-     * while after any threaded call and take the cores from the simulation threads. One
-     * thread, once and for the whole process: the surrogates (mlp, gp) fit and predict with
-     * one thread anyway, set around their own calls, so none of them is slowed down. */
-    openblas_set_num_threads(1);
+    /* Simulations call no BLAS. The core sets no OpenBLAS threads on anyone's behalf: the
+     * plugins that call BLAS (mlp, gp) set one thread around their own calls and restore the
+     * caller's setting, so OpenBLAS's pool never runs and never spins beside a simulation. */
     tn_sim *s = calloc(1, sizeof *s);
     if (!s) return tn_error(ctx, TN_ERR_NOMEM, "no memory for a simulator");
     s->rt = rt;

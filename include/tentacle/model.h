@@ -65,7 +65,8 @@ typedef struct tn_model_ops {
     /* ---- OPTIONAL (2.0): NULL if absent; the core reads them through TN_HAS_OP ---- */
     /** The Jacobian df/dy at (t, y) with f = rhs(t, y), written into the column-major dense
      * matrix J (neq x neq, leading dimension ld >= neq), which the caller has zeroed; within
-     * the band (shape.jac_mu, jac_ml) if banded. 0, TN_RETRY or a negative status. */
+     * the band (shape.jac_mu, jac_ml) if banded. `tentacle check-plugin` compares it with
+     * central differences of rhs, row by row. 0, TN_RETRY or a negative status. */
     int (*jac)(void *self, double t, const double *y, const double *f, double *J, int ld);
     /** The columns of a time-series row, ended by NULL (at most 64), owned by the plugin.
      * Given together with series, or neither (the loader refuses one without the other). */
