@@ -62,7 +62,9 @@ install(DIRECTORY include/tentacle DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 include(CMakePackageConfigHelpers)
 file(RELATIVE_PATH TN_PC_PREFIX_REL ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 configure_file(cmake/tentacle.pc.in ${CMAKE_BINARY_DIR}/tentacle.pc @ONLY)
-install(FILES ${CMAKE_BINARY_DIR}/tentacle.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+configure_file(cmake/tentacle-host.pc.in ${CMAKE_BINARY_DIR}/tentacle-host.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/tentacle.pc ${CMAKE_BINARY_DIR}/tentacle-host.pc
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(EXPORT tentacleTargets NAMESPACE tentacle:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)
 configure_package_config_file(cmake/tentacleConfig.cmake.in ${CMAKE_BINARY_DIR}/tentacleConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacle)

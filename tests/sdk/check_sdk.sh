@@ -89,9 +89,14 @@ mkdir -p "$W/pc"
 run cc-pulse.log "$CC" -std=c11 $WARN -fPIC -shared -fvisibility=hidden -o "$W/pc/pulse.so" \
     "$SRC/examples/plugins/pulse-waveform/pulse.c" $FLAGS -lm ||
     fail "cc of pulse.c with \$(pkg-config --cflags --libs tentacle) (log: $W/cc-pulse.log)"
+case "$FLAGS" in
+*tentacle-host*) fail "pkg-config --libs tentacle gives '$FLAGS': plugins must not link the host" ;;
+esac
+HOSTFLAGS=$($PC --cflags --libs tentacle-host 2>"$W/pkg-config-host.log") ||
+    fail "pkg-config --cflags --libs tentacle-host: $(cat "$W/pkg-config-host.log")"
 # shellcheck disable=SC2086
 run cc-check.log "$CC" -std=c11 $WARN -o "$W/pc/check_plugins" "$SRC/tests/sdk/check_plugins.c" \
-    $FLAGS -Wl,-rpath,"$P/lib" -lm ||
+    $HOSTFLAGS -Wl,-rpath,"$P/lib" -lm ||
     fail "cc of tests/sdk/check_plugins.c with pkg-config (log: $W/cc-check.log)"
 run plugins-path.log env -u TENTACLE_PLUGIN_PATH "$P/bin/tentacle" plugins pulse --plugin-path "$W/pc" ||
     fail "tentacle plugins pulse --plugin-path $W/pc (log: $W/plugins-path.log)"
