@@ -38,7 +38,7 @@ int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n) {
                         name, count, nfree);
     }
     double *u = malloc((size_t)count * (size_t)sp->dim * sizeof *u);
-    gsl_rng *rng = tn_rng_new(ctx, "sampler", 0);
+    tn_rng *rng = tn_rng_new(ctx, "sampler", 0);
     if (!u || !rng) rc = tn_error(ctx, TN_ERR_NOMEM, "out of memory for %ld points", count);
     if (!rc) rc = ops->sample(in->state, ctx, nfree, count, rng, u);
     /* A plugin's points must lie in the unit cube: outside it, the design box is not kept. */
@@ -50,7 +50,7 @@ int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n) {
     /* From the last point down: point i's nfree values become its dim values in place. */
     if (!rc)
         for (long i = count - 1; i >= 0; i--) tn_space_from_unit(sp, u + i * nfree, u + i * sp->dim);
-    gsl_rng_free(rng);
+    tn_rng_free(rng);
     tn_instance_free(in);
     if (rc) {
         free(u);

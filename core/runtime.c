@@ -205,6 +205,11 @@ static int choose_plugins(tn_runtime *rt, tn_context *ctx) {
         if (!d) {
             char known[1024];
             kind_plugins(rt->reg, k, known, sizeof known);
+            const char *why = tn_registry_refusal(rt->reg, k, name);
+            if (why) {
+                tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' is unavailable: %s", kname, name, why);
+                return e ? entry_error(ctx, e, TN_ERR_PLUGIN) : TN_ERR_PLUGIN;
+            }
             if (e) {
                 tn_error(ctx, TN_ERR_INVALID, "unknown %s plugin '%s' (known: %s)", kname, name, known);
                 return entry_error(ctx, e, TN_ERR_INVALID);

@@ -7,8 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <cblas.h>
-
 #include "tentacle/integrator.h"
 #include "tentacle/sim.h"
 
@@ -134,11 +132,9 @@ static int write_row(tn_sim *s, double t, const double *y) {
     return 0;
 }
 
-/* The model's shape op when its ops table has it (ABI 1.2), else NULL: the one place that
- * reads it, for the ABI 2.0 rework to switch to its macro. */
+/* The model's ops when they have the shape op (ABI 2.1), else NULL. */
 static const tn_model_ops *shape_ops(const tn_sim *s) {
-    const tn_model_ops *o = s->mops;
-    return o->struct_size >= offsetof(tn_model_ops, shape) + sizeof o->shape && o->shape ? o : NULL;
+    return TN_HAS_OP(s->mops, shape) ? s->mops : NULL;
 }
 
 static int series_observe(void *user, int k, double t, const double *y) {
@@ -152,11 +148,9 @@ static int series_observe(void *user, int k, double t, const double *y) {
 int tn_sim_new_with(const tn_runtime *rt, tn_context *ctx, const char *integrator,
                     const char *const *kv, tn_sim **out) {
     *out = NULL;
-    /* Simulations call no BLAS, but OpenBLAS's idle pool threads spin (sched_yield) for a
-     * while after any threaded call and take the cores from the simulation threads. One
-     * thread, once and for the whole process: the surrogates (mlp, gp) fit and predict with
-     * one thread anyway, set around their own calls, so none of them is slowed down. */
-    openblas_set_num_threads(1);
+    /* Simulations call no BLAS. The core sets no OpenBLAS threads on anyone's behalf: the
+     * plugins that call BLAS (mlp, gp) set one thread around their own calls and restore the
+     * caller's setting, so OpenBLAS's pool never runs and never spins beside a simulation. */
     tn_sim *s = calloc(1, sizeof *s);
     if (!s) return tn_error(ctx, TN_ERR_NOMEM, "no memory for a simulator");
     s->rt = rt;
@@ -306,11 +300,11 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
     s->nquad = sh.nquad < TN_SIM_MAX_QUAD ? sh.nquad : 0;
     s->nobs = sh.nobs;
     for (int i = 0; i < s->nquad; i++) s->q0[i] = s->q1[i] = s->y[sh.neq - sh.nquad + i];
-    tn_ode ode = { sh.neq, s, sim_rhs, s->mops->jac ? sim_jac : NULL, sh.jac_mu, sh.jac_ml, sh.max_step, sh.nquad };
+    tn_ode ode = { sh.neq, s, sim_rhs, TN_HAS_OP(s->mops, jac) ? sim_jac : NULL, sh.jac_mu, sh.jac_ml, sh.max_step, sh.nquad };
     tn_integ_stats st;
     memset(&st, 0, sizeof st);
     if (csv || s->trace) {
-        if (!s->trace && (!s->mops->series || !s->mops->series_columns)) {
+        if (!s->trace && (!TN_HAS_OP(s->mops, series) || !TN_HAS_OP(s->mops, series_columns))) {
             tn_error(s->ctx, TN_ERR_UNSUPPORTED, "model %s has no time series", s->model->desc->name);
             return fail(s, res, TN_ERR_UNSUPPORTED);
         }
@@ -319,7 +313,7 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         s->csv = csv;
         s->ncols = 0;
         if (csv) fputs("t", csv);
-        for (const char *const *c = s->mops->series ? s->mops->series_columns : NULL; c && *c && s->ncols < 64;
+        for (const char *const *c = TN_HAS_OP(s->mops, series) && TN_HAS_OP(s->mops, series_columns) ? s->mops->series_columns : NULL; c && *c && s->ncols < 64;
              c++, s->ncols++)
             if (csv) fprintf(csv, ",%s", *c);
         if (csv) fputc('\n', csv);
@@ -398,7 +392,7 @@ int tn_sim_trace(tn_sim *s, const double *design, int npoints, tn_sim_trace_fn f
 
 const char *const *tn_sim_series_columns(const tn_sim *s, int *n) {
     int k = 0;
-    const char *const *c = s->mops->series ? s->mops->series_columns : NULL;
+    const char *const *c = TN_HAS_OP(s->mops, series) && TN_HAS_OP(s->mops, series_columns) ? s->mops->series_columns : NULL;
     while (c && c[k] && k < 64) k++;
     if (n) *n = k;
     return k ? c : NULL;

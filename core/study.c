@@ -108,7 +108,7 @@ static int training_set(study *S, int k, double **x, double **y, int *n) {
 /* [active] redraw_stored: redraws (up to REDRAW_TRIES times, from the same stream) each design of
  * the batch that the store already holds or that an earlier design of the batch repeats. */
 #define REDRAW_TRIES 100
-static void redraw_stored(study *S, int k, double *batch, const int *from, gsl_rng *rng) {
+static void redraw_stored(study *S, int k, double *batch, const int *from, tn_rng *rng) {
     const int dim = S->sp->dim;
     long redrawn = 0, kept = 0;
     for (int b = 0; b < S->ao->batch; b++) {
@@ -143,9 +143,9 @@ static int count_added(study *S, int k, int *added) {
 }
 
 static uint64_t stream_seed(tn_context *ctx, const char *name, int k) {
-    gsl_rng *r = tn_rng_new(ctx, name, (uint64_t)k);
-    uint64_t s = ((uint64_t)gsl_rng_get(r) << 32) ^ gsl_rng_get(r);
-    gsl_rng_free(r);
+    tn_rng *r = tn_rng_new(ctx, name, (uint64_t)k);
+    uint64_t s = ((uint64_t)tn_rng_get(r) << 32) ^ tn_rng_get(r);
+    tn_rng_free(r);
     return s;
 }
 
@@ -181,11 +181,11 @@ static int fit_and_optimise(study *S, int k, hist_row *h) {
     tn_error_clear(S->ctx);
     tn_problem p = { S->sp->dim, S->nobj, S->sp->lo, S->sp->hi, tn_study_objectives, S, has_grad, ref };
     tn_free_problem fp;  /* the free variables' box */
-    gsl_rng *rng = tn_rng_new(S->ctx, "optimizer", (uint64_t)k);
+    tn_rng *rng = tn_rng_new(S->ctx, "optimizer", (uint64_t)k);
     tn_opt_result_free(&S->front);
     rc = ((const tn_optimizer_ops *)opt->ops)->minimize(opt->state, S->ctx, tn_free_problem_init(&fp, S->sp, &p), rng, &S->front);
     if (!rc) rc = tn_free_problem_result(&fp, S->ctx, &S->front);
-    gsl_rng_free(rng);
+    tn_rng_free(rng);
     tn_instance_free(opt);
     if (rc) return tn_error_prefix(S->ctx, "iteration %d: optimising on the surrogate", k);
     h->iteration = k;
@@ -242,7 +242,7 @@ static int run_loop(study *S, int resume) {
         tn_eval_stats es = { 0, 0, 0, 0, 0 };
         if (!stop) {
             batch = malloc((size_t)ao->batch * S->sp->dim * sizeof *batch);
-            gsl_rng *rng = tn_rng_new(S->ctx, "perturb", (uint64_t)k);
+            tn_rng *rng = tn_rng_new(S->ctx, "perturb", (uint64_t)k);
             int *from = malloc((size_t)ao->batch * sizeof *from);
             rc = !batch || !from ? TN_ERR_NOMEM
                                  : tn_study_select_from(S->sp, S->front.n, S->front.x, S->front.f, S->nobj, ao->batch, ao->sigma.v,
@@ -250,7 +250,7 @@ static int run_loop(study *S, int resume) {
             if (rc) rc = tn_error(S->ctx, rc, "iteration %d: choosing the batch from a front of %d points", k, S->front.n);
             if (!rc && ao->redraw_stored) redraw_stored(S, k, batch, from, rng);
             free(from);
-            gsl_rng_free(rng);
+            tn_rng_free(rng);
             if (!rc) rc = tn_evaluate(S->ev, S->ctx, S->st, ao->batch, batch, k, NULL, NULL, &es);
             free(batch);
             if (!rc) rc = count_added(S, k, &S->hist[S->niter - 1].added);
@@ -300,7 +300,8 @@ int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int res
         tn_instance *opt = NULL;
         tn_problem shape = { tn_space_nfree(S.sp), S.nobj, S.sp->lo, S.sp->hi, NULL, NULL, -1, NULL };
         rc = tn_runtime_instance(rt, ctx, TN_KIND_OPTIMIZER, &opt);
-        if (!rc) rc = tn_optimizer_check(opt, ctx, &shape);
+        const tn_optimizer_ops *oo = opt ? opt->ops : NULL;
+        if (!rc && TN_HAS_OP(oo, check)) rc = oo->check(opt->state, ctx, &shape);
         if (rc) rc = tn_error_prefix(ctx, "[optimizer]");
         tn_instance_free(opt);
     }

@@ -2,25 +2,24 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include <gsl/gsl_randist.h>
 
 #include <tentacle/pareto.h>
 #include <tentacle/study.h>
 
 int tn_study_select(const tn_space *s, int nf, const double *x, const double *f, int m, int batch,
-                    const double *sigma, gsl_rng *rng, double *out) {
+                    const double *sigma, tn_rng *rng, double *out) {
     return tn_study_select_from(s, nf, x, f, m, batch, sigma, rng, out, NULL);
 }
 
-void tn_study_perturb(const tn_space *s, const double *src, const double *sigma, gsl_rng *rng, double *out) {
+void tn_study_perturb(const tn_space *s, const double *src, const double *sigma, tn_rng *rng, double *out) {
     for (int i = 0; i < s->dim; i++) {
-        double v = src[i] + (sigma[i] > 0 ? gsl_ran_gaussian(rng, sigma[i]) : 0.0);
+        double v = src[i] + (sigma[i] > 0 ? tn_rng_gaussian(rng, sigma[i]) : 0.0);
         out[i] = v < s->lo[i] ? s->lo[i] : (v > s->hi[i] ? s->hi[i] : v);
     }
 }
 
 int tn_study_select_from(const tn_space *s, int nf, const double *x, const double *f, int m, int batch,
-                         const double *sigma, gsl_rng *rng, double *out, int *from) {
+                         const double *sigma, tn_rng *rng, double *out, int *from) {
     if (nf <= 0 || batch <= 0) return TN_ERR_INVALID;
     int *idx = malloc((size_t)nf * sizeof *idx);
     if (!idx) return TN_ERR_NOMEM;

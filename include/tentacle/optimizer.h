@@ -35,12 +35,16 @@ typedef struct tn_opt_result {
 } tn_opt_result;
 
 typedef struct tn_optimizer_ops {
-    size_t struct_size; /* sizeof(tn_optimizer_ops) */
-    /** Minimises the problem; draws random numbers from rng only. Fills res (allocated with
-     * malloc, freed by tn_opt_result_free). */
-    int (*minimize)(void *self, tn_context *ctx, const tn_problem *p, gsl_rng *rng,
+    size_t struct_size; /* sizeof(tn_optimizer_ops) as the plugin was built */
+    /* ---- REQUIRED (2.0): the loader refuses a NULL one, naming it ---- */
+    /** Minimises the problem p (owned by the caller) by calling p->eval on batches; draws
+     * random numbers from rng only. Fills res (arrays allocated with malloc, owned by the
+     * caller, freed by tn_opt_result_free). 0, a negative status p->eval returned, or a
+     * negative status with tn_error. Called from one thread (p->eval may use several). */
+    int (*minimize)(void *self, tn_context *ctx, const tn_problem *p, tn_rng *rng,
                     tn_opt_result *res);
-    /** Optional (NULL, or beyond the struct_size of a plugin built before it): checks the
+    /* ---- OPTIONAL: none in 2.0; ops appended after it are read only through TN_HAS_OP ---- */
+    /** ABI 2.1, optional (NULL, or beyond the struct_size of a plugin built before it): checks the
      * options against the problem's shape before the study simulates anything, so that a
      * setting the study's objectives or variables cannot meet is refused at once
      * (TN_ERR_INVALID, naming the option). shape has dim, nobj and the bounds; eval is NULL
@@ -48,8 +52,8 @@ typedef struct tn_optimizer_ops {
     int (*check)(void *self, tn_context *ctx, const tn_problem *shape);
 } tn_optimizer_ops;
 
-/** Calls the optimizer instance's check (see tn_optimizer_ops) when it has one; else 0. */
-TN_API int tn_optimizer_check(const tn_instance *inst, tn_context *ctx, const tn_problem *shape);
+/* The smallest optimizer ops table the core accepts: the 2.0 layout, frozen. */
+#define TN_OPTIMIZER_OPS_MIN_SIZE TN_SIZE_THROUGH(tn_optimizer_ops, minimize)
 
 /** Frees the arrays of a result and zeroes it. */
 TN_API void tn_opt_result_free(tn_opt_result *res);

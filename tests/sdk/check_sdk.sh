@@ -37,6 +37,11 @@ for f in bin/tentacle lib/libtentacle.so include/tentacle/plugin.h lib/pkgconfig
     [ -e "$P/$f" ] || fail "the install has no $f (in $P)"
 done
 
+# The plugin headers need no GSL (random streams are tn_rng), and nothing asks plugins for it.
+if grep -n "include <gsl" "$P"/include/tentacle/*.h >"$W/gsl-includes.log"; then
+    fail "installed headers include GSL headers: $(cat "$W/gsl-includes.log")"
+fi
+
 # 2. each example with find_package(tentacle) and tentacle_add_plugin, a fresh folder each
 for ex in pulse-waveform quadratic-surrogate pitching-plate; do
     run "$ex-configure.log" "$CMAKE" -S "$SRC/examples/plugins/$ex" -B "$W/$ex" \
@@ -76,6 +81,7 @@ PC="pkg-config"
 FLAGS=$($PC --cflags --libs tentacle 2>"$W/pkg-config.log") ||
     fail "pkg-config --cflags --libs tentacle with PKG_CONFIG_PATH=$PKG_CONFIG_PATH: $(cat "$W/pkg-config.log")"
 case "$FLAGS" in
+*gsl*) fail "pkg-config --cflags --libs tentacle gives '$FLAGS', which asks for GSL" ;;
 *"-I$P/lib/pkgconfig/../../include"*"-ltentacle"*) ;;
 *) fail "pkg-config --cflags --libs tentacle gives '$FLAGS', expected -I$P/lib/pkgconfig/../../include ... -ltentacle" ;;
 esac
@@ -84,9 +90,14 @@ mkdir -p "$W/pc"
 run cc-pulse.log "$CC" -std=c11 $WARN -fPIC -shared -fvisibility=hidden -o "$W/pc/pulse.so" \
     "$SRC/examples/plugins/pulse-waveform/pulse.c" $FLAGS -lm ||
     fail "cc of pulse.c with \$(pkg-config --cflags --libs tentacle) (log: $W/cc-pulse.log)"
+case "$FLAGS" in
+*tentacle-host*) fail "pkg-config --libs tentacle gives '$FLAGS': plugins must not link the host" ;;
+esac
+HOSTFLAGS=$($PC --cflags --libs tentacle-host 2>"$W/pkg-config-host.log") ||
+    fail "pkg-config --cflags --libs tentacle-host: $(cat "$W/pkg-config-host.log")"
 # shellcheck disable=SC2086
 run cc-check.log "$CC" -std=c11 $WARN -o "$W/pc/check_plugins" "$SRC/tests/sdk/check_plugins.c" \
-    $FLAGS -Wl,-rpath,"$P/lib" -lm ||
+    $HOSTFLAGS -Wl,-rpath,"$P/lib" -lm ||
     fail "cc of tests/sdk/check_plugins.c with pkg-config (log: $W/cc-check.log)"
 run plugins-path.log env -u TENTACLE_PLUGIN_PATH "$P/bin/tentacle" plugins pulse --plugin-path "$W/pc" ||
     fail "tentacle plugins pulse --plugin-path $W/pc (log: $W/plugins-path.log)"
