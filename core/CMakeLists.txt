@@ -20,10 +20,16 @@ set(TN_HOST_SOURCES
   config.c
   doe.c
   evaluator.c
+  fileguard.c
+  gif.c
   instance.c
   mpi.c
+  objectives.c
   outdir.c
   plot.c
+  plot_best.c
+  plot_sim.c
+  plot_wp.c
   progress.c
   registry.c
   report.c
@@ -31,6 +37,7 @@ set(TN_HOST_SOURCES
   runtime.c
   runtime_tables.c
   sim.c
+  space_problem.c
   store.c
   study.c
   study_final.c
@@ -38,6 +45,8 @@ set(TN_HOST_SOURCES
   surr.c
   testproblems.c)
 set(TN_CLI_SOURCES
+  cli/bench_csv.c
+  cli/bench_designs.c
   cli/cmd_bench.c
   cli/cmd_bench_integrators.c
   cli/cmd_bench_optimizers.c
@@ -80,8 +89,8 @@ if(PLPLOT_FOUND)
   target_compile_definitions(tentacle_host PRIVATE TN_HAVE_PLPLOT=1)
 endif()
 if(GIFLIB_FOUND)
-  target_link_libraries(tentacle PRIVATE PkgConfig::GIFLIB)
-  target_compile_definitions(tentacle PRIVATE TN_HAVE_GIFLIB=1)
+  target_link_libraries(tentacle_host PRIVATE PkgConfig::GIFLIB)
+  target_compile_definitions(tentacle_host PRIVATE TN_HAVE_GIFLIB=1)
 endif()
 if(TN_HAVE_MPI)
   target_link_libraries(tentacle_host PRIVATE MPI::MPI_C)

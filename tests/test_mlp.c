@@ -222,9 +222,9 @@ static void fit_with(const char *kernels, const char *hidden, const char *batch,
     tn_surr *sur = NULL;
     ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
     double *x = malloc(sizeof(double) * (size_t)n * 4), *y = malloc(sizeof(double) * (size_t)n * 2);
-    gsl_rng *r = tn_rng_new(ctx, "data", 4);
+    tn_rng *r = tn_rng_new(ctx, "data", 4);
     sample(&s, r, n, x, y);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     tn_fit_report rep;
     ck_assert_msg(tn_surr_fit(sur, ctx, n, x, y, 2, outnames, 5, &rep) == 0, "%s",
                   tn_errmsg(ctx));
@@ -232,7 +232,7 @@ static void fit_with(const char *kernels, const char *hidden, const char *batch,
     double px[131 * 4], py[131 * 2];
     r = tn_rng_new(ctx, "points", 5);
     sample(&s, r, 131, px, py);
-    gsl_rng_free(r);
+    tn_rng_free(r);
     ck_assert_int_eq(tn_surr_predict(sur, ctx, 131, px, mean, NULL, grad), 0);
     char path[1024];
     snprintf(path, sizeof path, "%s/%s.model", tt_tmpdir("mlp_kernels"), kernels);

@@ -35,13 +35,13 @@ TN_API int tn_study_select(const tn_space *s, int nf, const double *x, const dou
 /** As tn_study_select, also giving in from[b] (batch entries, may be NULL) the front point that
  * design b perturbs; the draws are the same. */
 TN_API int tn_study_select_from(const tn_space *s, int nf, const double *x, const double *f, int m,
-                                int batch, const double *sigma, gsl_rng *rng, double *out,
+                                int batch, const double *sigma, tn_rng *rng, double *out,
                                 int *from);
 
 /** One perturbation of src (s->dim values): Gaussian noise of standard deviation sigma[i] on
  * each variable, clipped to the bounds, into out; the draws of tn_study_select. */
 TN_API void tn_study_perturb(const tn_space *s, const double *src, const double *sigma,
-                             gsl_rng *rng, double *out);
+                             tn_rng *rng, double *out);
 
 /** The stopping rule: nonzero when each of the last patience changes |hv[i] - hv[i-1]| of the
  * n hypervolumes is below tol. */

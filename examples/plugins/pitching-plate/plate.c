@@ -119,4 +119,4 @@ static const tn_plugin_desc plate_desc = {
     .design = plate_design,
 };
 
-TN_PLUGIN_DEFINE(&plate_desc)
+TN_PLUGIN_DEFINE(&plate_desc);

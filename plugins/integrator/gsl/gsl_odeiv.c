@@ -224,4 +224,4 @@ GSL_DESC(bsimp_desc, "gsl-bsimp", "GSL odeiv2 bsimp: Bader-Deuflhard semi-implic
 GSL_DESC(rk8pd_desc, "gsl-rk8pd", "GSL odeiv2 rk8pd: explicit Prince-Dormand 8(9)", explicit_opts, rk8pd_init);
 GSL_DESC(rkf45_desc, "gsl-rkf45", "GSL odeiv2 rkf45: explicit Runge-Kutta-Fehlberg 4(5)", explicit_opts, rkf45_init);
 
-TN_PLUGIN_DEFINE(&msbdf_desc, &bsimp_desc, &rk8pd_desc, &rkf45_desc)
+TN_PLUGIN_DEFINE(&msbdf_desc, &bsimp_desc, &rk8pd_desc, &rkf45_desc);

@@ -128,4 +128,4 @@ static const tn_plugin_desc none_desc = { TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_W
                                           .summary = "no motion and no design variables, for models that ignore the waveform (the test problems)",
                                           .ops = &none_ops };
 
-TN_PLUGIN_DEFINE(&zdt1_desc, &dtlz2_2_desc, &dtlz2_3_desc, &bc_desc, &none_desc)
+TN_PLUGIN_DEFINE(&zdt1_desc, &dtlz2_2_desc, &dtlz2_3_desc, &bc_desc, &none_desc);
