@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/config.h>
-#include <tentacle/fileguard.h>
+#include <tentacle/host/config.h>
+#include <tentacle/host/fileguard.h>
 
 struct tn_config {
     tn_config_entry *e;

@@ -10,7 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tentacle/fileguard.h>
+#include <tentacle/host/fileguard.h>
 
 static const char *kind_of(mode_t m) {
     if (S_ISDIR(m)) return "a folder";

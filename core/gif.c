@@ -9,7 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include <tentacle/simplot.h>
+#include <tentacle/host/simplot.h>
 
 #ifndef TN_HAVE_GIFLIB
 

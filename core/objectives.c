@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <tentacle/objectives.h>
+#include <tentacle/host/objectives.h>
 
 /* "a (unit), b (unit), ..." of the model's outputs, for messages. */
 static void offered(const tn_output_desc *outs, int nout, char *buf, size_t n) {

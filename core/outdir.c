@@ -9,8 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tentacle/fileguard.h>
-#include <tentacle/study.h>
+#include <tentacle/host/fileguard.h>
+#include <tentacle/host/study.h>
 
 #define TN_MAX_OUTDIR_PATH 480
 

@@ -11,9 +11,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tentacle/config.h>
-#include <tentacle/objectives.h>
-#include <tentacle/report.h>
+#include <tentacle/host/config.h>
+#include <tentacle/host/objectives.h>
+#include <tentacle/host/report.h>
 
 #ifndef TN_HAVE_PLPLOT
 

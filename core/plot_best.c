@@ -6,7 +6,7 @@
 
 #include <jansson.h>
 
-#include <tentacle/simplot.h>
+#include <tentacle/host/simplot.h>
 
 /* The design of summary.json's entry best[i] in space order, and its objective's name. */
 static int read_design(tn_context *ctx, const char *path, json_t *best, size_t i, const tn_space *sp,

@@ -12,7 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tentacle/simplot.h>
+#include <tentacle/host/simplot.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -11,7 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tentacle/plot_wp.h>
+#include <tentacle/host/plot_wp.h>
 #include <tentacle/status.h>
 
 #ifndef TN_HAVE_PLPLOT

@@ -11,9 +11,9 @@
 
 #include <jansson.h>
 
-#include <tentacle/report.h>
+#include <tentacle/host/report.h>
 
-#include <tentacle/objectives.h>
+#include <tentacle/host/objectives.h>
 
 #define REP_MAXV 32    /* design variables */
 #define REP_MAXO 16    /* outputs */

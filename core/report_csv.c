@@ -7,8 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/fileguard.h>
-#include <tentacle/report.h>
+#include <tentacle/host/fileguard.h>
+#include <tentacle/host/report.h>
 
 typedef struct csv_fields {
     char **v;

@@ -4,7 +4,7 @@
 #define TENTACLE_SPACE_PROBLEM_H
 
 #include <tentacle/optimizer.h>
-#include <tentacle/runtime.h>
+#include <tentacle/host/runtime.h>
 
 typedef struct tn_free_problem {
     tn_problem p;            /* what the optimizer gets */

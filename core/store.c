@@ -12,8 +12,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tentacle/fileguard.h>
-#include <tentacle/store.h>
+#include <tentacle/host/fileguard.h>
+#include <tentacle/host/store.h>
 
 #define TN_STORE_FORMAT "1"
 

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/runtime.h>
+#include <tentacle/host/runtime.h>
 
 #include "testutil.h"
 

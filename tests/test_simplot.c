@@ -7,7 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include <tentacle/sim.h>
+#include <tentacle/host/sim.h>
 
 #include "testutil.h"
 

@@ -11,8 +11,8 @@
 
 #include <sqlite3.h>
 
-#include <tentacle/fileguard.h>
-#include <tentacle/store.h>
+#include <tentacle/host/fileguard.h>
+#include <tentacle/host/store.h>
 
 #include "testutil.h"
 

@@ -5,7 +5,7 @@
 
 #include <jansson.h>
 
-#include <tentacle/runtime.h>
+#include <tentacle/host/runtime.h>
 
 #include "common.h"
 

@@ -16,8 +16,8 @@
 
 #include <jansson.h>
 
-#include <tentacle/plot_wp.h>
-#include <tentacle/sim.h>
+#include <tentacle/host/plot_wp.h>
+#include <tentacle/host/sim.h>
 
 #include "bench.h"
 #include "commands.h"

@@ -4,8 +4,8 @@
 #include <stdio.h>
 #include <unistd.h>
 
-#include <tentacle/report.h>
-#include <tentacle/simplot.h>
+#include <tentacle/host/report.h>
+#include <tentacle/host/simplot.h>
 
 #include "commands.h"
 #include "common.h"

@@ -3,8 +3,8 @@
 #include <string.h>
 
 #include <tentacle/model.h>
-#include <tentacle/registry.h>
-#include <tentacle/runtime.h>
+#include <tentacle/host/registry.h>
+#include <tentacle/host/runtime.h>
 
 #include "commands.h"
 #include "common.h"

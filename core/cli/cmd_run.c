@@ -2,9 +2,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include <tentacle/report.h>
-#include <tentacle/simplot.h>
-#include <tentacle/study.h>
+#include <tentacle/host/report.h>
+#include <tentacle/host/simplot.h>
+#include <tentacle/host/study.h>
 
 #include "commands.h"
 #include "common.h"

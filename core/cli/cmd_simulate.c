@@ -13,8 +13,8 @@
 #include <jansson.h>
 
 #include <tentacle/options.h>
-#include <tentacle/sim.h>
-#include <tentacle/simplot.h>
+#include <tentacle/host/sim.h>
+#include <tentacle/host/simplot.h>
 
 #include "commands.h"
 #include "common.h"

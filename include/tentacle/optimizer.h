@@ -3,7 +3,6 @@
 #ifndef TENTACLE_OPTIMIZER_H
 #define TENTACLE_OPTIMIZER_H
 
-#include "tentacle/instance.h"
 #include "tentacle/plugin.h"
 
 #ifdef __cplusplus

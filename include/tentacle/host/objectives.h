@@ -6,7 +6,7 @@
 
 #include <stddef.h>
 
-#include "tentacle/config.h"
+#include "tentacle/host/config.h"
 #include "tentacle/model.h"
 
 #ifdef __cplusplus

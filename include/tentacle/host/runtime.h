@@ -6,10 +6,10 @@
 
 #include <stdio.h>
 
-#include "tentacle/config.h"
-#include "tentacle/instance.h"
-#include "tentacle/objectives.h"
-#include "tentacle/registry.h"
+#include "tentacle/host/config.h"
+#include "tentacle/host/instance.h"
+#include "tentacle/host/objectives.h"
+#include "tentacle/host/registry.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -5,7 +5,7 @@
 #ifndef TENTACLE_SIMPLOT_H
 #define TENTACLE_SIMPLOT_H
 
-#include "tentacle/sim.h"
+#include "tentacle/host/sim.h"
 
 #ifdef __cplusplus
 extern "C" {
