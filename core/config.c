@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/config.h>
+#include <tentacle/host/config.h>
 
 struct tn_config {
     tn_config_entry *e;

@@ -2,7 +2,7 @@
 #include <stdlib.h>
 
 #include <tentacle/sampler.h>
-#include <tentacle/study.h>
+#include <tentacle/host/study.h>
 
 int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n) {
     *x = NULL;

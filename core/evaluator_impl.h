@@ -4,7 +4,7 @@
 
 #include <pthread.h>
 
-#include <tentacle/evaluator.h>
+#include <tentacle/host/evaluator.h>
 
 #define TN_EVAL_MAX_THREADS 256
 

@@ -1,7 +1,7 @@
 /* Plugin instances: private state allocated, zeroed and freed by the core. */
 #include <stdlib.h>
 
-#include <tentacle/instance.h>
+#include <tentacle/host/instance.h>
 
 int tn_instance_new(tn_context *ctx, const tn_plugin_desc *desc, tn_instance **out) {
     *out = NULL;

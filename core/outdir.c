@@ -7,7 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tentacle/study.h>
+#include <tentacle/host/study.h>
 
 int tn_write_file_atomic(tn_context *ctx, const char *dir, const char *name, const char *text) {
     char path[2048], tmp[2100];

@@ -11,8 +11,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tentacle/config.h>
-#include <tentacle/report.h>
+#include <tentacle/host/config.h>
+#include <tentacle/host/report.h>
 
 #ifndef TN_HAVE_PLPLOT
 

@@ -5,7 +5,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include <tentacle/evaluator.h>
+#include <tentacle/host/evaluator.h>
 
 struct tn_progress {
     char label[64];

@@ -9,7 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include <tentacle/registry.h>
+#include <tentacle/host/registry.h>
 
 typedef struct reg_entry {
     const tn_plugin_desc *desc;

@@ -10,7 +10,7 @@
 
 #include <jansson.h>
 
-#include <tentacle/report.h>
+#include <tentacle/host/report.h>
 
 #define REP_MAXV 32    /* design variables */
 #define REP_MAXC 40    /* columns of a table */

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/report.h>
+#include <tentacle/host/report.h>
 
 typedef struct csv_fields {
     char **v;

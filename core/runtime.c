@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/runtime.h>
+#include <tentacle/host/runtime.h>
 
 #include "runtime_tables.h"
 

@@ -3,7 +3,7 @@
 #ifndef TENTACLE_RUNTIME_TABLES_H
 #define TENTACLE_RUNTIME_TABLES_H
 
-#include <tentacle/runtime.h>
+#include <tentacle/host/runtime.h>
 
 typedef struct tn_design_state {
     tn_dlist bounds[TN_MAX_DIM];

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "tentacle/integrator.h"
-#include "tentacle/sim.h"
+#include "tentacle/host/sim.h"
 
 /* The waveform as the model sees it: the last evaluation remembered. CVODE evaluates the
  * right-hand side several times at one t (each Newton iteration, the Jacobian), and the

@@ -12,7 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tentacle/store.h>
+#include <tentacle/host/store.h>
 
 #define TN_STORE_FORMAT "1"
 

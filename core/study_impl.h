@@ -3,8 +3,8 @@
 #define TENTACLE_STUDY_IMPL_H
 
 #include <tentacle/optimizer.h>
-#include <tentacle/study.h>
-#include <tentacle/surr.h>
+#include <tentacle/host/study.h>
+#include <tentacle/host/surr.h>
 
 typedef struct hist_row {
     int iteration;

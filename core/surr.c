@@ -8,7 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "tentacle/surr.h"
+#include "tentacle/host/surr.h"
 
 #define SURR_MAX_OUT 64
 #define SURR_NAME_MAX 128

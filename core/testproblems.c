@@ -5,7 +5,7 @@
 
 #include "tentacle/pareto.h"
 #include "tentacle/status.h"
-#include "tentacle/testproblems.h"
+#include "tentacle/host/testproblems.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/config.h>
+#include <tentacle/host/config.h>
 #include <tentacle/options.h>
 
 typedef struct st {

@@ -7,8 +7,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include <tentacle/registry.h>
-#include <tentacle/surr.h>
+#include <tentacle/host/registry.h>
+#include <tentacle/host/surr.h>
 
 static tn_registry *reg;
 static tn_context *ctx;

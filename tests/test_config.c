@@ -3,8 +3,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/config.h>
-#include <tentacle/runtime.h>
+#include <tentacle/host/config.h>
+#include <tentacle/host/runtime.h>
 
 #include "testutil.h"
 

@@ -5,8 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/registry.h>
-#include <tentacle/surr.h>
+#include <tentacle/host/registry.h>
+#include <tentacle/host/surr.h>
 
 #include "gp_lik.h"
 #include "testutil.h"

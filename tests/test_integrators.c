@@ -5,9 +5,9 @@
 #include <math.h>
 #include <string.h>
 
-#include <tentacle/instance.h>
+#include <tentacle/host/instance.h>
 #include <tentacle/integrator.h>
-#include <tentacle/registry.h>
+#include <tentacle/host/registry.h>
 
 #include "testutil.h"
 

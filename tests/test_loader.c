@@ -3,13 +3,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/instance.h>
+#include <tentacle/host/instance.h>
 #include <tentacle/integrator.h>
 #include <tentacle/model.h>
 #include <tentacle/optimizer.h>
 #include <tentacle/sampler.h>
 #include <tentacle/surrogate.h>
-#include <tentacle/registry.h>
+#include <tentacle/host/registry.h>
 #include <tentacle/waveform.h>
 
 #include "testutil.h"

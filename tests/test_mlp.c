@@ -4,8 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/registry.h>
-#include <tentacle/surr.h>
+#include <tentacle/host/registry.h>
+#include <tentacle/host/surr.h>
 
 #include "testutil.h"
 

@@ -7,9 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/instance.h>
+#include <tentacle/host/instance.h>
 #include <tentacle/integrator.h>
-#include <tentacle/registry.h>
+#include <tentacle/host/registry.h>
 #include <tentacle/waveform.h>
 
 #include "../plugins/model/tentacle/tentacle_eqs.c"

@@ -3,9 +3,9 @@
  * penalty), reproducibility and refusals. */
 #include <string.h>
 
-#include <tentacle/instance.h>
+#include <tentacle/host/instance.h>
 #include <tentacle/optimizer.h>
-#include <tentacle/registry.h>
+#include <tentacle/host/registry.h>
 
 #include "testutil.h"
 

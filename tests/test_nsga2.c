@@ -2,11 +2,11 @@
  * giving the same front bit for bit, one eval call per generation, refusals and failures. */
 #include <string.h>
 
-#include <tentacle/instance.h>
+#include <tentacle/host/instance.h>
 #include <tentacle/optimizer.h>
 #include <tentacle/pareto.h>
-#include <tentacle/registry.h>
-#include <tentacle/testproblems.h>
+#include <tentacle/host/registry.h>
+#include <tentacle/host/testproblems.h>
 
 #include "testutil.h"
 

@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include <tentacle/pareto.h>
-#include <tentacle/testproblems.h>
+#include <tentacle/host/testproblems.h>
 
 #include "testutil.h"
 

@@ -12,7 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <tentacle/report.h>
+#include <tentacle/host/report.h>
 
 #include "testutil.h"
 

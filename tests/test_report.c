@@ -9,7 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include <tentacle/report.h>
+#include <tentacle/host/report.h>
 
 #include "testutil.h"
 

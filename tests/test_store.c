@@ -6,8 +6,8 @@
 
 #include <sqlite3.h>
 
-#include <tentacle/runtime.h>
-#include <tentacle/store.h>
+#include <tentacle/host/runtime.h>
+#include <tentacle/host/store.h>
 
 #include "testutil.h"
 

@@ -13,7 +13,7 @@
 #include <jansson.h>
 #include <sqlite3.h>
 
-#include <tentacle/study.h>
+#include <tentacle/host/study.h>
 
 #include "testutil.h"
 

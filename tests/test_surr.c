@@ -8,9 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/registry.h>
-#include <tentacle/store.h>
-#include <tentacle/surr.h>
+#include <tentacle/host/registry.h>
+#include <tentacle/host/store.h>
+#include <tentacle/host/surr.h>
 
 #include "testutil.h"
 

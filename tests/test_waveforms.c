@@ -3,8 +3,8 @@
 #include <math.h>
 #include <string.h>
 
-#include <tentacle/instance.h>
-#include <tentacle/registry.h>
+#include <tentacle/host/instance.h>
+#include <tentacle/host/registry.h>
 #include <tentacle/waveform.h>
 
 #include "testutil.h"

@@ -6,8 +6,8 @@
 #include <math.h>
 
 #include <tentacle/context.h>
-#include <tentacle/registry.h>
-#include <tentacle/runtime.h>
+#include <tentacle/host/registry.h>
+#include <tentacle/host/runtime.h>
 
 /** Runs a shell command; captures stdout and stderr (malloc'd, may be NULL) and returns the
  * exit status (or -1). */

@@ -10,7 +10,7 @@
 
 #include <jansson.h>
 
-#include <tentacle/sim.h>
+#include <tentacle/host/sim.h>
 
 #include "commands.h"
 #include "common.h"

@@ -8,11 +8,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/instance.h>
+#include <tentacle/host/instance.h>
 #include <tentacle/optimizer.h>
 #include <tentacle/pareto.h>
-#include <tentacle/registry.h>
-#include <tentacle/testproblems.h>
+#include <tentacle/host/registry.h>
+#include <tentacle/host/testproblems.h>
 
 #include "commands.h"
 #include "common.h"

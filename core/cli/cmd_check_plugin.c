@@ -11,12 +11,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/instance.h>
+#include <tentacle/host/instance.h>
 #include <tentacle/integrator.h>
 #include <tentacle/optimizer.h>
-#include <tentacle/registry.h>
+#include <tentacle/host/registry.h>
 #include <tentacle/sampler.h>
-#include <tentacle/sim.h>
+#include <tentacle/host/sim.h>
 #include <tentacle/surrogate.h>
 #include <tentacle/waveform.h>
 

@@ -2,7 +2,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include <tentacle/study.h>
+#include <tentacle/host/study.h>
 
 #include "commands.h"
 #include "common.h"

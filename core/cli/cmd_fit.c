@@ -12,8 +12,8 @@
 #include <jansson.h>
 
 #include <tentacle/model.h>
-#include <tentacle/store.h>
-#include <tentacle/surr.h>
+#include <tentacle/host/store.h>
+#include <tentacle/host/surr.h>
 
 #include "commands.h"
 #include "common.h"

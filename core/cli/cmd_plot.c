@@ -1,7 +1,7 @@
 /* tentacle plot DIR: figures 4 to 7 of an output folder, as PNG and SVG in DIR/figures/. */
 #include <stdio.h>
 
-#include <tentacle/report.h>
+#include <tentacle/host/report.h>
 
 #include "commands.h"
 #include "common.h"

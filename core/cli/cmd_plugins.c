@@ -2,8 +2,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <tentacle/registry.h>
-#include <tentacle/runtime.h>
+#include <tentacle/host/registry.h>
+#include <tentacle/host/runtime.h>
 
 #include "commands.h"
 #include "common.h"

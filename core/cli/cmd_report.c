@@ -2,7 +2,7 @@
  * history and the study's counts, from an output folder. */
 #include <stdio.h>
 
-#include <tentacle/report.h>
+#include <tentacle/host/report.h>
 
 #include "commands.h"
 #include "common.h"

@@ -1,8 +1,8 @@
 /* tentacle run: the whole study, with the built-in configuration (the paper's) by default. */
 #include <stdio.h>
 
-#include <tentacle/report.h>
-#include <tentacle/study.h>
+#include <tentacle/host/report.h>
+#include <tentacle/host/study.h>
 
 #include "commands.h"
 #include "common.h"

@@ -5,7 +5,7 @@
 
 #include "common.h"
 
-#include <tentacle/evaluator.h>
+#include <tentacle/host/evaluator.h>
 
 int tn_cli_exit_code(int status) {
     if (status == 0) return 0;

@@ -3,7 +3,7 @@
 #ifndef TENTACLE_CLI_COMMON_H
 #define TENTACLE_CLI_COMMON_H
 
-#include <tentacle/runtime.h>
+#include <tentacle/host/runtime.h>
 
 #define TN_CLI_MAX_SETS 256
 

@@ -9,8 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <tentacle/instance.h>
-#include <tentacle/registry.h>
+#include <tentacle/host/instance.h>
+#include <tentacle/host/registry.h>
 #include <tentacle/surrogate.h>
 #include <tentacle/waveform.h>
 

@@ -6,7 +6,7 @@
 #include <stdio.h>
 
 #include "tentacle/model.h"
-#include "tentacle/runtime.h"
+#include "tentacle/host/runtime.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -12,7 +12,7 @@
 
 #include <stdint.h>
 
-#include "tentacle/runtime.h"
+#include "tentacle/host/runtime.h"
 #include "tentacle/surrogate.h"
 
 #ifdef __cplusplus

@@ -3,9 +3,9 @@
 #ifndef TENTACLE_STUDY_H
 #define TENTACLE_STUDY_H
 
-#include "tentacle/evaluator.h"
-#include "tentacle/runtime.h"
-#include "tentacle/store.h"
+#include "tentacle/host/evaluator.h"
+#include "tentacle/host/runtime.h"
+#include "tentacle/host/store.h"
 
 #ifdef __cplusplus
 extern "C" {

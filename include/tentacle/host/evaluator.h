@@ -4,8 +4,8 @@
 #ifndef TENTACLE_EVALUATOR_H
 #define TENTACLE_EVALUATOR_H
 
-#include "tentacle/sim.h"
-#include "tentacle/store.h"
+#include "tentacle/host/sim.h"
+#include "tentacle/host/store.h"
 
 #ifdef __cplusplus
 extern "C" {

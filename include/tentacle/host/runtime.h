@@ -6,9 +6,9 @@
 
 #include <stdio.h>
 
-#include "tentacle/config.h"
-#include "tentacle/instance.h"
-#include "tentacle/registry.h"
+#include "tentacle/host/config.h"
+#include "tentacle/host/instance.h"
+#include "tentacle/host/registry.h"
 
 #ifdef __cplusplus
 extern "C" {

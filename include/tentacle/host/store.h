@@ -8,8 +8,8 @@
 #include <stdint.h>
 #include <stdio.h>
 
-#include "tentacle/runtime.h"
-#include "tentacle/sim.h"
+#include "tentacle/host/runtime.h"
+#include "tentacle/host/sim.h"
 
 #ifdef __cplusplus
 extern "C" {
