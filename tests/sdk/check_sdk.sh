@@ -157,26 +157,18 @@ hdr=$(head -n 1 "$W/study-plate/pareto.csv")
 for col in chord span f A thrust_N_pred speed_cms_pred efficiency_pred thrust_N_sim speed_cms_sim efficiency_sim; do
     echo "$hdr" | tr ',' '\n' | grep -qx "$col" || fail "the plate study's pareto.csv has no column $col: $hdr"
 done
-# TODO(#15, outputs half): report and plot follow the declared outputs in the other engineer's
-# branch; until it is merged they fail on this model. At merge set REPORT_PLOT_REQUIRED=1 (and
-# delete this comment) so that any failure below fails the test.
-REPORT_PLOT_REQUIRED=0
-todo() {
-    if [ "$REPORT_PLOT_REQUIRED" = 1 ]; then fail "$*"; fi
-    echo "sdk: TODO(#15): not yet required: $*" >&2
-}
-if run report-plate.log "$P/bin/tentacle" report "$W/study-plate"; then
-    for col in chord span thrust_N speed_cms efficiency; do
-        grep -q "$col" "$W/report-plate.log" || todo "tentacle report shows no $col (log: $W/report-plate.log)"
-    done
-else
-    todo "tentacle report on the plate study (log: $W/report-plate.log)"
-fi
-if run plot-plate.log "$P/bin/tentacle" plot "$W/study-plate"; then
-    ls "$W/study-plate/figures/"* >/dev/null 2>&1 || todo "tentacle plot wrote no figures in $W/study-plate/figures"
-else
-    todo "tentacle plot on the plate study (log: $W/plot-plate.log)"
-fi
+# report and plot follow the plate's declared outputs, variables and units (3 objectives)
+run report-plate.log "$P/bin/tentacle" report "$W/study-plate" ||
+    fail "tentacle report on the plate study (log: $W/report-plate.log)"
+for col in "chord [m]" "span [m]" "efficiency [-]" thrust speed_cms; do
+    grep -qF "$col" "$W/report-plate.log" || fail "tentacle report shows no '$col' (log: $W/report-plate.log)"
+done
+if grep -q "mW" "$W/report-plate.log"; then fail "tentacle report on the plate study says mW"; fi
+run plot-plate.log "$P/bin/tentacle" plot "$W/study-plate" ||
+    fail "tentacle plot on the plate study (log: $W/plot-plate.log)"
+for f in fig4 fig5 fig6 fig7; do
+    [ -s "$W/study-plate/figures/$f.png" ] || fail "tentacle plot wrote no $f.png for the plate study"
+done
 
 echo "sdk: ok (install, find_package and pkg-config builds, plugin path, values, three studies)"
 rm -rf "$W"
