@@ -48,8 +48,14 @@ START_TEST(kill_and_resume) {
     snprintf(base, sizeof base, "%s", tt_tmpdir("torture"));
     snprintf(ref, sizeof ref, "%s/ref", base);
     snprintf(cmd, sizeof cmd, "%s " STUDY " -o %s", TN_TEST_BIN, ref);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
     int rc = tt_run(cmd, NULL, &err);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
     ck_assert_msg(rc == 0, "%d: %s", rc, err);
+    /* the kill moments are seeded fractions of the uninterrupted run's length, so that they
+     * fall inside the run on a fast machine and a loaded one alike */
+    const long span_us = (long)((t1.tv_sec - t0.tv_sec) * 1000000L + (t1.tv_nsec - t0.tv_nsec) / 1000) * 9 / 10;
     free(err);
     char refp[1300];
     snprintf(refp, sizeof refp, "%s/ref", base);
@@ -60,7 +66,7 @@ START_TEST(kill_and_resume) {
         char dir[1200];
         snprintf(dir, sizeof dir, "%s/k%02d", base, i);
         seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-        long delay = (long)((seed >> 33) % 2500000);  /* 0 to 2.5 s */
+        long delay = (long)((double)((seed >> 33) % 1000000) / 1e6 * (double)span_us);
         pid_t pid = fork();
         ck_assert_int_ge(pid, 0);
         if (pid == 0) {

@@ -160,7 +160,7 @@ done
 # report and plot follow the plate's declared outputs, variables and units (3 objectives)
 run report-plate.log "$P/bin/tentacle" report "$W/study-plate" ||
     fail "tentacle report on the plate study (log: $W/report-plate.log)"
-for col in "chord [m]" "span [m]" "efficiency [-]" thrust speed_cms; do
+for col in "chord [m]" "span [m]" "f [Hz]" "thrust [N]" "speed [cm/s]" "efficiency [-]"; do
     grep -qF "$col" "$W/report-plate.log" || fail "tentacle report shows no '$col' (log: $W/report-plate.log)"
 done
 if grep -q "mW" "$W/report-plate.log"; then fail "tentacle report on the plate study says mW"; fi
