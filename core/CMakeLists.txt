@@ -36,6 +36,7 @@ set(TN_HOST_SOURCES
   report_csv.c
   runtime.c
   runtime_tables.c
+  si_units.c
   sim.c
   space_problem.c
   store.c

@@ -2,10 +2,13 @@
  * labels and the hypervolume's unit made from the declared names and units. */
 #define _POSIX_C_SOURCE 200809L
 #include <ctype.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
 #include <tentacle/host/objectives.h>
+
+#include "si_units.h"
 
 /* "a (unit), b (unit), ..." of the model's outputs, for messages. */
 static void offered(const tn_output_desc *outs, int nout, char *buf, size_t n) {
@@ -84,6 +87,11 @@ int tn_objectives_find(const tn_objectives *o, const char *name) {
 static int unitless(const char *u) { return !u || !*u || strcmp(u, "-") == 0 || strcmp(u, "1") == 0; }
 
 void tn_objectives_hv_unit(const tn_objectives *o, double scale, char *buf, size_t n) {
+    /* as one SI unit where the product is one: mN x cm/s / 0.01 is mW */
+    tn_si_dim d = { scale > 0 ? -log10(scale) : NAN, 0, 0, 0 };
+    int si = scale > 0 && isfinite(d.log10);
+    for (int j = 0; si && j < o->n; j++) si = tn_si_parse(o->unit[j], &d);
+    if (si && tn_si_name(&d, buf, n)) return;
     size_t len = 0;
     buf[0] = 0;
     if (scale != 1) len += (size_t)snprintf(buf, n, "%g", 1 / scale);

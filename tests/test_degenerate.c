@@ -220,7 +220,7 @@ START_TEST(nothing_new) {
     json_t *s = json_load_file(p, 0, &je);
     ck_assert_ptr_nonnull(s);
     ck_assert_str_eq(json_string_value(json_object_get(s, "stop_reason")),
-                     "the hypervolume changed by less than 0.01 [100 mN*cm/s], or the batch before brought no new design, for 2 "
+                     "the hypervolume changed by less than 0.01 [mW], or the batch before brought no new design, for 2 "
                      "consecutive iterations");
     /* the DoE and the verification's 21 new designs: no batch added any */
     ck_assert_int_eq(json_integer_value(json_object_get(s, "samples")), 37);

@@ -72,7 +72,7 @@ START_TEST(test_text_tables) {
                      "velocity [cm/s] 5.29 7.67 6.49");
     /* the history, aligned, a NaN delta as "-" */
     ck_assert_str_eq(words_of_line(t, "Iteration history", "  iteration", w, sizeof w),
-                     "iteration samples hv [100 mN*cm/s] delta_hv [100 mN*cm/s] train_loss val_loss epochs wall_s");
+                     "iteration samples hv [mW] delta_hv [mW] train_loss val_loss epochs wall_s");
     ck_assert_str_eq(words_of_line(t, "Iteration history", "          1", w, sizeof w),
                      "1 10 3.0000 - 5.200e-02 6.100e-02 120 1.5");
     ck_assert_str_eq(words_of_line(t, "Iteration history", "          4", w, sizeof w),
@@ -87,7 +87,7 @@ START_TEST(test_text_tables) {
     ck_assert_ptr_nonnull(strstr(t, "samples: 12 (failed: 1)\n"));
     ck_assert_ptr_nonnull(strstr(t, "iterations: 4\n"));
     ck_assert_ptr_nonnull(strstr(t, "stop reason: hv_plateau\n"));
-    ck_assert_ptr_nonnull(strstr(t, "final hypervolume: 3.4059 [100 mN*cm/s]\n"));
+    ck_assert_ptr_nonnull(strstr(t, "final hypervolume: 3.4059 [mW]\n"));
     /* no paper values unless asked */
     ck_assert_ptr_null(strstr(t, "0.317"));
     ck_assert_ptr_null(strstr(t, "25.57"));

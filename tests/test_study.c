@@ -171,7 +171,7 @@ START_TEST(quick_study_files) {
     ck_assert(json_is_object(bt));
     ck_assert_str_eq(json_string_value(json_object_get(bt, "objective")), "thrust_mN");
     ck_assert_int_eq((int)json_array_size(json_object_get(s, "best")), 2);
-    ck_assert_str_eq(json_string_value(json_object_get(s, "hv_unit")), "100 mN*cm/s");
+    ck_assert_str_eq(json_string_value(json_object_get(s, "hv_unit")), "mW");
     ck_assert(json_is_real(json_object_get(json_object_get(bt, "design"), "l")));
     ck_assert(json_is_real(json_object_get(json_object_get(bt, "outputs"), "power_mW")));
     bt = json_object_get(bt, "outputs");

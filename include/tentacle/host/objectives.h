@@ -38,8 +38,9 @@ TN_API int tn_objectives_resolve(tn_context *ctx, const tn_output_desc *outs, in
 TN_API int tn_objectives_find(const tn_objectives *o, const char *name);
 
 /** Writes the unit of a hypervolume reported as scale x the volume in the product of the
- * objectives' units, i.e. that product / scale: "mN*cm/s" for scale 1, "100 mN*cm/s" (= mW)
- * for 0.01 ("-" units count as 1; "-" when all are). */
+ * objectives' units, i.e. that product / scale: one SI unit with its prefix when the product
+ * is one ("mW" for mN x cm/s at scale 0.01, "W" for N x m/s at 1), else the product as written
+ * ("100 N*m/s" at scale 0.01, "1e-308 mN*cm/s"; "-" units count as 1; "-" when all are). */
 TN_API void tn_objectives_hv_unit(const tn_objectives *o, double scale, char *buf, size_t n);
 
 /** Writes "name [unit]" for a declared name and unit, dropping a name's trailing "_xxx" when
