@@ -231,6 +231,7 @@ static int build_space(tn_runtime *rt, tn_context *ctx) {
     const int owners[2] = { TN_KIND_MODEL, TN_KIND_WAVEFORM };
     for (int o = 0; o < 2; o++) {
         const tn_plugin_desc *d = rt->kinds[owners[o]].desc;
+        const double *sigma = TN_HAS_OP(d, design_sigma) ? d->design_sigma : NULL;
         for (const tn_design_var *v = d->design; v && v->name; v++) {
             if (s->dim == TN_MAX_DIM)
                 return tn_error(ctx, TN_ERR_PLUGIN, "more than %d design variables", TN_MAX_DIM);
@@ -240,6 +241,7 @@ static int build_space(tn_runtime *rt, tn_context *ctx) {
             int i = s->dim++;
             s->name[i] = v->name;
             s->unit[i] = v->unit ? v->unit : "";
+            s->sigma0[i] = sigma ? sigma[v - d->design] : 0;
             char lo[40], hi[40];
             tn_format_double(lo, sizeof lo, v->lo);
             tn_format_double(hi, sizeof hi, v->hi);
@@ -300,15 +302,9 @@ static int resolve_sigma(tn_runtime *rt, tn_context *ctx) {
     tn_dlist *sg = &rt->active.sigma;
     const tn_space *s = &rt->space;
     const tn_config_entry *e = tn_config_find(rt->cfg, "active", "sigma");
-    if (!e) {
-        static const char *const names[] = { "l", "c", "f", "A" };
-        static const double paper[] = { 0.2, 0.2, 0.4, 10 };
+    if (!e) { /* the plugins' own defaults (design_sigma), else a tenth of the range */
         sg->n = s->dim;
-        for (int i = 0; i < s->dim; i++) {
-            sg->v[i] = 0.1 * (s->hi[i] - s->lo[i]);
-            for (int j = 0; j < 4; j++)
-                if (strcmp(s->name[i], names[j]) == 0) sg->v[i] = paper[j];
-        }
+        for (int i = 0; i < s->dim; i++) sg->v[i] = s->sigma0[i] > 0 ? s->sigma0[i] : 0.1 * (s->hi[i] - s->lo[i]);
         return 0;
     }
     if (sg->n != s->dim) {

@@ -19,7 +19,7 @@ const tn_option tn_study_table[] = {
 const tn_option tn_active_table[] = {
     TN_OPT_INT_(tn_active_opts, batch, "batch", "50", 1, 1000000, "designs simulated per active-learning iteration"),
     TN_OPT_DLIST_(tn_active_opts, sigma, "sigma", NULL, 0, INFINITY, 1, TN_MAX_DIM, NULL,
-                  "standard deviation of the perturbation, per design variable (default: 0.2 0.2 0.4 10 for l c f A, a tenth of the range for others)"),
+                  "standard deviation of the perturbation, per design variable (default: each plugin's design_sigma, else a tenth of the range; the paper's plugins: 0.2 0.2 0.4 10 for l c f A)"),
     TN_OPT_DOUBLE_(tn_active_opts, hv_tolerance, "hv_tolerance", "0.01", 0, INFINITY, NULL,
                    "a change of hypervolume below this counts as no progress; in the hypervolume's unit, the product of the objectives' units divided by hv_scale (mW for the paper's model)"),
     TN_OPT_INT_(tn_active_opts, patience, "patience", "5", 1, 100000, "iterations without progress before stopping"),

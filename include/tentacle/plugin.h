@@ -43,7 +43,7 @@ extern "C" {
 #define TN_ABI_MAJOR 2
 #define TN_ABI_MINOR 1 /* 2.0: required/optional ops, frozen minimum sizes, tn_rng;
                         * 2.1: tn_ode_shape.mean_from, tn_model_ops.shape_materials and shape,
-                        * tn_optimizer_ops.check */
+                        * tn_optimizer_ops.check, tn_plugin_desc.design_sigma */
 
 /** Nonzero if the ops table ops (a pointer to a kind's ops struct, starting with struct_size)
  * covers the member field and that member is not NULL. The only way the core reads an optional
@@ -96,6 +96,11 @@ typedef struct tn_plugin_desc {
     void (*fini)(void *state);
     const void *ops;             /* the kind's ops table; it starts with its own size */
     const tn_design_var *design; /* NULL or a table ended by a NULL name */
+    /* ---- appended after 2.0: read only through TN_HAS_OP ---- */
+    /** ABI 2.1, optional (NULL): the active learning's default perturbation of each entry of
+     * design, one standard deviation in the variable's unit (0: a tenth of its configured
+     * range). NULL: a tenth of each range. [active] sigma overrides it. */
+    const double *design_sigma;
 } tn_plugin_desc;
 
 /* The first fields of every descriptor, positional so that C++ before C++20 accepts it; the

@@ -25,6 +25,7 @@ typedef struct tn_space {
     const char *unit[TN_MAX_DIM];
     double lo[TN_MAX_DIM], hi[TN_MAX_DIM];
     int nmodel;  /* the first nmodel variables are the model's, the rest the waveform's */
+    double sigma0[TN_MAX_DIM]; /* the plugins' default perturbation (design_sigma), 0: none */
 } tn_space;
 
 /** [study] */

@@ -46,6 +46,7 @@ static const tn_option legacy_opts[] = {
                    "the largest integration step, as the Python code's solve_ivp(max_step=1e-3); 0: none"),
     TN_OPT_END };
 
+static const double legacy_sigma[] = { 0.2, 0.2 }; /* the paper's perturbation of l [m] and c */
 static const tn_design_var legacy_design[] = {
     { "l", "m", 0.10, 0.60, "tentacle length" },
     { "c", "-", 0.0, 1.0, "composition ratio: stiff fraction of the length from the base" },
@@ -237,6 +238,7 @@ static const tn_plugin_desc legacy_desc = {
     .fini = legacy_fini,
     .ops = &legacy_ops,
     .design = legacy_design,
+    .design_sigma = legacy_sigma,
 };
 
 TN_PLUGIN_DEFINE(&legacy_desc);

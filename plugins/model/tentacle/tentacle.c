@@ -49,6 +49,7 @@ static const tn_option model_opts[] = {
                  "forces counted in the thrust: all, or drag / added_mass alone (for checks)"),
     TN_OPT_END };
 
+static const double model_sigma[] = { 0.2, 0.2 }; /* the paper's perturbation of l [m] and c */
 static const tn_design_var model_design[] = {
     { "l", "m", 0.10, 0.60, "tentacle length" },
     { "c", "-", 0.0, 1.0, "composition ratio: stiff fraction of the length from the base" },
@@ -243,6 +244,7 @@ static const tn_plugin_desc model_desc = {
     .fini = model_fini,
     .ops = &model_ops,
     .design = model_design,
+    .design_sigma = model_sigma,
 };
 
 TN_PLUGIN_DEFINE(&model_desc);

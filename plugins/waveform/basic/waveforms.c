@@ -187,6 +187,8 @@ OPS(ramp_ops, ramp_setup, ramp_eval)
     { "f", "Hz", 0.01, 3.0, "actuation frequency" }, \
     { "A", "deg", 5.0, 135.0, "actuation amplitude: the base swings between about 0 and A" }
 
+/* the paper's perturbation of f [Hz] and A [deg]; ramp's duty: a tenth of its range */
+static const double fa_sigma[] = { 0.4, 10, 0 };
 static const tn_design_var fa_design[] = { FA_VARS, { NULL, NULL, 0, 0, NULL } };
 static const tn_design_var ramp_design[] = {
     FA_VARS, { "duty", "-", 0.1, 0.9, "fraction of the period spent rising" },
@@ -216,7 +218,7 @@ static const tn_option fourier_opts[] = {
     static const tn_plugin_desc VAR = {                                                     \
         TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_WAVEFORM, .name = NAME, .version = "1.0.0",    \
         .summary = SUMMARY, .options = OPTS, .state_size = sizeof(wave), .init = NULL,      \
-        .fini = NULL, .ops = &OPSV, .design = DESIGN };
+        .fini = NULL, .ops = &OPSV, .design = DESIGN, .design_sigma = fa_sigma };
 
 DESC(saw_desc, "sawtooth", "the paper's truncated Fourier sawtooth: slow rise, fast return",
      saw_opts, saw_ops, fa_design)

@@ -44,7 +44,7 @@ const tn_waveform_ops ops = { sizeof(tn_waveform_ops), setup, eval };
 
 const tn_plugin_desc desc = { TN_PLUGIN_DESC_HEAD, TN_KIND_WAVEFORM, "cxxwave", "1.0.0",
                               "a waveform written in C++", options, sizeof(wave), NULL, NULL,
-                              &ops, design };
+                              &ops, design, NULL };
 
 } // namespace
 
