@@ -53,9 +53,10 @@ START_TEST(tiny_bench_on_the_paper_model) {
     tn_csv t;
     ck_assert_int_eq(tn_csv_read(ctx, csv, &t), 0);
     /* cvode-bdf: 4 Jacobian choices, gsl-msbdf: 2; two tolerances; one design */
-    ck_assert_int_eq(t.nrows, 12);
-    ck_assert_int_eq(count_rows(&t, tn_csv_col(&t, "status"), "ok"), 12);
-    ck_assert_int_eq(count_rows(&t, tn_csv_col(&t, "integrator"), "gsl-msbdf"), 4);
+    /* every Jacobian choice of each: cvode-bdf's 5 and gsl-msbdf's 3, at 2 tolerances */
+    ck_assert_int_eq(t.nrows, 16);
+    ck_assert_int_eq(count_rows(&t, tn_csv_col(&t, "status"), "ok"), 16);
+    ck_assert_int_eq(count_rows(&t, tn_csv_col(&t, "integrator"), "gsl-msbdf"), 6);
     static const char *const outs[2] = { "error_thrust_mN", "error_velocity_cms" };
     static const char *const who[2][2] = { { "cvode-bdf", "auto" }, { "gsl-msbdf", "auto" } };
     for (int m = 0; m < 2; m++)
@@ -95,22 +96,26 @@ START_TEST(another_model_names_its_outputs) {
     ck_assert_int_ge(tn_csv_col(&t, "error_decay_integral"), 0);
     ck_assert_int_ge(tn_csv_col(&t, "k"), 0);
     ck_assert_int_eq(tn_csv_col(&t, "error_thrust_mN"), -1);
-    /* 6 methods x 2 tolerances x 2 designs; the analytic Jacobian is not applicable */
-    ck_assert_int_eq(t.nrows, 24);
+    /* 8 methods x 2 tolerances x 2 designs; the 3 analytic Jacobians are not applicable */
+    ck_assert_int_eq(t.nrows, 32);
     int cs = tn_csv_col(&t, "status"), cm = tn_csv_col(&t, "message");
-    ck_assert_int_eq(count_rows(&t, cs, "not applicable"), 4);
+    ck_assert_int_eq(count_rows(&t, cs, "not applicable"), 12);
     ck_assert_int_eq(count_rows(&t, cs, "ok"), 20);
     for (int r = 0; r < t.nrows; r++)
         if (!strcmp(tn_csv_cell(&t, r, cs), "not applicable")) {
-            ck_assert_str_eq(tn_csv_cell(&t, r, tn_csv_col(&t, "jacobian")), "analytic");
-            ck_assert_str_eq(tn_csv_cell(&t, r, cm), "cvode-bdf: jacobian = analytic, but the model "
-                             "has no Jacobian; use jacobian = dq-dense or dq-band");
+            const char *jac = tn_csv_cell(&t, r, tn_csv_col(&t, "jacobian"));
+            ck_assert_msg(!strncmp(jac, "analytic", 8), "%s", jac);
+            if (!strcmp(tn_csv_cell(&t, r, tn_csv_col(&t, "integrator")), "cvode-bdf") && !strcmp(jac, "analytic"))
+                ck_assert_str_eq(tn_csv_cell(&t, r, cm), "cvode-bdf: jacobian = analytic, but the model "
+                                 "has no Jacobian; use jacobian = dq-dense or dq-band");
+            else
+                ck_assert_msg(strstr(tn_csv_cell(&t, r, cm), "Jacobian") != NULL, "%s", tn_csv_cell(&t, r, cm));
         } else {
             ck_assert_int_eq((int)tn_csv_num(&t, r, tn_csv_col(&t, "repeats")), 2);
             ck_assert(tn_csv_num(&t, r, tn_csv_col(&t, "wall_min_s")) <=
                       tn_csv_num(&t, r, tn_csv_col(&t, "wall_max_s")));
         }
-    ck_assert_msg(strstr(out, "20 ok, 0 failed, 4 not applicable") != NULL, "%s", out);
+    ck_assert_msg(strstr(out, "20 ok, 0 failed, 12 not applicable") != NULL, "%s", out);
     tn_csv_free(&t);
     tn_context_free(ctx);
     static const char *const figs[] = { "wp_final_value_wall.png", "wp_final_value_rhs.svg",
@@ -147,7 +152,7 @@ static void refused(const char *args, const char *msg) {
 
 START_TEST(refusals_compute_nothing) {
     refused("--only nosuch", "tentacle: bench integrators: --only: unknown integrator 'nosuch' (known: "
-            "cvode-bdf cvode-adams arkode-dirk arkode-erk gsl-msbdf gsl-bsimp gsl-rk8pd gsl-rkf45)");
+            "gsl-msbdf gsl-bsimp gsl-rk8pd gsl-rkf45 cvode-bdf cvode-adams arkode-erk arkode-dirk)");
     refused("--only cvode-bdf,nosuch", "--only: unknown integrator 'nosuch'");
     refused("--design l=0.3,c=0.5,f=1,A=200",
             "--design 'l=0.3,c=0.5,f=1,A=200': A = 200 is outside the box [5, 135] (values are never clipped)");

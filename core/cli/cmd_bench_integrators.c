@@ -32,16 +32,29 @@ static const char *const usage =
 typedef struct method {
     const char *integrator, *jacobian, *max_steps;
 } method;
-/* The explicit methods get a smaller budget: on a stiff model they spend it. */
-static const method methods[] = {
-    { "cvode-bdf", "auto", NULL },      { "cvode-bdf", "analytic", NULL },
-    { "cvode-bdf", "dq-dense", NULL },  { "cvode-bdf", "dq-band", NULL },
-    { "cvode-adams", "auto", "200000" }, { "arkode-dirk", "auto", "200000" },
-    { "arkode-erk", NULL, "200000" },   { "gsl-msbdf", "auto", NULL },
-    { "gsl-msbdf", "dq-dense", NULL },  { "gsl-bsimp", "auto", "200000" },
-    { "gsl-rk8pd", NULL, "200000" },    { "gsl-rkf45", NULL, "200000" },
-};
-#define NMETHODS ((int)(sizeof methods / sizeof methods[0]))
+/* Every loaded integrator, at every choice of its `jacobian` option when it has one, in the
+ * registry's order; each with a budget of steps where it has `max_steps` (an explicit method
+ * spends it on a stiff model; a stiff one needs far fewer). */
+#define MAX_METHODS 128
+static method methods[MAX_METHODS];
+static int NMETHODS;
+
+static void build_methods(const tn_registry *reg) {
+    NMETHODS = 0;
+    for (int i = 0; i < tn_registry_count(reg); i++) {
+        const tn_plugin_desc *d = tn_registry_at(reg, i, NULL);
+        if ((int)d->kind != TN_KIND_INTEGRATOR) continue;
+        const tn_option *jac = NULL;
+        const char *steps = NULL;
+        for (const tn_option *o = d->options; o && o->name; o++) {
+            if (strcmp(o->name, "jacobian") == 0 && o->type == TN_OPT_ENUM && o->choices) jac = o;
+            if (strcmp(o->name, "max_steps") == 0) steps = "200000";
+        }
+        for (int c = 0; NMETHODS < MAX_METHODS && (c == 0 || (jac && jac->choices[c])); c++)
+            methods[NMETHODS++] = (method){ d->name, jac ? jac->choices[c] : NULL, steps };
+        if (jac && !jac->choices[0]) NMETHODS--;
+    }
+}
 #define MAX_TOLS 16
 
 static const char *const noise_note =
@@ -414,7 +427,6 @@ int tn_cmd_bench_integrators(int argc, char **argv) {
     /* every argument is checked before anything runs or any file is written */
     int quick = tn_cli_flag(&cli, "--quick") != NULL;
     const char *only = tn_cli_flag(&cli, "--only"), *s;
-    if (only && (rc = check_only(only)) != 0) return rc;
     static bench b;
     memset(&b, 0, sizeof b);
     b.cli = &cli;
@@ -448,10 +460,15 @@ int tn_cmd_bench_integrators(int argc, char **argv) {
         }
     }
     const char *ref_name = tn_cli_flag(&cli, "--reference-integrator");
-    if (!ref_name) ref_name = "cvode-bdf";
     const char *csv_path = tn_cli_flag(&cli, "--csv"), *plot_dir = tn_cli_flag(&cli, "--plot");
     if (!csv_path) csv_path = "bench-integrators.csv";
     if ((rc = tn_cli_open(&cli)) != 0) return rc;
+    build_methods(tn_runtime_registry(cli.rt));
+    if (only && (rc = check_only(only)) != 0) {
+        tn_cli_close(&cli);
+        return rc;
+    }
+    if (!ref_name) ref_name = tn_runtime_plugin(cli.rt, TN_KIND_INTEGRATOR)->name;
     b.sp = tn_runtime_space(cli.rt);
     const char *what = NULL;
     rc = tn_bench_designs(&cli, b.sp, quick, tn_runtime_study(cli.rt)->seed, b.x, &b.nd, &what);
