@@ -59,7 +59,7 @@ const char *tn_option_closest(const tn_option *table, const char *name) {
 
 static void fmt_bound(double v, char *buf, size_t size) {
     if (isinf(v)) snprintf(buf, size, "%sinf", v < 0 ? "-" : "");
-    else snprintf(buf, size, "%.15g", v);
+    else tn_format_double(buf, size, v);
 }
 
 static void range_text(const tn_option *o, char *buf, size_t size) {
@@ -100,16 +100,51 @@ static int expected_error(tn_context *ctx, const tn_option *o) {
     return tn_error(ctx, TN_ERR_INVALID, "expected %s", e);
 }
 
-static int parse_double(const char *s, double *out) {
+const char *tn_parse_double(const char *text, double *out) {
     char *end;
-    errno = 0;
+    const char *s = text;
     while (isspace((unsigned char)*s)) s++;
-    if (!*s) return -1;
+    if (!*s) return "not a number";
+    errno = 0;
     double v = strtod(s, &end);
+    if (end == s) return "not a number";
     while (isspace((unsigned char)*end)) end++;
-    if (*end || errno == ERANGE || !isfinite(v)) return -1;
+    if (*end) return "not a number";
+    if (isnan(v)) return "not finite";
+    /* strtod sets ERANGE for subnormal results too: only 0 and infinity are out of range. */
+    if (errno == ERANGE && isinf(v)) return "too large for a double (above about 1.8e308)";
+    if (errno == ERANGE && v == 0) return "too small for a double (below about 4.9e-324, it would read as 0)";
+    if (isinf(v)) return "not finite";
     *out = v;
-    return 0;
+    return NULL;
+}
+
+const char *tn_value_excerpt(const char *value, char *buf, size_t size) {
+    size_t n = strlen(value);
+    if (n <= TN_EXCERPT_CHARS) {
+        snprintf(buf, size, "%s", value);
+        return buf;
+    }
+    size_t k = TN_EXCERPT_CHARS;
+    while (k > 0 && ((unsigned char)value[k] & 0xC0) == 0x80) k--; /* not inside a character */
+    snprintf(buf, size, "%.*s... (%zu characters)", (int)k, value, n);
+    return buf;
+}
+
+/* Refuses a number: out of a double's range with its reason (naming the list element text,
+ * or the value itself when text is NULL), else as expected_error. */
+static int number_error(tn_context *ctx, const tn_option *o, const char *text, const char *why) {
+    if (strncmp(why, "too ", 4) != 0) return expected_error(ctx, o);
+    char e[512], t[128] = "the value";
+    tn_option_expected(o, e, sizeof e);
+    if (text) {
+        while (isspace((unsigned char)*text)) text++;
+        size_t n = strlen(text); /* the element's text: ASCII, as strtod read all of it */
+        while (n && isspace((unsigned char)text[n - 1])) n--;
+        if (n <= TN_EXCERPT_CHARS) snprintf(t, sizeof t, "%.*s", (int)n, text);
+        else snprintf(t, sizeof t, "%.*s... (%zu characters)", TN_EXCERPT_CHARS, text, n);
+    }
+    return tn_error(ctx, TN_ERR_INVALID, "%s is %s: expected %s", t, why, e);
 }
 
 static int in_range(const tn_option *o, double v) { return v >= o->min && v <= o->max; }
@@ -137,7 +172,9 @@ int tn_option_parse(tn_context *ctx, const tn_option *o, void *state, const char
     }
     case TN_OPT_DOUBLE: {
         double v;
-        if (parse_double(value, &v) || !in_range(o, v)) return expected_error(ctx, o);
+        const char *why = tn_parse_double(value, &v);
+        if (why) return number_error(ctx, o, NULL, why);
+        if (!in_range(o, v)) return expected_error(ctx, o);
         *(double *)field = v;
         return 0;
     }
@@ -163,7 +200,10 @@ int tn_option_parse(tn_context *ctx, const tn_option *o, void *state, const char
             char c = *q;
             *q = 0;
             double v;
-            if (l.n >= hi || parse_double(p, &v) || !in_range(o, v)) return expected_error(ctx, o);
+            if (l.n >= hi) return expected_error(ctx, o);
+            const char *why = tn_parse_double(p, &v);
+            if (why) return number_error(ctx, o, p, why);
+            if (!in_range(o, v)) return expected_error(ctx, o);
             l.v[l.n++] = v;
             if (!c) break;
             p = q + 1;
@@ -185,7 +225,8 @@ int tn_option_set(tn_context *ctx, const tn_option *table, void *state, const ch
         return tn_error(ctx, TN_ERR_INVALID, "unknown key '%s'", key);
     }
     int rc = tn_option_parse(ctx, o, state, value);
-    if (rc) return tn_error_prefix(ctx, "%s = %s", key, value);
+    char v[128];
+    if (rc) return tn_error_prefix(ctx, "%s = %s", key, tn_value_excerpt(value, v, sizeof v));
     return 0;
 }
 
@@ -198,9 +239,12 @@ int tn_options_defaults(tn_context *ctx, const tn_option *table, void *state) {
     return 0;
 }
 
-/* Shortest of %.15g, %.16g, %.17g that reads back to v exactly. */
+/* The shortest text that reads back to v exactly. A normal double's 15 significant digits
+ * always survive (DBL_DIG), so a text of 15 or fewer digits that reads back is what %.15g
+ * prints, trailing zeros dropped: the search starts there. A subnormal has fewer digits
+ * (1e-310 would print as 9.99999999999997e-311): its search starts at 1. */
 static int fmt_double(double v, char *buf, size_t size) {
-    for (int p = 15; p <= 17; p++) {
+    for (int p = fpclassify(v) == FP_SUBNORMAL ? 1 : 15; p <= 17; p++) {
         int n = snprintf(buf, size, "%.*g", p, v);
         if (strtod(buf, NULL) == v || p == 17) return n;
     }

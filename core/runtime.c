@@ -1,5 +1,6 @@
 /* The runtime: plugins, configuration, and the resolved study built from them. */
 #define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -53,7 +54,8 @@ void tn_runtime_free(tn_runtime *rt) {
 static int entry_error(tn_context *ctx, const tn_config_entry *e, int status) {
     char w[600];
     tn_config_where(e, w, sizeof w);
-    tn_error_prefix(ctx, "%s: [%s] %s = %s", w, e->section, e->key, e->value);
+    char v[128];
+    tn_error_prefix(ctx, "%s: [%s] %s = %s", w, e->section, e->key, tn_value_excerpt(e->value, v, sizeof v));
     return status;
 }
 
@@ -142,14 +144,15 @@ static int check_sections(const tn_runtime *rt, tn_context *ctx) {
         memset(tab, 0, sizeof tab);
         for (int j = 0; j < nk; j++) tab[j].name = known[j];
         const char *near = tn_option_closest(tab, e->section);
-        char w[600];
+        char w[600], v[128];
         tn_config_where(e, w, sizeof w);
+        tn_value_excerpt(e->value, v, sizeof v);
         if (near)
             return tn_error(ctx, TN_ERR_INVALID, "%s: [%s] %s = %s: unknown section [%s] (did you mean [%s]?)",
-                            w, e->section, e->key, e->value, e->section, near);
+                            w, e->section, e->key, v, e->section, near);
         return tn_error(ctx, TN_ERR_INVALID,
                         "%s: [%s] %s = %s: unknown section [%s] (expected study, design, active, plot, model, waveform, integrator, sampler, surrogate or optimizer, or a plugin's own [KIND.NAME])",
-                        w, e->section, e->key, e->value, e->section);
+                        w, e->section, e->key, v, e->section);
     }
     return 0;
 }
@@ -375,6 +378,35 @@ static int configured_state(const tn_runtime *rt, tn_context *ctx, int kind, con
     return 0;
 }
 
+/* Whether msg names option key as "KEY = ..." with KEY a whole word. */
+static int names_key(const char *msg, const char *key) {
+    size_t n = strlen(key);
+    for (const char *p = strstr(msg, key); p; p = strstr(p + 1, key)) {
+        int word_start = p == msg || !(isalnum((unsigned char)p[-1]) || p[-1] == '_');
+        if (word_start && strncmp(p + n, " = ", 3) == 0) return 1;
+    }
+    return 0;
+}
+
+/* The configuration entry an init error of plugin d is about: the one that set last (the
+ * --set when it overrode the file) the first of d's options the message names as "KEY = ...";
+ * NULL when it names none that was configured, or the caller's kv overrides set it. */
+static const tn_config_entry *init_error_entry(const tn_runtime *rt, int kind, const tn_plugin_desc *d,
+                                               int selected, const char *const *kv, const char *msg) {
+    for (const tn_option *o = d->options; o && o->name; o++) {
+        if (!names_key(msg, o->name)) continue;
+        for (int i = 0; kv && kv[i] && kv[i + 1]; i += 2)
+            if (strcmp(kv[i], o->name) == 0) return NULL;
+        const tn_config_entry *last = NULL;
+        for (int i = 0; i < tn_config_count(rt->cfg); i++) {
+            const tn_config_entry *e = tn_config_at(rt->cfg, i);
+            if (entry_configures(e, kind, d, selected) && strcmp(e->key, o->name) == 0) last = e;
+        }
+        if (last) return last;
+    }
+    return NULL;
+}
+
 static int make_instance(const tn_runtime *rt, tn_context *ctx, int kind, const tn_plugin_desc *d,
                          int selected, const char *const *kv, tn_instance **out) {
     tn_instance *in;
@@ -383,8 +415,10 @@ static int make_instance(const tn_runtime *rt, tn_context *ctx, int kind, const 
     if ((rc = tn_instance_init(ctx, in))) {
         const char *kname = tn_kind_name(kind);
         const tn_config_entry *pe = rt->kinds[kind].plugin_entry;
+        const tn_config_entry *ke = init_error_entry(rt, kind, d, selected, kv, tn_errmsg(ctx));
         char w[600];
-        if (pe) tn_error_prefix(ctx, "%s: [%s]", tn_config_where(pe, w, sizeof w), kname);
+        if (ke) entry_error(ctx, ke, rc);
+        else if (pe) tn_error_prefix(ctx, "%s: [%s]", tn_config_where(pe, w, sizeof w), kname);
         else tn_error_prefix(ctx, "[%s]", kname);
         tn_instance_free(in);
         return rc;

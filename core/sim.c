@@ -1,5 +1,6 @@
 /* One simulation: a model, a waveform and an integrator instantiated from the runtime, run on
  * design points (sim.h). */
+#include <errno.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -122,13 +123,19 @@ static int sim_observe(void *user, int k, double t, const double *y) {
     return s->mops->observe(s->model->state, k, t, y);
 }
 
+/* The time series could not be written: TN_ERR_IO with the system's reason (a full disk). */
+static int series_write_error(tn_sim *s) {
+    int err = errno ? errno : EIO;
+    return tn_error(s->ctx, TN_ERR_IO, "cannot write the time series: %s", strerror(err));
+}
+
 static int write_row(tn_sim *s, double t, const double *y) {
     int r = s->ncols > 0 ? s->mops->series(s->model->state, t, y, s->row) : 0;
     if (r) return r;
     if (s->trace) return s->trace(s->trace_user, t, y, s->row) ? TN_ERR_INTERRUPTED : 0;
-    fprintf(s->csv, "%.9g", t);
-    for (int i = 0; i < s->ncols; i++) fprintf(s->csv, ",%.9g", s->row[i]);
-    fputc('\n', s->csv);
+    int bad = fprintf(s->csv, "%.9g", t) < 0;
+    for (int i = 0; i < s->ncols && !bad; i++) bad = fprintf(s->csv, ",%.9g", s->row[i]) < 0;
+    if (bad || fputc('\n', s->csv) == EOF) return series_write_error(s);
     return 0;
 }
 
@@ -312,12 +319,12 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         if (npoints < 2) npoints = 2;
         s->csv = csv;
         s->ncols = 0;
-        if (csv) fputs("t", csv);
+        int bad = csv && fputs("t", csv) == EOF;
         for (const char *const *c = TN_HAS_OP(s->mops, series) && TN_HAS_OP(s->mops, series_columns) ? s->mops->series_columns : NULL; c && *c && s->ncols < 64;
              c++, s->ncols++)
-            if (csv) fprintf(csv, ",%s", *c);
-        if (csv) fputc('\n', csv);
-        r = write_row(s, sh.t0, s->y);
+            if (csv && !bad) bad = fprintf(csv, ",%s", *c) < 0;
+        if (csv && !bad) bad = fputc('\n', csv) == EOF;
+        r = bad ? series_write_error(s) : write_row(s, sh.t0, s->y);
         int m = r ? r : build_schedule(s, &sh, npoints);
         if (m < 0) return fail(s, res, m);
         r = s->iops->solve(s->integ->state, s->ctx, &ode, sh.t0, s->y, m, s->tm, series_observe, s,

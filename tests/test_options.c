@@ -1,4 +1,5 @@
-/* The option engine: defaults, parsing, ranges, choices, lists, unknown keys, formatting. */
+/* The option engine: defaults, parsing, ranges, choices, lists, unknown keys, formatting,
+ * numbers out of a double's range, long values cut in messages, shortest round-trip digits. */
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
@@ -83,6 +84,62 @@ START_TEST(refusals) {
 }
 END_TEST
 
+/* Numbers out of a double's range are refused with the reason; a subnormal is accepted. */
+START_TEST(double_range) {
+    refused("learning_rate", "1e400", "learning_rate = 1e400: the value is too large for a double (above about 1.8e308): expected a finite number in [0, 1]");
+    refused("learning_rate", " 1e-400 ", "learning_rate =  1e-400 : the value is too small for a double (below about 4.9e-324, it would read as 0): expected a finite number in [0, 1]");
+    refused("hidden", "64 -1e999", "hidden = 64 -1e999: -1e999 is too large for a double (above about 1.8e308): expected a list of 1 to 4 numbers, each finite in [1, 4096]");
+    ck_assert_int_eq(tn_option_set(ctx, table, &s, "learning_rate", "1e-310"), 0);
+    ck_assert(s.rate == 1e-310 && s.rate > 0);
+    char buf[64];
+    tn_option_format(&table[2], &s, buf, sizeof buf);
+    ck_assert_str_eq(buf, "1e-310");
+    double v = 42;
+    ck_assert_ptr_null(tn_parse_double("4.9406564584124654e-324", &v));
+    ck_assert(v > 0 && v * 0.5 == 0);
+    ck_assert_str_eq(tn_parse_double("nan", &v), "not finite");
+    ck_assert_str_eq(tn_parse_double("-inf", &v), "not finite");
+    ck_assert_str_eq(tn_parse_double("0x", &v), "not a number");
+    ck_assert_str_eq(tn_parse_double("  ", &v), "not a number");
+    ck_assert_ptr_null(tn_parse_double("0e-400", &v));
+    ck_assert(v == 0);
+}
+END_TEST
+
+/* Values longer than TN_EXCERPT_CHARS are cut in messages, with their length, never mid-character. */
+START_TEST(long_values_cut) {
+    char big[5001], want[200], buf[128];
+    memset(big, 'a', 5000);
+    big[5000] = 0;
+    snprintf(want, sizeof want, "name = %.60s... (5000 characters): expected a text of at most %d characters", big, TN_STR_MAX - 1);
+    refused("name", big, want);
+    ck_assert_str_eq(tn_value_excerpt("short", buf, sizeof buf), "short");
+    memset(big, 'a', 60);
+    big[60] = 0;
+    ck_assert_str_eq(tn_value_excerpt(big, buf, sizeof buf), big); /* 60: whole */
+    memcpy(big + 59, "\xc3\xa9z", 4);                               /* an e-acute across byte 60 */
+    snprintf(want, sizeof want, "%.59s... (62 characters)", big);
+    ck_assert_str_eq(tn_value_excerpt(big, buf, sizeof buf), want);
+}
+END_TEST
+
+/* The shortest text that reads back: the double below 0.1 is not "0.1". */
+START_TEST(shortest_digits) {
+    char buf[64];
+    tn_format_double(buf, sizeof buf, nextafter(0.1, 0));
+    ck_assert_str_eq(buf, "0.09999999999999999");
+    tn_format_double(buf, sizeof buf, 0.1 + 0.2);
+    ck_assert_str_eq(buf, "0.30000000000000004");
+    tn_format_double(buf, sizeof buf, 0.1);
+    ck_assert_str_eq(buf, "0.1");
+    tn_format_double(buf, sizeof buf, 5e-324);
+    ck_assert_str_eq(buf, "5e-324");
+    static const tn_option t2[] = { TN_OPT_DOUBLE_(st, rate, "r", "0.5", 0.1, 0.30000000000000004, NULL, "r"), TN_OPT_END };
+    tn_option_expected(&t2[0], buf, sizeof buf);
+    ck_assert_str_eq(buf, "a finite number in [0.1, 0.30000000000000004]");
+}
+END_TEST
+
 START_TEST(unknown_key_names_closest) {
     refused("learning_rat", "1", "unknown key 'learning_rat' (did you mean 'learning_rate'?)");
     refused("activaton", "1", "unknown key 'activaton' (did you mean 'activation'?)");
@@ -128,6 +185,9 @@ static Suite *suite(void) {
     tcase_add_test(tc, defaults);
     tcase_add_test(tc, parses_each_type);
     tcase_add_test(tc, refusals);
+    tcase_add_test(tc, double_range);
+    tcase_add_test(tc, long_values_cut);
+    tcase_add_test(tc, shortest_digits);
     tcase_add_test(tc, unknown_key_names_closest);
     tcase_add_test(tc, format_round_trips);
     tcase_add_test(tc, closest);

@@ -85,9 +85,10 @@ static int read_design(const tn_space *sp, char **words, int n, double *x) {
         snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", i ? ", " : "", sp->name[i]);
     for (int w = 0; w < n; w++) {
         const char *eq = strchr(words[w], '=');
+        char wx[128];
         if (!eq || eq == words[w]) {
             fprintf(stderr, "tentacle: simulate: '%s' is not NAME=VALUE (design variables: %s)\nusage: %s\n",
-                    words[w], names, usage);
+                    tn_value_excerpt(words[w], wx, sizeof wx), names, usage);
             return 2;
         }
         char name[64];
@@ -95,15 +96,14 @@ static int read_design(const tn_space *sp, char **words, int n, double *x) {
         int k = tn_space_index(sp, name);
         if (k < 0) {
             fprintf(stderr, "tentacle: simulate: unknown design variable '%s' (design variables: %s)\n",
-                    name, names);
+                    tn_value_excerpt(name, wx, sizeof wx), names);
             return 2;
         }
-        char *end;
-        errno = 0;
-        double v = strtod(eq + 1, &end);
-        if (eq[1] == 0 || *end != 0 || errno || !isfinite(v)) {
-            fprintf(stderr, "tentacle: simulate: design variable %s = '%s' is not a finite number\n",
-                    name, eq + 1);
+        double v;
+        const char *why = tn_parse_double(eq + 1, &v);
+        if (why) {
+            fprintf(stderr, "tentacle: simulate: design variable %s = '%s' is %s\n", name,
+                    tn_value_excerpt(eq + 1, wx, sizeof wx), why);
             return 2;
         }
         if (given[k]) {
@@ -111,9 +111,13 @@ static int read_design(const tn_space *sp, char **words, int n, double *x) {
             return 2;
         }
         if (v < sp->lo[k] || v > sp->hi[k]) {
-            fprintf(stderr, "tentacle: simulate: design variable %s = %g %s is outside its bounds "
-                    "[%g, %g] (change them in [design], e.g. --set design.%s=\"LO HI\")\n",
-                    name, v, sp->unit[k], sp->lo[k], sp->hi[k], name);
+            char vt[40], lo[40], hi[40]; /* round-trip digits: 0.09999999999999999 is not 0.1 */
+            tn_format_double(vt, sizeof vt, v);
+            tn_format_double(lo, sizeof lo, sp->lo[k]);
+            tn_format_double(hi, sizeof hi, sp->hi[k]);
+            fprintf(stderr, "tentacle: simulate: design variable %s = %s %s is outside its bounds "
+                    "[%s, %s] (change them in [design], e.g. --set design.%s=\"LO HI\")\n",
+                    name, vt, sp->unit[k], lo, hi, name);
             return 2;
         }
         given[k] = 1;
@@ -121,8 +125,11 @@ static int read_design(const tn_space *sp, char **words, int n, double *x) {
     }
     for (int k = 0; k < sp->dim; k++) {
         if (!given[k]) {
-            fprintf(stderr, "tentacle: simulate: missing design variable %s [%s], bounds [%g, %g] "
-                    "(give every one of: %s)\n", sp->name[k], sp->unit[k], sp->lo[k], sp->hi[k], names);
+            char lo[40], hi[40];
+            tn_format_double(lo, sizeof lo, sp->lo[k]);
+            tn_format_double(hi, sizeof hi, sp->hi[k]);
+            fprintf(stderr, "tentacle: simulate: missing design variable %s [%s], bounds [%s, %s] "
+                    "(give every one of: %s)\n", sp->name[k], sp->unit[k], lo, hi, names);
             return 2;
         }
     }
@@ -258,9 +265,17 @@ int tn_cmd_simulate(int argc, char **argv) {
             return 1;
         }
         tn_sim_series(sim, x, 0, f, &res);
-        if (fclose(f) != 0 && res.status == 0) {
-            fprintf(stderr, "tentacle: simulate: writing '%s' failed: %s\n", ts, strerror(errno));
+        /* A failed write stops the simulation with "cannot write the time series: REASON";
+         * the buffer's last bytes reach the file at fflush, so a full disk may show only then. */
+        const char *pre = "cannot write the time series: ";
+        char why[sizeof res.message] = "";
+        int failed_write = ferror(f) && res.status == TN_ERR_IO && strncmp(res.message, pre, strlen(pre)) == 0;
+        if (failed_write) memcpy(why, res.message + strlen(pre), strlen(res.message + strlen(pre)) + 1);
+        else if (fflush(f) != 0) snprintf(why, sizeof why, "%s", strerror(errno));
+        if (fclose(f) != 0 && !*why) snprintf(why, sizeof why, "%s", strerror(errno));
+        if (*why && (failed_write || res.status == 0)) {
             res.status = TN_ERR_IO;
+            snprintf(res.message, sizeof res.message, "cannot write '%s': %s", ts, why);
         }
     }
     if (plot_dir || gif) {

@@ -91,8 +91,23 @@ TN_API int tn_options_defaults(tn_context *ctx, const tn_option *table, void *st
  * parses back to the same value (doubles with 17 significant digits when needed). */
 TN_API int tn_option_format(const tn_option *opt, const void *state, char *buf, size_t size);
 
-/** Formats a double in the fewest significant digits (15 to 17) that read back to it exactly. */
+/** Formats a double in the fewest significant digits that read back to it exactly (the
+ * shortest round-trip text: 0.1 stays "0.1", the double below it is "0.09999999999999999"). */
 TN_API int tn_format_double(char *buf, size_t size, double v);
+
+/** Reads text (blanks around it allowed) as a finite double into *out. Subnormal numbers such
+ * as 1e-310 are finite and accepted. Returns NULL, or why the text is refused, worded to follow
+ * "is": "not a number", "not finite" (nan, inf), "too large for a double (above about
+ * 1.8e308)", "too small for a double (below about 4.9e-324, it would read as 0)". */
+TN_API const char *tn_parse_double(const char *text, double *out);
+
+/** The longest value that messages quote whole (tn_value_excerpt). */
+#define TN_EXCERPT_CHARS 60
+
+/** A value as messages quote it: the value itself when it has at most TN_EXCERPT_CHARS bytes,
+ * else its first TN_EXCERPT_CHARS bytes (not cutting a UTF-8 character), "..." and its length,
+ * as in "xxxx... (100000 characters)". size should be at least 100. Returns buf. */
+TN_API const char *tn_value_excerpt(const char *value, char *buf, size_t size);
 
 /** Describes the option's type and range in words: "a number in [0, 1]", "one of tanh, relu". */
 TN_API void tn_option_expected(const tn_option *opt, char *buf, size_t size);
