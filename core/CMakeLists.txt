@@ -17,13 +17,16 @@ set(TN_RUNTIME_SOURCES
   status.c
   surr_io.c)
 set(TN_HOST_SOURCES
+  backend_mpi.c
+  backend_threads.c
   config.c
   doe.c
   evaluator.c
   fileguard.c
   gif.c
   instance.c
-  mpi.c
+  jobqueue.c
+  mpi_world.c
   objectives.c
   outdir.c
   plot.c

@@ -5,7 +5,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include <tentacle/host/evaluator.h>
+#include <tentacle/context.h>
+
+#include "progress.h"
 
 struct tn_progress {
     char label[64];

@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "mpi_world.h"
 
 int tn_cmd_doe(int argc, char **argv) {
     tn_cli cli;

@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "mpi_world.h"
 
 int tn_cmd_run(int argc, char **argv) {
     tn_cli cli;

@@ -5,7 +5,8 @@
 
 #include "common.h"
 
-#include <tentacle/host/evaluator.h>
+#include "evaluator_serve.h"
+#include "mpi_world.h"
 
 int tn_cli_exit_code(int status) {
     if (status == 0) return 0;
@@ -147,7 +148,7 @@ int tn_cli_mpi(tn_cli *cli, const char *cmd, int open_rc, int *status) {
         fprintf(stderr, "tentacle: %s: MPI rank %d: %s\n", cmd, tn_mpi_rank(), tn_errmsg(cli->ctx));
         tn_mpi_abort(1);
     }
-    tn_mpi_serve(ev);
+    tn_evaluator_serve(ev);
     tn_evaluator_free(ev);
     *status = 0;
     return 1;

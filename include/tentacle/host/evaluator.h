@@ -36,36 +36,11 @@ TN_API const tn_output_desc *tn_evaluator_outputs(const tn_evaluator *ev, int *n
 /** Simulates n designs (n x dim) tagged with an iteration; res (n entries) may be NULL. A
  * design already in the store (or twice in the batch) is simulated once. Shows progress under
  * label when [study] progress is on. Returns 0, TN_ERR_INTERRUPTED after Ctrl-C (what finished
- * is stored), or the store's error. Under MPI, rank 0 calls it and shares the batch with the
- * ranks that serve (tn_mpi_serve). */
+ * is stored), or the store's error. New results are stored in the batch's order, whatever
+ * order they finish in. Under mpirun, rank 0 calls it and shares the batch with the ranks
+ * that serve. */
 TN_API int tn_evaluate(tn_evaluator *ev, tn_context *ctx, tn_store *st, int n, const double *x,
                        int iteration, tn_sim_result *res, const char *label, tn_eval_stats *stats);
-
-/** The MPI rank and size (0 and 1 without MPI). */
-TN_API int tn_mpi_rank(void);
-TN_API int tn_mpi_size(void);
-
-/** Initialises MPI when the program was started by mpirun (and built with MPI); finalises it.
- * On rank 0, after a successful tn_mpi_agree, finalising first tells the serving ranks to stop. */
-TN_API void tn_mpi_init(int *argc, char ***argv);
-TN_API void tn_mpi_finalize(void);
-
-/** Collective: 1 when every rank passes ok = 1 (after each has loaded the configuration), else
- * 0 on every rank. Without MPI, ok itself. */
-TN_API int tn_mpi_agree(int ok);
-
-/** On a rank other than 0: simulates the batches that rank 0's tn_evaluate hands out, until rank
- * 0 finalises; then returns 0. Returns 0 at once on rank 0 or without MPI. */
-TN_API int tn_mpi_serve(tn_evaluator *ev);
-
-/** Ends every rank with this exit status (a rank that cannot serve); exit() without MPI. */
-TN_API void tn_mpi_abort(int status);
-
-/** Progress of a long loop on stderr: a bar on a terminal, a line every few seconds elsewhere. */
-typedef struct tn_progress tn_progress;
-TN_API tn_progress *tn_progress_new(const char *label, long total, int enabled);
-TN_API void tn_progress_update(tn_progress *p, long done, long failed);
-TN_API void tn_progress_finish(tn_progress *p, long done, long failed);
 
 #ifdef __cplusplus
 }
