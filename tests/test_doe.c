@@ -38,6 +38,38 @@ static void wait_rows(const char *dir, long n) {
     }
 }
 
+/* The designs of DIR/samples.db in the order they were stored (rowid), as hex, one a line. */
+static char *store_order(const char *dir) {
+    char p[2048];
+    snprintf(p, sizeof p, "%s/samples.db", dir);
+    sqlite3 *db;
+    ck_assert_int_eq(sqlite3_open_v2(p, &db, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
+    sqlite3_stmt *st;
+    ck_assert_int_eq(sqlite3_prepare_v2(db, "SELECT hex(x) FROM samples ORDER BY rowid", -1, &st, NULL), SQLITE_OK);
+    size_t cap = 1 << 16, len = 0;
+    char *out = malloc(cap);
+    out[0] = 0;
+    while (sqlite3_step(st) == SQLITE_ROW) {
+        const char *h = (const char *)sqlite3_column_text(st, 0);
+        size_t k = strlen(h);
+        if (len + k + 2 > cap) out = realloc(out, cap = 2 * (len + k + 2));
+        memcpy(out + len, h, k);
+        len += k;
+        out[len++] = '\n';
+        out[len] = 0;
+    }
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+    return out;
+}
+
+/* The first line (from 1) where a and b differ, 0 when they are equal. */
+static int first_difference(const char *a, const char *b) {
+    int line = 1;
+    for (; *a && *a == *b; a++, b++) line += *a == '\n';
+    return *a == *b ? 0 : line;
+}
+
 #define SMALL "--set sampler.levels=3 --set model.t_end=5 --set study.progress=false"
 
 /* samples.csv without its wall_s column (the second last), which is a timing. */
@@ -81,6 +113,7 @@ static void doe(const char *dir, const char *extra, int want_rc) {
     free(err);
 }
 
+/* The same table and the same order of rows in the store with 1 and 2 threads. */
 START_TEST(threads_do_not_change_results) {
     char a[1024], b[1024];
     snprintf(a, sizeof a, "%s", tt_tmpdir("doe_t1"));
@@ -92,6 +125,12 @@ START_TEST(threads_do_not_change_results) {
     ck_assert_str_eq(ta, tb);
     free(ta);
     free(tb);
+    /* The store's rows come in the batch's order, whatever order the threads finish in. */
+    char *oa = store_order(a), *ob = store_order(b);
+    ck_assert_int_eq(count_lines(oa), 81);
+    ck_assert_msg(first_difference(oa, ob) == 0, "the store's rows differ in order from row %d", first_difference(oa, ob));
+    free(oa);
+    free(ob);
 }
 END_TEST
 
@@ -207,6 +246,11 @@ START_TEST(mpi_two_ranks) {
     ck_assert_str_eq(ta, tb);
     free(ta);
     free(tb);
+    char *oa = store_order(a), *ob = store_order(b);
+    ck_assert_int_eq(count_lines(oa), 81);
+    ck_assert_msg(first_difference(oa, ob) == 0, "the store's rows differ in order from row %d", first_difference(oa, ob));
+    free(oa);
+    free(ob);
     free(out);
     free(err);
 }
