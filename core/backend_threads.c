@@ -3,8 +3,6 @@
 
 #include "backend_threads.h"
 
-#define MAX_THREADS 256
-
 typedef struct worker_arg {
     tn_jobqueue *q;
     tn_sim *sim;
@@ -22,9 +20,9 @@ static void *worker(void *p) {
 }
 
 void tn_backend_threads_run(tn_jobqueue *q, tn_sim *const *sims, int nthreads) {
-    pthread_t th[MAX_THREADS];
-    worker_arg args[MAX_THREADS];
-    if (nthreads > MAX_THREADS) nthreads = MAX_THREADS;
+    pthread_t th[TN_BACKEND_MAX_THREADS];
+    worker_arg args[TN_BACKEND_MAX_THREADS];
+    if (nthreads > TN_BACKEND_MAX_THREADS) nthreads = TN_BACKEND_MAX_THREADS;
     if (nthreads < 1) nthreads = 1;
     int started = 0;
     for (int t = 0; t < nthreads; t++) {

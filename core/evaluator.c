@@ -4,8 +4,6 @@
  * context and simulator. Each design's result depends only on the design and the queue stores
  * results in its own order, so the results do not depend on the backend, threads or ranks. */
 #define _POSIX_C_SOURCE 200809L
-#include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -19,13 +17,11 @@
 #include "mpi_world.h"
 #include "progress.h"
 
-#define TN_EVAL_MAX_THREADS 256
-
 struct tn_evaluator {
     const tn_runtime *rt;
     int nthreads;
-    tn_context *ctx[TN_EVAL_MAX_THREADS];
-    tn_sim *sim[TN_EVAL_MAX_THREADS];
+    tn_context *ctx[TN_BACKEND_MAX_THREADS];
+    tn_sim *sim[TN_BACKEND_MAX_THREADS];
     const tn_output_desc *outputs;
     int nout;
 };
@@ -40,7 +36,7 @@ int tn_evaluator_new(const tn_runtime *rt, tn_context *ctx, tn_evaluator **out) 
         long nc = sysconf(_SC_NPROCESSORS_ONLN);
         threads = tn_mpi_size() > 1 ? 1 : (nc > 0 ? (int)nc : 1);
     }
-    if (threads > TN_EVAL_MAX_THREADS) threads = TN_EVAL_MAX_THREADS;
+    if (threads > TN_BACKEND_MAX_THREADS) threads = TN_BACKEND_MAX_THREADS;
     ev->nthreads = threads;
     for (int i = 0; i < threads; i++) {
         ev->ctx[i] = tn_context_clone(ctx);
