@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../plugins/model/tentacle-legacy/legacy_eqs.c"
+#include "../plugins/model/tentacle/legacy_eqs.c"
 #include "testutil.h"
 
 static const leg_params P = { 1000, 1070, 4.25e4, 8.0e3, 0.10, 0.05, 2.0, 0.020, 0.005, 0.025 };

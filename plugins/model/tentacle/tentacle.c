@@ -1,13 +1,12 @@
-/* The `tentacle` model plugin (MODEL.md): options, design variables, the ODE's shape, the
- * observations of the quadratures and the outputs. The equations are in tentacle_eqs.c. */
+/* The `tentacle` model (MODEL.md) of the tentacle family (family.h): options, the ODE's shape,
+ * the observations of the quadratures and the outputs. The equations are in tentacle_eqs.c. */
 #include <math.h>
 #include <stdlib.h>
 
 #include <tentacle/model.h>
 
+#include "family.h"
 #include "tentacle_eqs.h"
-
-#define TENT_MAX_SEGMENTS 100000 /* 2.5 km at the default segment: far beyond any tentacle */
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -28,44 +27,22 @@ typedef struct model {
 
 static const char *const thrust_choices[] = { "all", "drag", "added_mass", NULL };
 
-#define P(F) p.F
 static const tn_option model_opts[] = {
-    TN_OPT_DOUBLE_(model, P(rho_water), "rho_water", "1000", 1, 1e5, "kg/m^3", "water density"),
-    TN_OPT_DOUBLE_(model, P(rho_silicone), "rho_silicone", "1070", 1, 1e5, "kg/m^3", "silicone density"),
-    TN_OPT_DOUBLE_(model, P(e_stiff), "e_stiff", "4.25e4", 1e-3, 1e15, "Pa", "Young's modulus of the stiff silicone (Dragon Skin)"),
-    TN_OPT_DOUBLE_(model, P(e_soft), "e_soft", "8.0e3", 1e-3, 1e15, "Pa", "Young's modulus of the soft silicone (Ecoflex)"),
-    TN_OPT_DOUBLE_(model, P(b_stiff), "b_stiff", "0.10", 0, 1e12, "N m s/rad", "damping factor of the stiff silicone"),
-    TN_OPT_DOUBLE_(model, P(b_soft), "b_soft", "0.05", 0, 1e12, "N m s/rad", "damping factor of the soft silicone"),
-    TN_OPT_DOUBLE_(model, P(cd), "cd", "2.0", 0, 100, NULL, "normal drag coefficient"),
-    TN_OPT_DOUBLE_(model, P(ca), "ca", "1.0", 0, 100, NULL, "added-mass coefficient (cylinder, normal motion)"),
-    TN_OPT_DOUBLE_(model, P(d_base), "d_base", "0.020", 1e-5, 10, "m", "diameter at the base"),
-    TN_OPT_DOUBLE_(model, P(d_tip), "d_tip", "0.005", 1e-5, 10, "m", "diameter at the tip"),
-    TN_OPT_DOUBLE_(model, P(segment), "segment", "0.025", 1e-4, 10, "m", "target segment length"),
-    TN_OPT_DOUBLE_(model, P(body_mass), "body_mass", "0.5", 0, 1e6, "kg", "swimmer body mass, besides the tentacle"),
-    TN_OPT_DOUBLE_(model, P(body_cda), "body_cda", "0.01", 0, 1e3, "m^2", "swimmer body drag coefficient times frontal area"),
-    TN_OPT_DOUBLE_(model, t_end, "t_end", "60", 1e-6, 1e6, "s", "simulated time"),
+    TENT_OPTS_MATERIALS(model, "Young's modulus of the stiff silicone (Dragon Skin)",
+                        "Young's modulus of the soft silicone (Ecoflex)"),
+    TN_OPT_DOUBLE_(model, p.ca, "ca", "1.0", 0, 100, NULL, "added-mass coefficient (cylinder, normal motion)"),
+    TENT_OPTS_GEOMETRY(model),
+    TN_OPT_DOUBLE_(model, p.body_mass, "body_mass", "0.5", 0, 1e6, "kg", "swimmer body mass, besides the tentacle"),
+    TN_OPT_DOUBLE_(model, p.body_cda, "body_cda", "0.01", 0, 1e3, "m^2", "swimmer body drag coefficient times frontal area"),
+    TENT_OPT_T_END(model),
     TN_OPT_DOUBLE_(model, average_from, "average_from", "0", 0, 1e6, "s", "start of the averaging window"),
-    TN_OPT_ENUM_(model, P(thrust_terms), "thrust_terms", "all", thrust_choices,
+    TN_OPT_ENUM_(model, p.thrust_terms, "thrust_terms", "all", thrust_choices,
                  "forces counted in the thrust: all, or drag / added_mass alone (for checks)"),
     TN_OPT_END };
 
-static const tn_design_var model_design[] = {
-    { "l", "m", 0.10, 0.60, "tentacle length" },
-    { "c", "-", 0.0, 1.0, "composition ratio: stiff fraction of the length from the base" },
-    { NULL, NULL, 0, 0, NULL } };
-
-static const tn_output_desc model_outputs[] = {
-    { "thrust_mN", "mN", +1 }, { "velocity_cms", "cm/s", +1 }, { "power_mW", "mW", 0 } };
-
-static const char *const series_cols[] = { "theta_base", "theta_tip", "tip_x", "tip_y",
-                                           "thrust", "velocity", NULL };
-
 static int model_init(void *self, tn_context *ctx) {
-    model *m = self;
-    if (m->average_from >= m->t_end)
-        return tn_error(ctx, TN_ERR_INVALID,
-                        "average_from = %g s must be before t_end = %g s", m->average_from, m->t_end);
-    return 0;
+    const model *m = self;
+    return tent_check_window(ctx, m->average_from, m->t_end);
 }
 
 static void model_fini(void *self) {
@@ -79,15 +56,8 @@ static int model_setup(void *self, tn_context *ctx, const double *vars, tn_wavef
                        tn_ode_shape *shape) {
     model *m = self;
     double l = vars[0], c = vars[1];
-    if (!(l > 0) || !isfinite(l))
-        return tn_error(ctx, TN_ERR_INVALID, "tentacle: length l = %g m, expected > 0", l);
-    if (!(c >= 0 && c <= 1))
-        return tn_error(ctx, TN_ERR_INVALID, "tentacle: composition c = %g, expected in [0, 1]", c);
-    /* the number of segments from the user's values, checked before it is made an int */
-    double nseg = nearbyint(l / m->p.segment);
-    if (!(nseg <= TENT_MAX_SEGMENTS))
-        return tn_error(ctx, TN_ERR_INVALID, "tentacle: length l = %g m in segments of %g m makes %.4g segments, at "
-                        "most %d", l, m->p.segment, nseg, TENT_MAX_SEGMENTS);
+    int rc = tent_check_design(ctx, "tentacle", l, c, m->p.segment);
+    if (rc) return rc;
     if (tent_build(&m->e, &m->p, l, c))
         return tn_error(ctx, TN_ERR_NOMEM, "tentacle: no memory for %d segments",
                         tent_segments(l, m->p.segment));
@@ -173,17 +143,14 @@ static int model_finish(void *self, tn_context *ctx, double *out) {
 static int model_series(void *self, double t, const double *y, double *row) {
     model *m = self;
     int n = m->e.n;
-    double b[3], x = 0, yy = 0, L = m->e.L;
+    double b[3], tip[2];
     m->wave.ops->eval(m->wave.self, t, b);
-    for (int i = 0; i < n; i++) {
-        x -= L * cos(y[2 * i]);
-        yy += L * sin(y[2 * i]);
-    }
+    tent_tip(n, m->e.L, y, tip);
     double T = tent_rhs(&m->e, b, y, m->scratch);
     row[0] = b[0] * 180.0 / M_PI;
     row[1] = y[2 * (n - 1)] * 180.0 / M_PI;
-    row[2] = x;
-    row[3] = yy;
+    row[2] = tip[0];
+    row[3] = tip[1];
     row[4] = T * 1e3;
     row[5] = y[2 * n] * 1e2;
     return 0;
@@ -198,40 +165,33 @@ static int model_shape(void *self, double t, const double *y, int max_points, do
                        int *material) {
     const model *m = self;
     int n = m->e.n;
-    double L = m->e.L, px = 0, py = 0;
+    double L = m->e.L;
     (void)t;
-    for (int i = 0; i <= n && i < max_points; i++) {
-        if (i > 0) {
-            px -= L * cos(y[2 * (i - 1)]);
-            py += L * sin(y[2 * (i - 1)]);
-        }
-        xy[2 * i] = px;
-        xy[2 * i + 1] = py;
-        if (material) {
+    if (material)
+        for (int i = 0; i <= n && i < max_points; i++) {
             int seg = i > 0 ? i - 1 : 0;
             material[i] = (seg + 0.5) * L < m->e.c * m->e.l ? 0 : 1;
         }
-    }
-    return n + 1;
+    return tent_joints(n, L, y, max_points, xy);
 }
 
 static const tn_model_ops model_ops = {
     .struct_size = sizeof(tn_model_ops),
-    .outputs = model_outputs,
-    .n_outputs = 3,
+    .outputs = tent_outputs,
+    .n_outputs = TENT_N_OUTPUTS,
     .setup = model_setup,
     .initial = model_initial,
     .rhs = model_rhs,
     .jac = model_jac,
     .observe = model_observe,
     .finish = model_finish,
-    .series_columns = series_cols,
+    .series_columns = tent_series_cols,
     .series = model_series,
     .shape_materials = shape_mats,
     .shape = model_shape,
 };
 
-static const tn_plugin_desc model_desc = {
+const tn_plugin_desc tent_tentacle_desc = {
     TN_PLUGIN_DESC_HEAD,
     .kind = TN_KIND_MODEL,
     .name = "tentacle",
@@ -242,7 +202,5 @@ static const tn_plugin_desc model_desc = {
     .init = model_init,
     .fini = model_fini,
     .ops = &model_ops,
-    .design = model_design,
+    .design = tent_design,
 };
-
-TN_PLUGIN_DEFINE(&model_desc);

@@ -1,4 +1,4 @@
-/* The `tentacle-legacy` model plugin: MODEL.md's reproduction of the public Python code. The
+/* The `tentacle-legacy` model of the tentacle family (family.h): MODEL.md's reproduction of the public Python code. The
  * ODE has no hydrodynamic moment and no swimmer; thrust and velocity are post-processed on a
  * uniform grid of `samples` points (60,000 per minute by default) observed from the solver. */
 #include <math.h>
@@ -6,6 +6,7 @@
 
 #include <tentacle/model.h>
 
+#include "family.h"
 #include "legacy_eqs.h"
 
 #ifndef M_PI
@@ -25,19 +26,11 @@ typedef struct legacy {
     int seen_end;
 } legacy;
 
-#define P(F) p.F
 static const tn_option legacy_opts[] = {
-    TN_OPT_DOUBLE_(legacy, P(rho_water), "rho_water", "1000", 1, 1e5, "kg/m^3", "water density"),
-    TN_OPT_DOUBLE_(legacy, P(rho_silicone), "rho_silicone", "1070", 1, 1e5, "kg/m^3", "silicone density"),
-    TN_OPT_DOUBLE_(legacy, P(e_stiff), "e_stiff", "4.25e4", 1e-3, 1e15, "Pa", "Young's modulus of the stiff silicone"),
-    TN_OPT_DOUBLE_(legacy, P(e_soft), "e_soft", "8.0e3", 1e-3, 1e15, "Pa", "Young's modulus of the soft silicone"),
-    TN_OPT_DOUBLE_(legacy, P(b_stiff), "b_stiff", "0.10", 0, 1e12, "N m s/rad", "damping factor of the stiff silicone"),
-    TN_OPT_DOUBLE_(legacy, P(b_soft), "b_soft", "0.05", 0, 1e12, "N m s/rad", "damping factor of the soft silicone"),
-    TN_OPT_DOUBLE_(legacy, P(cd), "cd", "2.0", 0, 100, NULL, "normal drag coefficient"),
-    TN_OPT_DOUBLE_(legacy, P(d_base), "d_base", "0.020", 1e-5, 10, "m", "diameter at the base"),
-    TN_OPT_DOUBLE_(legacy, P(d_tip), "d_tip", "0.005", 1e-5, 10, "m", "diameter at the tip"),
-    TN_OPT_DOUBLE_(legacy, P(segment), "segment", "0.025", 1e-4, 10, "m", "target segment length"),
-    TN_OPT_DOUBLE_(legacy, t_end, "t_end", "60", 1e-6, 1e6, "s", "simulated time"),
+    TENT_OPTS_MATERIALS(legacy, "Young's modulus of the stiff silicone",
+                        "Young's modulus of the soft silicone"),
+    TENT_OPTS_GEOMETRY(legacy),
+    TENT_OPT_T_END(legacy),
     TN_OPT_DOUBLE_(legacy, average_from, "average_from", "0", 0, 1e6, "s",
                    "samples before this time are left out of the means"),
     TN_OPT_INT_(legacy, samples, "samples", "60000", 2, 100000000,
@@ -46,23 +39,9 @@ static const tn_option legacy_opts[] = {
                    "the largest integration step, as the Python code's solve_ivp(max_step=1e-3); 0: none"),
     TN_OPT_END };
 
-static const tn_design_var legacy_design[] = {
-    { "l", "m", 0.10, 0.60, "tentacle length" },
-    { "c", "-", 0.0, 1.0, "composition ratio: stiff fraction of the length from the base" },
-    { NULL, NULL, 0, 0, NULL } };
-
-static const tn_output_desc legacy_outputs[] = {
-    { "thrust_mN", "mN", +1 }, { "velocity_cms", "cm/s", +1 }, { "power_mW", "mW", 0 } };
-
-static const char *const series_cols[] = { "theta_base", "theta_tip", "tip_x", "tip_y",
-                                           "thrust", "velocity", NULL };
-
 static int legacy_init(void *self, tn_context *ctx) {
-    legacy *m = self;
-    if (m->average_from >= m->t_end)
-        return tn_error(ctx, TN_ERR_INVALID,
-                        "average_from = %g s must be before t_end = %g s", m->average_from, m->t_end);
-    return 0;
+    const legacy *m = self;
+    return tent_check_window(ctx, m->average_from, m->t_end);
 }
 
 static void legacy_fini(void *self) {
@@ -76,14 +55,8 @@ static int legacy_setup(void *self, tn_context *ctx, const double *vars, tn_wave
                         tn_ode_shape *shape) {
     legacy *m = self;
     double l = vars[0], c = vars[1];
-    if (!(l > 0) || !isfinite(l))
-        return tn_error(ctx, TN_ERR_INVALID, "tentacle-legacy: length l = %g m, expected > 0", l);
-    if (!(c >= 0 && c <= 1))
-        return tn_error(ctx, TN_ERR_INVALID, "tentacle-legacy: composition c = %g, expected in [0, 1]", c);
-    double nseg = nearbyint(l / m->p.segment);
-    if (!(nseg <= 100000))
-        return tn_error(ctx, TN_ERR_INVALID, "tentacle-legacy: length l = %g m in segments of %g m makes %.4g "
-                        "segments, at most 100000", l, m->p.segment, nseg);
+    int rc = tent_check_design(ctx, "tentacle-legacy", l, c, m->p.segment);
+    if (rc) return rc;
     if (leg_build(&m->e, &m->p, l, c))
         return tn_error(ctx, TN_ERR_NOMEM, "tentacle-legacy: no memory");
     int N = m->samples;
@@ -166,16 +139,13 @@ static int legacy_finish(void *self, tn_context *ctx, double *out) {
 static int legacy_series(void *self, double t, const double *y, double *row) {
     legacy *m = self;
     int n = m->e.n;
-    double b[3], x = 0, yy = 0, L = m->e.L;
+    double b[3], tip[2];
     m->wave.ops->eval(m->wave.self, t, b);
-    for (int i = 0; i < n; i++) {
-        x -= L * cos(y[2 * i]);
-        yy += L * sin(y[2 * i]);
-    }
+    tent_tip(n, m->e.L, y, tip);
     row[0] = b[0] * 180.0 / M_PI;
     row[1] = y[2 * (n - 1)] * 180.0 / M_PI;
-    row[2] = x;
-    row[3] = yy;
+    row[2] = tip[0];
+    row[3] = tip[1];
     row[4] = leg_thrust(&m->e, y) * 1e3;
     row[5] = m->v * 1e2;
     return 0;
@@ -191,41 +161,34 @@ static int legacy_shape(void *self, double t, const double *y, int max_points, d
                         int *material) {
     const legacy *m = self;
     int n = m->e.n;
-    double L = m->e.L, px = 0, py = 0;
+    double L = m->e.L;
     double x = m->e.c * m->e.l / L, ifull = floor(x), w = x - ifull;
     (void)t;
-    for (int i = 0; i <= n && i < max_points; i++) {
-        if (i > 0) {
-            px -= L * cos(y[2 * (i - 1)]);
-            py += L * sin(y[2 * (i - 1)]);
-        }
-        xy[2 * i] = px;
-        xy[2 * i + 1] = py;
-        if (material) {
+    if (material)
+        for (int i = 0; i <= n && i < max_points; i++) {
             int seg = i > 0 ? i - 1 : 0;
             material[i] = seg < ifull ? 0 : (seg == ifull && w > 0) ? 2 : 1;
         }
-    }
-    return n + 1;
+    return tent_joints(n, L, y, max_points, xy);
 }
 
 static const tn_model_ops legacy_ops = {
     .struct_size = sizeof(tn_model_ops),
-    .outputs = legacy_outputs,
-    .n_outputs = 3,
+    .outputs = tent_outputs,
+    .n_outputs = TENT_N_OUTPUTS,
     .setup = legacy_setup,
     .initial = legacy_initial,
     .rhs = legacy_rhs,
     .jac = legacy_jac,
     .observe = legacy_observe,
     .finish = legacy_finish,
-    .series_columns = series_cols,
+    .series_columns = tent_series_cols,
     .series = legacy_series,
     .shape_materials = shape_mats,
     .shape = legacy_shape,
 };
 
-static const tn_plugin_desc legacy_desc = {
+const tn_plugin_desc tent_legacy_desc = {
     TN_PLUGIN_DESC_HEAD,
     .kind = TN_KIND_MODEL,
     .name = "tentacle-legacy",
@@ -236,7 +199,5 @@ static const tn_plugin_desc legacy_desc = {
     .init = legacy_init,
     .fini = legacy_fini,
     .ops = &legacy_ops,
-    .design = legacy_design,
+    .design = tent_design,
 };
-
-TN_PLUGIN_DEFINE(&legacy_desc);
