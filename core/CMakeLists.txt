@@ -23,6 +23,7 @@ set(TN_HOST_SOURCES
   fileguard.c
   gif.c
   instance.c
+  model_problem.c
   mpi.c
   objectives.c
   outdir.c
@@ -42,11 +43,11 @@ set(TN_HOST_SOURCES
   study.c
   study_final.c
   study_select.c
-  surr.c
-  testproblems.c)
+  surr.c)
 set(TN_CLI_SOURCES
   cli/bench_csv.c
   cli/bench_designs.c
+  cli/bench_fronts.c
   cli/cmd_bench.c
   cli/cmd_bench_integrators.c
   cli/cmd_bench_optimizers.c

@@ -1,9 +1,11 @@
 /* The nlopt optimizer: known minima of a shifted quadratic (with and without gradients, each
- * global method), a weighted sum, epsilon-constrained minima (NLopt constraints and the
- * penalty), reproducibility and refusals. */
+ * global method), a weighted sum (also of the zdt1 model plugin, with central-difference
+ * gradients), epsilon-constrained minima (NLopt constraints and the penalty),
+ * reproducibility and refusals. */
 #include <string.h>
 
 #include <tentacle/host/instance.h>
+#include <tentacle/host/model_problem.h>
 #include <tentacle/optimizer.h>
 #include <tentacle/host/registry.h>
 
@@ -137,6 +139,26 @@ START_TEST(weighted_sum) {
 }
 END_TEST
 
+START_TEST(weighted_sum_of_zdt1) {
+    /* 0.5 f1 + 0.5 f2 on ZDT1's front f2 = 1 - sqrt(f1) is least at f1 = 1/4: x = (0.25, 0, 0,
+     * 0), through the model plugin with central-difference gradients (L-BFGS) */
+    tn_model_problem *mp = NULL;
+    ck_assert_msg(tn_model_problem_new(ctx, reg, "zdt1", NULL, NULL, 1, &mp) == 0, "%s", tn_errmsg(ctx));
+    const char *kv[] = { "mode", "weighted", "weights", "0.5 0.5", NULL };
+    tn_opt_result res;
+    ck_assert_msg(solve(kv, tn_model_problem_get(mp), 1, &res) == 0, "%s", tn_errmsg(ctx));
+    ck_assert_int_eq(res.dim, 4);
+    tt_assert_close(res.x[0], 0.25, 1e-6);
+    for (int i = 1; i < 4; i++) ck_assert_msg(res.x[i] < 1e-9, "x%d = %g", i + 1, res.x[i]);
+    tt_assert_close(res.f[0], 0.25, 1e-6);
+    tt_assert_close(res.f[1], 0.5, 1e-6);
+    /* each gradient costs 2 x 4 more evaluations than the optimizer counts */
+    ck_assert(tn_model_problem_evals(mp) > res.evals[res.ngen - 1]);
+    tn_opt_result_free(&res);
+    tn_model_problem_free(mp);
+}
+END_TEST
+
 START_TEST(epsilon_constraint) {
     /* least |x|^2 with (x - 2)^2 + y^2 <= 1: the point (1, 0) */
     tn_problem p = { .dim = 2, .nobj = 2, .lo = lo2, .hi = hi2, .eval = disks, .has_grad = 1 };
@@ -204,6 +226,7 @@ static Suite *nlopt_suite(void) {
     tcase_add_checked_fixture(c, setup, teardown);
     tcase_add_test(c, shifted_quadratic);
     tcase_add_test(c, weighted_sum);
+    tcase_add_test(c, weighted_sum_of_zdt1);
     tcase_add_test(c, epsilon_constraint);
     tcase_add_test(c, reproducible);
     tcase_add_test(c, refusals);

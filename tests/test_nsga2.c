@@ -1,17 +1,31 @@
-/* The nsga2 optimizer: ZDT1 to 99% of the true hypervolume within 200 x 250, the same seed
- * giving the same front bit for bit, one eval call per generation, refusals and failures. */
+/* The nsga2 optimizer on the testproblems model plugins (through tn_model_problem): ZDT1 to
+ * 99% of the true hypervolume within 200 x 250, the same seed giving the same front bit for
+ * bit, one eval call per generation, refusals and failures. */
 #include <string.h>
 
 #include <tentacle/host/instance.h>
 #include <tentacle/optimizer.h>
 #include <tentacle/pareto.h>
 #include <tentacle/host/registry.h>
-#include <tentacle/host/testproblems.h>
+#include <tentacle/host/model_problem.h>
 
 #include "testutil.h"
 
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
 static tn_context *ctx;
 static tn_registry *reg;
+static const double ref3[3] = { 1.1, 1.1, 1.1 };
+
+/* The model plugin's problem, with the reference point 1.1 in each objective. */
+static tn_model_problem *problem(const char *model) {
+    tn_model_problem *mp = NULL;
+    ck_assert_msg(tn_model_problem_new(ctx, reg, model, NULL, NULL, 0, &mp) == 0, "%s", tn_errmsg(ctx));
+    tn_model_problem_get(mp)->ref = ref3;
+    return mp;
+}
 
 static void setup(void) {
     ctx = tn_context_new(42);
@@ -42,16 +56,18 @@ static int run(tn_instance *in, const tn_problem *p, uint64_t seed, tn_opt_resul
 
 START_TEST(zdt1_reaches_99_percent) {
     tn_instance *in = make(NULL); /* the defaults: 200 x 250 */
-    tn_testproblem tp;
-    tn_testproblem_init(&tp, "zdt1", 0);
+    tn_model_problem *mp = problem("zdt1-n30");
+    tn_problem *p = tn_model_problem_get(mp);
+    ck_assert_int_eq(p->dim, 30);
+    ck_assert_int_eq(p->nobj, 2);
     tn_opt_result res;
-    ck_assert_msg(run(in, &tp.problem, 1, &res) == 0, "%s", tn_errmsg(ctx));
-    double hv = tn_pareto_hv(res.n, 2, res.f, tp.ref), truth = tn_testproblem_true_hv(&tp, NULL);
+    ck_assert_msg(run(in, p, 1, &res) == 0, "%s", tn_errmsg(ctx));
+    double hv = tn_pareto_hv(res.n, 2, res.f, ref3), truth = 1.21 - 1.0 / 3.0;
     ck_assert_msg(hv >= 0.99 * truth, "hv %.6f is %.4f of the true %.6f", hv, hv / truth, truth);
     ck_assert_int_eq(res.ngen, 251);
     ck_assert_int_eq(res.evals[0], 200);
     ck_assert_int_eq(res.evals[250], 200 + 250 * 200);
-    ck_assert_int_eq(tp.evals, 50200);
+    ck_assert_int_eq(tn_model_problem_evals(mp), 50200);
     tt_assert_close(res.hv[250], hv, 1e-12); /* the final set is the last rank-0 set */
     ck_assert(res.hv[250] > res.hv[0]);
     /* the result: distinct, mutually non-dominated, sorted on f1, inside the box */
@@ -62,11 +78,12 @@ START_TEST(zdt1_reaches_99_percent) {
         for (int j = 0; j < 30; j++) ck_assert(res.x[i * 30 + j] >= 0 && res.x[i * 30 + j] <= 1);
         if (i > 0) ck_assert(res.f[2 * i] > res.f[2 * i - 2] && res.f[2 * i + 1] < res.f[2 * i - 1]);
         double f[2];
-        tn_testproblem_eval(&tp, 1, res.x + i * 30, f, NULL);
+        ck_assert_int_eq(p->eval(p->user, 1, res.x + i * 30, f, NULL), 0);
         ck_assert(f[0] == res.f[2 * i] && f[1] == res.f[2 * i + 1]);
     }
     tn_opt_result_free(&res);
     ck_assert(res.x == NULL && res.n == 0);
+    tn_model_problem_free(mp);
     tn_instance_free(in);
 }
 END_TEST
@@ -74,12 +91,12 @@ END_TEST
 START_TEST(same_seed_same_front) {
     const char *kv[] = { "population", "100", "generations", "60", NULL };
     tn_instance *in = make(kv);
-    tn_testproblem tp;
-    tn_testproblem_init(&tp, "zdt3", 0);
+    tn_model_problem *mp = problem("zdt3-n30");
+    tn_problem *p = tn_model_problem_get(mp);
     tn_opt_result a, b, c;
-    ck_assert_int_eq(run(in, &tp.problem, 7, &a), 0);
-    ck_assert_int_eq(run(in, &tp.problem, 7, &b), 0);
-    ck_assert_int_eq(run(in, &tp.problem, 8, &c), 0);
+    ck_assert_int_eq(run(in, p, 7, &a), 0);
+    ck_assert_int_eq(run(in, p, 7, &b), 0);
+    ck_assert_int_eq(run(in, p, 8, &c), 0);
     ck_assert_int_eq(a.n, b.n);
     ck_assert(memcmp(a.x, b.x, (size_t)a.n * 30 * sizeof(double)) == 0);
     ck_assert(memcmp(a.f, b.f, (size_t)a.n * 2 * sizeof(double)) == 0);
@@ -88,6 +105,7 @@ START_TEST(same_seed_same_front) {
     tn_opt_result_free(&a);
     tn_opt_result_free(&b);
     tn_opt_result_free(&c);
+    tn_model_problem_free(mp);
     tn_instance_free(in);
 }
 END_TEST
@@ -108,7 +126,7 @@ END_TEST
 
 /* A problem that counts the calls and fails when asked. */
 typedef struct counting {
-    tn_testproblem tp;
+    tn_problem *tp;
     int calls, fail_at, bad_n;
     int npop;
 } counting;
@@ -117,15 +135,16 @@ static int counting_eval(void *user, int n, const double *x, double *f, double *
     counting *c = user;
     if (n != c->npop) c->bad_n++;
     if (++c->calls == c->fail_at) return TN_ERR_SOLVER;
-    return tn_testproblem_eval(&c->tp, n, x, f, grad);
+    return c->tp->eval(c->tp->user, n, x, f, grad);
 }
 
 START_TEST(one_batch_per_generation) {
     const char *kv[] = { "population", "40", "generations", "12", "mutation", "0.25", NULL };
     tn_instance *in = make(kv);
     counting c = { .npop = 40 };
-    tn_testproblem_init(&c.tp, "dtlz2", 0);
-    tn_problem p = c.tp.problem;
+    tn_model_problem *mp = problem("dtlz2-3-n12");
+    c.tp = tn_model_problem_get(mp);
+    tn_problem p = *c.tp;
     p.eval = counting_eval;
     p.user = &c;
     tn_opt_result res;
@@ -149,6 +168,7 @@ START_TEST(one_batch_per_generation) {
     ck_assert_int_eq(run(in, &p, 3, &res), TN_ERR_SOLVER);
     ck_assert_msg(strstr(tn_errmsg(ctx), "generation 3") != NULL, "%s", tn_errmsg(ctx));
     ck_assert(res.x == NULL && res.n == 0);
+    tn_model_problem_free(mp);
     tn_instance_free(in);
 }
 END_TEST
@@ -156,11 +176,10 @@ END_TEST
 START_TEST(three_objectives) {
     const char *kv[] = { "population", "100", "generations", "100", NULL };
     tn_instance *in = make(kv);
-    tn_testproblem tp;
-    tn_testproblem_init(&tp, "dtlz2", 0);
+    tn_model_problem *mp = problem("dtlz2-3-n12");
     tn_opt_result res;
-    ck_assert_int_eq(run(in, &tp.problem, 5, &res), 0);
-    double hv = tn_pareto_hv(res.n, 3, res.f, tp.ref), truth = tn_testproblem_true_hv(&tp, NULL);
+    ck_assert_int_eq(run(in, tn_model_problem_get(mp), 5, &res), 0);
+    double hv = tn_pareto_hv(res.n, 3, res.f, ref3), truth = 1.331 - M_PI / 6.0;
     ck_assert_msg(hv > 0.8 * truth, "DTLZ2 hv %.4f of the true", hv / truth);
     /* near the unit sphere on average */
     double mean = 0.0;
@@ -170,6 +189,7 @@ START_TEST(three_objectives) {
     }
     ck_assert_msg(mean >= 1.0 && mean < 1.05, "mean radius %g", mean);
     tn_opt_result_free(&res);
+    tn_model_problem_free(mp);
     tn_instance_free(in);
 }
 END_TEST

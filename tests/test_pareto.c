@@ -5,9 +5,11 @@
 #include <string.h>
 
 #include <tentacle/pareto.h>
-#include <tentacle/host/testproblems.h>
 
 #include "testutil.h"
+
+/* the bench's true fronts (a source of the command: the test builds it in) */
+#include "../core/cli/bench_fronts.c"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -222,88 +224,39 @@ START_TEST(spread_picks) {
 }
 END_TEST
 
-START_TEST(test_problems) {
-    tn_testproblem tp;
-    ck_assert_int_eq(tn_testproblem_init(&tp, "zdt1", 0), 0);
-    ck_assert_int_eq(tp.dim, 30);
-    double x[64] = { 0.25 }, f[3];
-    tn_testproblem_eval(&tp, 1, x, f, NULL);
-    tt_assert_close(f[0], 0.25, 1e-15);
-    tt_assert_close(f[1], 0.5, 1e-15);
-    for (int i = 1; i < 30; i++) x[i] = 1.0; /* g = 10 */
-    tn_testproblem_eval(&tp, 1, x, f, NULL);
-    tt_assert_close(f[1], 10.0 * (1 - sqrt(0.025)), 1e-13);
-    ck_assert_int_eq(tn_testproblem_init(&tp, "dtlz2", 0), 0);
-    ck_assert_int_eq(tp.nobj, 3);
-    double y[12];
-    for (int i = 0; i < 12; i++) y[i] = 0.5;
-    y[0] = 1.0 / 3.0;
-    tn_testproblem_eval(&tp, 1, y, f, NULL);
-    tt_assert_close(f[0] * f[0] + f[1] * f[1] + f[2] * f[2], 1.0, 1e-14);
-    tt_assert_close(f[2], 0.5, 1e-15);
-    ck_assert_int_ne(tn_testproblem_init(&tp, "zdt9", 0), 0);
-    ck_assert_int_ne(tn_testproblem_init(&tp, "dtlz2", 2), 0);
-
-    /* gradients against central differences */
-    const char *names[] = { "zdt1", "zdt2", "zdt3", "dtlz2" };
-    for (int t = 0; t < 4; t++) {
-        tn_testproblem_init(&tp, names[t], 6);
-        double z[6] = { 0.37, 0.2, 0.9, 0.45, 0.05, 0.6 }, g[3 * 6], fp[3], fm[3];
-        tn_testproblem_eval(&tp, 1, z, f, g);
-        for (int i = 0; i < 6; i++) {
-            double h = 1e-6, zp[6], zm[6];
-            memcpy(zp, z, sizeof z);
-            memcpy(zm, z, sizeof z);
-            zp[i] += h;
-            zm[i] -= h;
-            tn_testproblem_eval(&tp, 1, zp, fp, NULL);
-            tn_testproblem_eval(&tp, 1, zm, fm, NULL);
-            for (int j = 0; j < tp.nobj; j++)
-                ck_assert_msg(fabs(g[j * 6 + i] - (fp[j] - fm[j]) / (2 * h)) < 1e-6,
-                              "%s: d f%d / d x%d = %g, differences %g", names[t], j, i,
-                              g[j * 6 + i], (fp[j] - fm[j]) / (2 * h));
-        }
-    }
-}
-END_TEST
-
 START_TEST(true_fronts) {
-    tn_testproblem tp;
-    tn_testproblem_init(&tp, "zdt1", 0);
-    tt_assert_close(tn_testproblem_true_hv(&tp, NULL), 1.21 - 1.0 / 3.0, 1e-15);
+    const double ref[3] = { 1.1, 1.1, 1.1 };
+    tt_assert_close(tn_bench_true_hv(TN_FRONT_ZDT1, ref), 1.21 - 1.0 / 3.0, 1e-15);
     /* the sampled front's exact hypervolume approaches the analytic one from below */
     int n = 100001;
     double *f = malloc(3 * (size_t)n * sizeof *f);
-    int k = tn_testproblem_front(&tp, n, f);
+    int k = tn_bench_front(TN_FRONT_ZDT1, n, f);
     ck_assert_int_eq(k, n);
-    double hs = tn_pareto_hv(k, 2, f, tp.ref);
+    double hs = tn_pareto_hv(k, 2, f, ref);
     ck_assert(hs < 1.21 - 1.0 / 3.0);
     tt_assert_close(hs, 1.21 - 1.0 / 3.0, 1e-5);
-    tn_testproblem_init(&tp, "zdt2", 0);
-    tt_assert_close(tn_testproblem_true_hv(&tp, NULL), 1.21 - 2.0 / 3.0, 1e-15);
-    k = tn_testproblem_front(&tp, n, f);
-    tt_assert_close(tn_pareto_hv(k, 2, f, tp.ref), 1.21 - 2.0 / 3.0, 1e-5);
+    tt_assert_close(tn_bench_true_hv(TN_FRONT_ZDT2, ref), 1.21 - 2.0 / 3.0, 1e-15);
+    k = tn_bench_front(TN_FRONT_ZDT2, n, f);
+    tt_assert_close(tn_pareto_hv(k, 2, f, ref), 1.21 - 2.0 / 3.0, 1e-5);
     /* a reference inside the front's box takes the sampled path: ZDT1 with ref (0.25, 1) is
      * the integral of 1 - (1 - sqrt x) from 0 to 0.25 = (2/3) 0.25^1.5 */
     double r[2] = { 0.25, 1.0 };
-    tn_testproblem_init(&tp, "zdt1", 0);
-    tt_assert_close(tn_testproblem_true_hv(&tp, r), 2.0 / 3.0 * 0.125, 1e-6);
+    tt_assert_close(tn_bench_true_hv(TN_FRONT_ZDT1, r), 2.0 / 3.0 * 0.125, 1e-6);
     /* ZDT3: five disconnected pieces, and more than ZDT1's volume (its f2 goes negative) */
-    tn_testproblem_init(&tp, "zdt3", 0);
-    k = tn_testproblem_front(&tp, n, f);
+    k = tn_bench_front(TN_FRONT_ZDT3, n, f);
     ck_assert_int_lt(k, n / 2);
-    double h3 = tn_testproblem_true_hv(&tp, NULL);
+    double h3 = tn_bench_true_hv(TN_FRONT_ZDT3, ref);
     ck_assert(h3 > 1.2 && h3 < 1.4);
-    tt_assert_close(tn_pareto_hv(k, 2, f, tp.ref), h3, 1e-4);
+    tt_assert_close(tn_pareto_hv(k, 2, f, ref), h3, 1e-4);
     /* DTLZ2: the box less the unit ball's octant; the sampled sphere comes close from below */
-    tn_testproblem_init(&tp, "dtlz2", 0);
-    double h2 = tn_testproblem_true_hv(&tp, NULL);
+    double h2 = tn_bench_true_hv(TN_FRONT_DTLZ2, ref);
     tt_assert_close(h2, 1.331 - M_PI / 6, 1e-15);
-    k = tn_testproblem_front(&tp, n, f);
+    k = tn_bench_front(TN_FRONT_DTLZ2, n, f);
     ck_assert_int_gt(k, n / 2);
-    double hd = tn_pareto_hv(k, 3, f, tp.ref);
+    double hd = tn_pareto_hv(k, 3, f, ref);
     ck_assert(hd < h2);
     tt_assert_rel(hd, h2, 0.02);
+    ck_assert_int_eq(tn_bench_front(TN_FRONT_ZDT1, 1, f), -1);
     free(f);
 }
 END_TEST
@@ -318,7 +271,6 @@ static Suite *pareto_suite(void) {
     tcase_add_test(c, crowding_by_hand);
     tcase_add_test(c, nondominated_set);
     tcase_add_test(c, spread_picks);
-    tcase_add_test(c, test_problems);
     tcase_add_test(c, true_fronts);
     suite_add_tcase(s, c);
     return s;

@@ -1,9 +1,15 @@
-/* The testproblems model family: each problem's outputs at known points, and a whole study on
- * ZDT1 (the `none` waveform adds no variables). */
+/* The testproblems model family: each problem's outputs at known points, the family as
+ * optimizer problems through tn_model_problem (values, central-difference gradients against
+ * the analytic ones, evaluation counts, refusals), and a whole study on ZDT1 (the `none`
+ * waveform adds no variables). */
+#include <math.h>
 #include <sqlite3.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include <tentacle/host/model_problem.h>
+#include <tentacle/host/registry.h>
 
 #include "testutil.h"
 
@@ -34,6 +40,112 @@ START_TEST(outputs_at_known_points) {
     ck_assert_ptr_nonnull(strstr(o, "\"f1\": 24.12996441,\n  \"f2\": 7.405123913,\n"));
     ck_assert_ptr_nonnull(strstr(o, "\"design\": {\n    \"x1\": 0.5,\n    \"x2\": 0.5\n  },"));
     free(o);
+}
+END_TEST
+
+START_TEST(model_problems) {
+    tn_context *ctx = tn_context_new(1);
+    tn_registry *reg = tn_registry_new();
+    ck_assert_int_ge(tn_registry_scan(reg, ctx, TN_TEST_PLUGIN_DIR), 1);
+    static const struct { const char *name; int dim, nobj; } shapes[] = {
+        { "zdt1", 4, 2 }, { "zdt2", 4, 2 }, { "zdt3", 4, 2 }, { "dtlz2-2", 4, 2 },
+        { "dtlz2-3", 4, 3 }, { "branin-currin", 2, 2 }, { "zdt1-n30", 30, 2 },
+        { "zdt2-n30", 30, 2 }, { "zdt3-n30", 30, 2 }, { "dtlz2-3-n12", 12, 3 },
+    };
+    tn_model_problem *mp = NULL;
+    for (size_t t = 0; t < sizeof shapes / sizeof shapes[0]; t++) {
+        ck_assert_msg(tn_model_problem_new(ctx, reg, shapes[t].name, NULL, NULL, 0, &mp) == 0, "%s: %s",
+                      shapes[t].name, tn_errmsg(ctx));
+        tn_problem *p = tn_model_problem_get(mp);
+        ck_assert_int_eq(p->dim, shapes[t].dim);
+        ck_assert_int_eq(p->nobj, shapes[t].nobj);
+        ck_assert(p->lo[0] == 0.0 && p->hi[p->dim - 1] == 1.0 && !p->has_grad && !p->ref);
+        tn_model_problem_free(mp);
+    }
+    /* ZDT1 with 30 variables: g = 10 at x2..x30 = 1, f2 = 10 (1 - sqrt(0.025)); ZDT2 and
+     * ZDT3 on their fronts (g = 1); DTLZ2 on the sphere */
+    double x[2 * 30], f[2 * 3];
+    for (int i = 0; i < 30; i++) x[i] = i == 0 ? 0.25 : 1.0;
+    for (int i = 0; i < 30; i++) x[30 + i] = i == 0 ? 0.25 : 0.0;
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt1-n30", NULL, NULL, 0, &mp), 0);
+    tn_problem *p = tn_model_problem_get(mp);
+    ck_assert_int_eq(p->eval(p->user, 2, x, f, NULL), 0);
+    ck_assert(f[0] == 0.25 && f[1] == 10.0 * (1.0 - sqrt(0.025)) && f[2] == 0.25 && f[3] == 0.5);
+    ck_assert_int_eq(tn_model_problem_evals(mp), 2);
+    tn_model_problem_free(mp);
+    double z[4] = { 0.5, 0, 0, 0 };
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt2", NULL, NULL, 0, &mp), 0);
+    p = tn_model_problem_get(mp);
+    ck_assert_int_eq(p->eval(p->user, 1, z, f, NULL), 0);
+    ck_assert(f[0] == 0.5 && f[1] == 0.75);
+    tn_model_problem_free(mp);
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt3", NULL, NULL, 0, &mp), 0);
+    p = tn_model_problem_get(mp);
+    z[0] = 0.05; /* sin(pi / 2) = 1: f2 = 1 - sqrt(0.05) - 0.05 */
+    ck_assert_int_eq(p->eval(p->user, 1, z, f, NULL), 0);
+    tt_assert_close(f[1], 0.95 - sqrt(0.05), 1e-15);
+    tn_model_problem_free(mp);
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "dtlz2-3-n12", NULL, NULL, 0, &mp), 0);
+    p = tn_model_problem_get(mp);
+    double y[12];
+    for (int i = 0; i < 12; i++) y[i] = 0.5;
+    y[0] = 1.0 / 3.0; /* f3 = sin(pi / 6) */
+    ck_assert_int_eq(p->eval(p->user, 1, y, f, NULL), 0);
+    tt_assert_close(f[0] * f[0] + f[1] * f[1] + f[2] * f[2], 1.0, 1e-15);
+    tt_assert_close(f[2], 0.5, 1e-15);
+    tn_model_problem_free(mp);
+
+    /* central differences against ZDT1's analytic gradient (n = 4); one-sided at x4 = 0,
+     * where f2 is linear in x4; 1 + 2 x 4 evaluations */
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt1", NULL, NULL, 1, &mp), 0);
+    p = tn_model_problem_get(mp);
+    ck_assert_int_eq(p->has_grad, 1);
+    double u[4] = { 0.37, 0.2, 0.9, 0.0 }, g[2 * 4];
+    ck_assert_int_eq(p->eval(p->user, 1, u, f, g), 0);
+    ck_assert_int_eq(tn_model_problem_evals(mp), 9);
+    double gg = 1.0 + 3.0 * (0.2 + 0.9);
+    double want[8] = { 1, 0, 0, 0, -0.5 * sqrt(gg / 0.37), 0, 0, 0 };
+    for (int i = 1; i < 4; i++) want[4 + i] = 3.0 * (1.0 - 0.5 * sqrt(0.37 / gg));
+    for (int i = 0; i < 8; i++)
+        ck_assert_msg(fabs(g[i] - want[i]) < 1e-7, "d f%d / d x%d = %.12g, analytic %.12g",
+                      i / 4 + 1, i % 4 + 1, g[i], want[i]);
+    tn_model_problem_free(mp);
+
+    /* refusals: no such model; a model with an ODE */
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt9", NULL, NULL, 0, &mp), TN_ERR_PLUGIN);
+    ck_assert_str_eq(tn_errmsg(ctx), "model plugin 'zdt9' not found");
+    ck_assert_ptr_null(mp);
+    const char *kv[] = { "n", "3", NULL };
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt1", kv, NULL, 0, &mp), TN_ERR_INVALID);
+    ck_assert_ptr_null(mp);
+    /* a model with an ODE (y' = -k y, q' = y): refused without an integrator, solved with one;
+     * its maximised output final_value is negated */
+    ck_assert_int_ge(tn_registry_scan(reg, ctx, TN_TEST_FIXTURE_DIR "/models"), 1);
+    double kd[2] = { 1.0, 2.0 };
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "fx-decay", NULL, NULL, 0, &mp), 0);
+    p = tn_model_problem_get(mp);
+    ck_assert_int_eq(p->eval(p->user, 1, kd, f, NULL), TN_ERR_UNSUPPORTED);
+    ck_assert_str_eq(tn_errmsg(ctx), "model 'fx-decay' has an ODE (dy0/dt = -2 at t = 0): without an "
+                                     "integrator only ODE-free models are evaluated");
+    ck_assert_int_eq(tn_model_problem_evals(mp), 0);
+    tn_model_problem_free(mp);
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "fx-decay", NULL, "cvode-bdf", 0, &mp), 0);
+    p = tn_model_problem_get(mp);
+    ck_assert_msg(p->eval(p->user, 1, kd, f, NULL) == 0, "%s", tn_errmsg(ctx));
+    tt_assert_rel(f[0], -2.0 * exp(-2.0), 1e-3); /* cvode-bdf at its default tolerances */
+    tt_assert_rel(f[1], 2.0 * (1.0 - exp(-2.0)), 1e-3);
+    ck_assert(f[0] != -2.0 * exp(-2.0) && f[0] != -2.0); /* integrated, not the initial state */
+    tn_model_problem_free(mp);
+    /* the test problems through the integrator give the shortcut's values */
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt1-n30", NULL, "cvode-bdf", 0, &mp), 0);
+    p = tn_model_problem_get(mp);
+    ck_assert_msg(p->eval(p->user, 1, x, f, NULL) == 0, "%s", tn_errmsg(ctx));
+    ck_assert(f[0] == 0.25 && f[1] == 10.0 * (1.0 - sqrt(0.025)));
+    tn_model_problem_free(mp);
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt1", NULL, "no-such", 0, &mp), TN_ERR_PLUGIN);
+    ck_assert_str_eq(tn_errmsg(ctx), "integrator plugin 'no-such' not found");
+    tn_registry_free(reg);
+    tn_context_free(ctx);
 }
 END_TEST
 
@@ -81,6 +193,7 @@ static Suite *suite(void) {
     TCase *tc = tcase_create("testproblems");
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, outputs_at_known_points);
+    tcase_add_test(tc, model_problems);
     tcase_add_test(tc, study_on_zdt1);
     suite_add_tcase(s, tc);
     return s;

@@ -1,6 +1,7 @@
-/* tentacle bench optimizers: each optimizer on ZDT1, ZDT2, ZDT3 and DTLZ2, the hypervolume it
- * reaches as a fraction of the true front's, its evaluations and its wall time; and the time
- * of the exact hypervolume of 100,000 random 2-D points. */
+/* tentacle bench optimizers: each optimizer on ZDT1, ZDT2, ZDT3 and DTLZ2, evaluated through
+ * the testproblems model plugins (tn_model_problem), the hypervolume it reaches as a fraction
+ * of the true front's, its evaluations and its wall time; and the time of the exact
+ * hypervolume of 100,000 random 2-D points. */
 #define _POSIX_C_SOURCE 200809L
 #include <jansson.h>
 #include <math.h>
@@ -12,8 +13,9 @@
 #include <tentacle/optimizer.h>
 #include <tentacle/pareto.h>
 #include <tentacle/host/registry.h>
-#include <tentacle/host/testproblems.h>
+#include <tentacle/host/model_problem.h>
 
+#include "bench_fronts.h"
 #include "commands.h"
 #include "common.h"
 
@@ -21,8 +23,9 @@ static const char *const usage_text =
     "tentacle bench optimizers [--json] [--csv FILE] [--quick] [--k K] [--seed N]\n"
     "                                 [--plugin-path DIR]\n"
     "  Runs nsga2 (its defaults, 200 x 250) and nlopt (a weighted-sum sweep of K weight\n"
-    "  vectors, DIRECT-L then L-BFGS, and then BOBYQA without gradients) on ZDT1, ZDT2, ZDT3\n"
-    "  (30 variables, reference 1.1 1.1) and DTLZ2 (12 variables, reference 1.1 1.1 1.1).\n"
+    "  vectors, DIRECT-L then L-BFGS on central-difference gradients, and then BOBYQA without\n"
+    "  gradients) on the model plugins zdt1-n30, zdt2-n30, zdt3-n30 (30 variables, reference\n"
+    "  1.1 1.1) and dtlz2-3-n12 (12 variables, reference 1.1 1.1 1.1).\n"
     "  --csv FILE   where the table goes (default bench-optimizers.csv)\n"
     "  --quick      small budgets (nsga2 100 x 100, K = 4, 300 + 300 evaluations a weight)\n"
     "  --k K        weight vectors of the nlopt sweep (default 10)\n"
@@ -58,7 +61,15 @@ static int make(bench *b, const char *name, const char *const *kv, tn_instance *
     return tn_instance_create(b->ctx, d, kv, in);
 }
 
-static int run_nsga2(bench *b, tn_testproblem *tp, bench_row *row) {
+/* A benchmark problem: the model plugin's problem with the reference point 1.1 in each
+ * objective. */
+typedef struct bench_problem {
+    tn_model_problem *mp;
+    tn_problem *problem;
+    double ref[3];
+} bench_problem;
+
+static int run_nsga2(bench *b, bench_problem *tp, bench_row *row) {
     const char *quick[] = { "population", "100", "generations", "100", NULL };
     tn_instance *in = NULL;
     int rc = make(b, "nsga2", b->quick ? quick : NULL, &in);
@@ -66,7 +77,7 @@ static int run_nsga2(bench *b, tn_testproblem *tp, bench_row *row) {
     tn_rng *rng = tn_rng_new(b->ctx, "bench-optimizers", 0);
     tn_opt_result res;
     double t0 = tn_now();
-    rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, b->ctx, &tp->problem, rng, &res);
+    rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, b->ctx, tp->problem, rng, &res);
     row->wall = tn_now() - t0;
     if (rc == 0) {
         row->hv = tn_pareto_hv(res.n, res.nobj, res.f, tp->ref);
@@ -107,8 +118,8 @@ static int weights(int m, int k, double *w) {
     return n;
 }
 
-static int run_nlopt(bench *b, tn_testproblem *tp, int has_grad, bench_row *row) {
-    const int m = tp->nobj;
+static int run_nlopt(bench *b, bench_problem *tp, int has_grad, bench_row *row) {
+    const int m = tp->problem->nobj;
     int cap = b->k * 4 + 64;
     double *w = malloc((size_t)cap * m * sizeof *w), *front = NULL;
     if (!w) return tn_error(b->ctx, TN_ERR_NOMEM, "out of memory");
@@ -118,10 +129,10 @@ static int run_nlopt(bench *b, tn_testproblem *tp, int has_grad, bench_row *row)
         free(w);
         return tn_error(b->ctx, TN_ERR_NOMEM, "out of memory");
     }
-    tn_problem p = tp->problem;
+    tn_problem p = *tp->problem;
     p.has_grad = has_grad;
+    long evals0 = tn_model_problem_evals(tp->mp);
     int rc = 0, np = 0;
-    long evals = 0;
     double t0 = tn_now();
     for (int i = 0; i < nw && rc == 0; i++) {
         char ws[128];
@@ -137,7 +148,6 @@ static int run_nlopt(bench *b, tn_testproblem *tp, int has_grad, bench_row *row)
         rc = ((const tn_optimizer_ops *)in->ops)->minimize(in->state, b->ctx, &p, rng, &res);
         if (rc == 0) {
             memcpy(front + (size_t)np++ * m, res.f, (size_t)m * sizeof *res.f);
-            evals += res.evals[res.ngen - 1];
             tn_opt_result_free(&res);
         }
         tn_rng_free(rng);
@@ -149,7 +159,7 @@ static int run_nlopt(bench *b, tn_testproblem *tp, int has_grad, bench_row *row)
         int *nd = malloc((size_t)np * sizeof *nd);
         row->points = nd ? tn_pareto_nondominated(np, m, front, 1, nd) : np;
         free(nd);
-        row->evals = evals;
+        row->evals = tn_model_problem_evals(tp->mp) - evals0; /* the differences' too */
     }
     free(w);
     free(front);
@@ -272,10 +282,13 @@ int tn_cmd_bench_optimizers(int argc, char **argv) {
         goto out;
     }
 
-    static const char *const problems[] = { "zdt1", "zdt2", "zdt3", "dtlz2" };
+    static const struct { const char *label, *model; int family; } problems[] = {
+        { "zdt1", "zdt1-n30", TN_FRONT_ZDT1 }, { "zdt2", "zdt2-n30", TN_FRONT_ZDT2 },
+        { "zdt3", "zdt3-n30", TN_FRONT_ZDT3 }, { "dtlz2", "dtlz2-3-n12", TN_FRONT_DTLZ2 },
+    };
     static const struct { const char *label, *plugin; int grad; } opts[] = {
         { "nsga2", "nsga2", 1 },
-        { "nlopt", "nlopt", 1 },           /* weighted sum, DIRECT-L + L-BFGS */
+        { "nlopt", "nlopt", 1 },           /* weighted sum, DIRECT-L + L-BFGS (differences) */
         { "nlopt-nograd", "nlopt", 0 },    /* weighted sum, DIRECT-L + BOBYQA */
     };
     enum { NP = 4, NO = 3 };
@@ -286,16 +299,21 @@ int tn_cmd_bench_optimizers(int argc, char **argv) {
                "fraction", "points", "evaluations", "wall s");
     for (int o = 0; o < NO; o++)
         for (int p = 0; p < NP; p++) {
-            tn_testproblem tp;
-            tn_testproblem_init(&tp, problems[p], 0);
+            bench_problem tp = { .ref = { 1.1, 1.1, 1.1 } };
             bench_row *r = &rows[nrows];
             memset(r, 0, sizeof *r);
             r->optimizer = opts[o].label;
-            r->problem = problems[p];
-            r->hv_true = tn_testproblem_true_hv(&tp, NULL);
-            int rc = opts[o].grad && strcmp(opts[o].plugin, "nsga2") == 0
-                         ? run_nsga2(&b, &tp, r)
-                         : run_nlopt(&b, &tp, opts[o].grad, r);
+            r->problem = problems[p].label;
+            int fd = opts[o].grad && strcmp(opts[o].plugin, "nlopt") == 0;
+            int rc = tn_model_problem_new(b.ctx, b.reg, problems[p].model, NULL, NULL, fd, &tp.mp);
+            if (rc == 0) {
+                tp.problem = tn_model_problem_get(tp.mp);
+                tp.problem->ref = tp.ref;
+                r->hv_true = tn_bench_true_hv(problems[p].family, tp.ref);
+                rc = strcmp(opts[o].plugin, "nsga2") == 0 ? run_nsga2(&b, &tp, r)
+                                                           : run_nlopt(&b, &tp, opts[o].grad, r);
+            }
+            tn_model_problem_free(tp.mp);
             if (rc) {
                 char what[96];
                 snprintf(what, sizeof what, "%s on %s", r->optimizer, r->problem);

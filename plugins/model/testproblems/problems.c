@@ -1,4 +1,4 @@
-/* ZDT1, DTLZ2 and Branin-Currin. */
+/* ZDT1, ZDT2, ZDT3, DTLZ2 and Branin-Currin. */
 #include <math.h>
 
 #include "problems.h"
@@ -7,12 +7,16 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-void tp_zdt1(int n, const double *x, double *f) {
+void tp_zdt(int which, int n, const double *x, double *f) {
     double s = 0.0;
     for (int i = 1; i < n; i++) s += x[i];
-    double g = 1.0 + 9.0 * s / (n - 1);
+    double g = 1.0 + 9.0 * s / (n - 1), r = x[0] / g;
     f[0] = x[0];
-    f[1] = g * (1.0 - sqrt(x[0] / g));
+    switch (which) {
+    case 1: f[1] = g * (1.0 - sqrt(r)); break;
+    case 2: f[1] = g * (1.0 - r * r); break;
+    default: f[1] = g * (1.0 - sqrt(r) - r * sin(10.0 * M_PI * x[0])); break;
+    }
 }
 
 void tp_dtlz2(int n, int m, const double *x, double *f) {

@@ -3,8 +3,10 @@
 #ifndef TN_TESTPROBLEMS_PROBLEMS_H
 #define TN_TESTPROBLEMS_PROBLEMS_H
 
-/** ZDT1 (Zitzler, Deb and Thiele 2000) with n variables in [0, 1]: f (2), both minimised. */
-void tp_zdt1(int n, const double *x, double *f);
+/** ZDT1, ZDT2 or ZDT3 (which = 1, 2, 3; Zitzler, Deb and Thiele 2000) with n >= 2 variables
+ * in [0, 1]: f (2), both minimised; g = 1 + 9 (x2 + ... + xn) / (n - 1), f1 = x1 and
+ * f2 = g h(f1 / g) with h(r) = 1 - sqrt r, 1 - r^2, 1 - sqrt r - r sin(10 pi x1). */
+void tp_zdt(int which, int n, const double *x, double *f);
 
 /** DTLZ2 (Deb, Thiele, Laumanns and Zitzler 2002) with n variables in [0, 1] and m = 2 or 3
  * objectives: f (m), all minimised; the front is the unit sphere's positive part. */
