@@ -105,13 +105,16 @@ OPS(ops_dtlz2_3_n12, setup_dtlz2_3_n12, out3, 3)
 #define XV(I, HELP) { "x" #I, "-", 0, 1, HELP }
 #define XS(I) XV(I, "variable " #I)
 static const tn_design_var x4[] = {
-    XV(1, "first variable (the position along the front)"), XS(2), XS(3), XS(4),
+    XV(1, "first variable (the position along the front)"), XV(2, "second variable"),
+    XV(3, "third variable"), XV(4, "fourth variable"),
     { NULL, NULL, 0, 0, NULL } };
 static const tn_design_var x12[] = {
-    XV(1, "first variable (the position along the front)"), XS(2), XS(3), XS(4), XS(5), XS(6),
+    XV(1, "first variable (the position along the front)"), XV(2, "second variable"),
+    XV(3, "third variable"), XV(4, "fourth variable"), XS(5), XS(6),
     XS(7), XS(8), XS(9), XS(10), XS(11), XS(12), { NULL, NULL, 0, 0, NULL } };
 static const tn_design_var x30[] = {
-    XV(1, "first variable (the position along the front)"), XS(2), XS(3), XS(4), XS(5), XS(6),
+    XV(1, "first variable (the position along the front)"), XV(2, "second variable"),
+    XV(3, "third variable"), XV(4, "fourth variable"), XS(5), XS(6),
     XS(7), XS(8), XS(9), XS(10), XS(11), XS(12), XS(13), XS(14), XS(15), XS(16), XS(17),
     XS(18), XS(19), XS(20), XS(21), XS(22), XS(23), XS(24), XS(25), XS(26), XS(27), XS(28),
     XS(29), XS(30), { NULL, NULL, 0, 0, NULL } };
