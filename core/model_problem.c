@@ -1,4 +1,5 @@
-/* An ODE-free model plugin as a tn_problem: setup, initial, observe and finish per design. */
+/* A model plugin as a tn_problem: setup, initial, the ODE (through an integrator, or held at
+ * its initial state for an ODE-free model) and finish per design. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -135,7 +136,7 @@ static int fd_grad(tn_model_problem *mp, const double *x, double *g) {
         mp->xt[i] = b;
         if ((rc = eval_one(mp, mp->xt, fm))) return rc;
         mp->xt[i] = x[i];
-        for (int j = 0; j < m; j++) g[(size_t)j * d + i] = (fp[j] - fm[j]) / (a - b);
+        for (int j = 0; j < m; j++) g[(size_t)j * d + i] = a > b ? (fp[j] - fm[j]) / (a - b) : 0.0;
     }
     return 0;
 }

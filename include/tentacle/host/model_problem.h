@@ -1,6 +1,6 @@
-/* tentacle: an ODE-free model plugin as an optimizer's problem (tn_problem), for `tentacle
- * bench optimizers` and the optimizer tests: the analytic test problems (the testproblems
- * family) evaluated through the model ABI, without a runtime or a configuration. */
+/* tentacle: a model plugin as an optimizer's problem (tn_problem), for `tentacle bench
+ * optimizers` and the optimizer tests: the analytic test problems (the testproblems family)
+ * evaluated through the model ABI, without a runtime or a configuration. */
 #ifndef TENTACLE_MODEL_PROBLEM_H
 #define TENTACLE_MODEL_PROBLEM_H
 
@@ -25,11 +25,11 @@ typedef struct tn_model_problem tn_model_problem;
  * a right-hand side not zero at (t0, y0) or at an observation time fails the evaluation
  * with TN_ERR_UNSUPPORTED, naming the model (a model at rest in its initial state under
  * the still waveform passes that check: give such a model an integrator). A failed design
- * fails the whole batch. With fd_grad nonzero the problem
- * has gradients by central differences, (f(x + h e_i) - f(x - h e_i)) / 2h with
- * h = 1e-6 (hi_i - lo_i), one-sided at a bound; they cost 2 dim evaluations a point and
- * count as evaluations. Returns 0, TN_ERR_PLUGIN (no such model or integrator), TN_ERR_INVALID (an option,
- * no design variables or no objective) or TN_ERR_NOMEM, with the message in ctx. */
+ * fails the whole batch. With fd_grad nonzero the problem has gradients by central
+ * differences, (f(x + h e_i) - f(x - h e_i)) / 2h with h = 1e-6 (hi_i - lo_i), one-sided at
+ * a bound; they cost 2 dim evaluations a point and count as evaluations. Returns 0,
+ * TN_ERR_PLUGIN (no such model or integrator), TN_ERR_INVALID (an option, no design
+ * variables or no objective) or TN_ERR_NOMEM, with the message in ctx. */
 TN_API int tn_model_problem_new(tn_context *ctx, const tn_registry *reg, const char *model,
                                 const char *const *kv, const char *integrator, int fd_grad,
                                 tn_model_problem **out);
