@@ -56,9 +56,9 @@ static int run(tn_instance *in, const tn_problem *p, uint64_t seed, tn_opt_resul
 
 START_TEST(zdt1_reaches_99_percent) {
     tn_instance *in = make(NULL); /* the defaults: 200 x 250 */
-    tn_model_problem *mp = problem("zdt1-n30");
+    tn_model_problem *mp = problem("zdt1-n12");
     tn_problem *p = tn_model_problem_get(mp);
-    ck_assert_int_eq(p->dim, 30);
+    ck_assert_int_eq(p->dim, 12);
     ck_assert_int_eq(p->nobj, 2);
     tn_opt_result res;
     ck_assert_msg(run(in, p, 1, &res) == 0, "%s", tn_errmsg(ctx));
@@ -73,12 +73,12 @@ START_TEST(zdt1_reaches_99_percent) {
     /* the result: distinct, mutually non-dominated, sorted on f1, inside the box */
     ck_assert_int_gt(res.n, 150);
     ck_assert_int_le(res.n, 200);
-    ck_assert_int_eq(res.dim, 30);
+    ck_assert_int_eq(res.dim, 12);
     for (int i = 0; i < res.n; i++) {
-        for (int j = 0; j < 30; j++) ck_assert(res.x[i * 30 + j] >= 0 && res.x[i * 30 + j] <= 1);
+        for (int j = 0; j < 12; j++) ck_assert(res.x[i * 12 + j] >= 0 && res.x[i * 12 + j] <= 1);
         if (i > 0) ck_assert(res.f[2 * i] > res.f[2 * i - 2] && res.f[2 * i + 1] < res.f[2 * i - 1]);
         double f[2];
-        ck_assert_int_eq(p->eval(p->user, 1, res.x + i * 30, f, NULL), 0);
+        ck_assert_int_eq(p->eval(p->user, 1, res.x + i * 12, f, NULL), 0);
         ck_assert(f[0] == res.f[2 * i] && f[1] == res.f[2 * i + 1]);
     }
     tn_opt_result_free(&res);
@@ -91,14 +91,14 @@ END_TEST
 START_TEST(same_seed_same_front) {
     const char *kv[] = { "population", "100", "generations", "60", NULL };
     tn_instance *in = make(kv);
-    tn_model_problem *mp = problem("zdt3-n30");
+    tn_model_problem *mp = problem("zdt3-n12");
     tn_problem *p = tn_model_problem_get(mp);
     tn_opt_result a, b, c;
     ck_assert_int_eq(run(in, p, 7, &a), 0);
     ck_assert_int_eq(run(in, p, 7, &b), 0);
     ck_assert_int_eq(run(in, p, 8, &c), 0);
     ck_assert_int_eq(a.n, b.n);
-    ck_assert(memcmp(a.x, b.x, (size_t)a.n * 30 * sizeof(double)) == 0);
+    ck_assert(memcmp(a.x, b.x, (size_t)a.n * 12 * sizeof(double)) == 0);
     ck_assert(memcmp(a.f, b.f, (size_t)a.n * 2 * sizeof(double)) == 0);
     ck_assert(memcmp(a.hv, b.hv, (size_t)a.ngen * sizeof(double)) == 0);
     ck_assert(a.n != c.n || memcmp(a.f, c.f, (size_t)a.n * 2 * sizeof(double)) != 0);

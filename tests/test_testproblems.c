@@ -49,8 +49,8 @@ START_TEST(model_problems) {
     ck_assert_int_ge(tn_registry_scan(reg, ctx, TN_TEST_PLUGIN_DIR), 1);
     static const struct { const char *name; int dim, nobj; } shapes[] = {
         { "zdt1", 4, 2 }, { "zdt2", 4, 2 }, { "zdt3", 4, 2 }, { "dtlz2-2", 4, 2 },
-        { "dtlz2-3", 4, 3 }, { "branin-currin", 2, 2 }, { "zdt1-n30", 30, 2 },
-        { "zdt2-n30", 30, 2 }, { "zdt3-n30", 30, 2 }, { "dtlz2-3-n12", 12, 3 },
+        { "dtlz2-3", 4, 3 }, { "branin-currin", 2, 2 }, { "zdt1-n12", 12, 2 },
+        { "zdt2-n12", 12, 2 }, { "zdt3-n12", 12, 2 }, { "dtlz2-3-n12", 12, 3 },
     };
     tn_model_problem *mp = NULL;
     for (size_t t = 0; t < sizeof shapes / sizeof shapes[0]; t++) {
@@ -62,12 +62,12 @@ START_TEST(model_problems) {
         ck_assert(p->lo[0] == 0.0 && p->hi[p->dim - 1] == 1.0 && !p->has_grad && !p->ref);
         tn_model_problem_free(mp);
     }
-    /* ZDT1 with 30 variables: g = 10 at x2..x30 = 1, f2 = 10 (1 - sqrt(0.025)); ZDT2 and
+    /* ZDT1 with 12 variables: g = 10 at x2..x12 = 1, f2 = 10 (1 - sqrt(0.025)); ZDT2 and
      * ZDT3 on their fronts (g = 1); DTLZ2 on the sphere */
-    double x[2 * 30], f[2 * 3];
-    for (int i = 0; i < 30; i++) x[i] = i == 0 ? 0.25 : 1.0;
-    for (int i = 0; i < 30; i++) x[30 + i] = i == 0 ? 0.25 : 0.0;
-    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt1-n30", NULL, NULL, 0, &mp), 0);
+    double x[2 * 12], f[2 * 3];
+    for (int i = 0; i < 12; i++) x[i] = i == 0 ? 0.25 : 1.0;
+    for (int i = 0; i < 12; i++) x[12 + i] = i == 0 ? 0.25 : 0.0;
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt1-n12", NULL, NULL, 0, &mp), 0);
     tn_problem *p = tn_model_problem_get(mp);
     ck_assert_int_eq(p->eval(p->user, 2, x, f, NULL), 0);
     ck_assert(f[0] == 0.25 && f[1] == 10.0 * (1.0 - sqrt(0.025)) && f[2] == 0.25 && f[3] == 0.5);
@@ -137,7 +137,7 @@ START_TEST(model_problems) {
     ck_assert(f[0] != -2.0 * exp(-2.0) && f[0] != -2.0); /* integrated, not the initial state */
     tn_model_problem_free(mp);
     /* the test problems through the integrator give the shortcut's values */
-    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt1-n30", NULL, "cvode-bdf", 0, &mp), 0);
+    ck_assert_int_eq(tn_model_problem_new(ctx, reg, "zdt1-n12", NULL, "cvode-bdf", 0, &mp), 0);
     p = tn_model_problem_get(mp);
     ck_assert_msg(p->eval(p->user, 1, x, f, NULL) == 0, "%s", tn_errmsg(ctx));
     ck_assert(f[0] == 0.25 && f[1] == 10.0 * (1.0 - sqrt(0.025)));

@@ -23,9 +23,9 @@ static const char *const usage_text =
     "tentacle bench optimizers [--json] [--csv FILE] [--quick] [--k K] [--seed N]\n"
     "                                 [--plugin-path DIR]\n"
     "  Runs nsga2 (its defaults, 200 x 250) and nlopt (a weighted-sum sweep of K weight\n"
-    "  vectors, DIRECT-L then L-BFGS on central-difference gradients, and then BOBYQA without\n"
-    "  gradients) on the model plugins zdt1-n30, zdt2-n30, zdt3-n30 (30 variables, reference\n"
-    "  1.1 1.1) and dtlz2-3-n12 (12 variables, reference 1.1 1.1 1.1).\n"
+    "  vectors, DIRECT-L then BOBYQA, without gradients) on the model plugins zdt1-n12,\n"
+    "  zdt2-n12, zdt3-n12 (reference 1.1 1.1) and dtlz2-3-n12 (reference 1.1 1.1 1.1), each\n"
+    "  with 12 variables.\n"
     "  --csv FILE   where the table goes (default bench-optimizers.csv)\n"
     "  --quick      small budgets (nsga2 100 x 100, K = 4, 300 + 300 evaluations a weight)\n"
     "  --k K        weight vectors of the nlopt sweep (default 10)\n"
@@ -283,15 +283,16 @@ int tn_cmd_bench_optimizers(int argc, char **argv) {
     }
 
     static const struct { const char *label, *model; int family; } problems[] = {
-        { "zdt1", "zdt1-n30", TN_FRONT_ZDT1 }, { "zdt2", "zdt2-n30", TN_FRONT_ZDT2 },
-        { "zdt3", "zdt3-n30", TN_FRONT_ZDT3 }, { "dtlz2", "dtlz2-3-n12", TN_FRONT_DTLZ2 },
+        { "zdt1", "zdt1-n12", TN_FRONT_ZDT1 }, { "zdt2", "zdt2-n12", TN_FRONT_ZDT2 },
+        { "zdt3", "zdt3-n12", TN_FRONT_ZDT3 }, { "dtlz2", "dtlz2-3-n12", TN_FRONT_DTLZ2 },
     };
     static const struct { const char *label, *plugin; int grad; } opts[] = {
-        { "nsga2", "nsga2", 1 },
-        { "nlopt", "nlopt", 1 },           /* weighted sum, DIRECT-L + L-BFGS (differences) */
+        { "nsga2", "nsga2", 0 },
+        /* No gradient-based row: the models give no gradients, and L-BFGS on central
+         * differences fails (NLopt's FAILURE) on the 12-variable ZDT1 (docs/benchmarks.md). */
         { "nlopt-nograd", "nlopt", 0 },    /* weighted sum, DIRECT-L + BOBYQA */
     };
-    enum { NP = 4, NO = 3 };
+    enum { NP = 4, NO = 2 };
     bench_row rows[NP * NO];
     int nrows = 0;
     if (!cli.json)
@@ -304,8 +305,8 @@ int tn_cmd_bench_optimizers(int argc, char **argv) {
             memset(r, 0, sizeof *r);
             r->optimizer = opts[o].label;
             r->problem = problems[p].label;
-            int fd = opts[o].grad && strcmp(opts[o].plugin, "nlopt") == 0;
-            int rc = tn_model_problem_new(b.ctx, b.reg, problems[p].model, NULL, NULL, fd, &tp.mp);
+            int rc = tn_model_problem_new(b.ctx, b.reg, problems[p].model, NULL, NULL,
+                                          opts[o].grad, &tp.mp);
             if (rc == 0) {
                 tp.problem = tn_model_problem_get(tp.mp);
                 tp.problem->ref = tp.ref;

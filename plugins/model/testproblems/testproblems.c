@@ -1,10 +1,10 @@
 /* The testproblems model family: analytic problems with known fronts as ODE-free models. Each
  * setup hands the integrator a trivial ODE (one equation, dy/dt = 0, over a microsecond) and
  * finish computes the outputs from the design variables. The number of variables is the
- * descriptor's: 4 for the study-sized problems, 30 (ZDT) and 12 (DTLZ2) for the
- * benchmark-sized ones named -n30 / -n12 (more than a study's design space holds: the runtime
- * refuses them; `tentacle bench optimizers` evaluates them through tn_model_problem). With them, the
- * `none` waveform, which contributes no design variables. */
+ * descriptor's: 4 for the study-sized problems, 12 for the benchmark-sized ones named -n12
+ * (`tentacle bench optimizers`; 12 leaves room in a study's 16-variable space for a
+ * waveform's f and A). With them, the `none` waveform, which contributes no design
+ * variables. */
 #include <string.h>
 
 #include <tentacle/model.h>
@@ -12,7 +12,7 @@
 
 #include "problems.h"
 
-#define TP_MAXVARS 30
+#define TP_MAXVARS 12
 
 typedef struct problem {
     int id;         /* which problem: set by setup from the descriptor's ops */
@@ -43,9 +43,9 @@ SETUP(setup_zdt3, ZDT3, 4)
 SETUP(setup_dtlz2_2, DTLZ2_2, 4)
 SETUP(setup_dtlz2_3, DTLZ2_3, 4)
 SETUP(setup_branin_currin, BRANIN_CURRIN, 2)
-SETUP(setup_zdt1_n30, ZDT1, 30)
-SETUP(setup_zdt2_n30, ZDT2, 30)
-SETUP(setup_zdt3_n30, ZDT3, 30)
+SETUP(setup_zdt1_n12, ZDT1, 12)
+SETUP(setup_zdt2_n12, ZDT2, 12)
+SETUP(setup_zdt3_n12, ZDT3, 12)
 SETUP(setup_dtlz2_3_n12, DTLZ2_3, 12)
 
 static int initial(void *self, double *y0) {
@@ -97,9 +97,9 @@ OPS(ops_zdt3, setup_zdt3, out2, 2)
 OPS(ops_dtlz2_2, setup_dtlz2_2, out2, 2)
 OPS(ops_dtlz2_3, setup_dtlz2_3, out3, 3)
 OPS(ops_branin_currin, setup_branin_currin, out2, 2)
-OPS(ops_zdt1_n30, setup_zdt1_n30, out2, 2)
-OPS(ops_zdt2_n30, setup_zdt2_n30, out2, 2)
-OPS(ops_zdt3_n30, setup_zdt3_n30, out2, 2)
+OPS(ops_zdt1_n12, setup_zdt1_n12, out2, 2)
+OPS(ops_zdt2_n12, setup_zdt2_n12, out2, 2)
+OPS(ops_zdt3_n12, setup_zdt3_n12, out2, 2)
 OPS(ops_dtlz2_3_n12, setup_dtlz2_3_n12, out3, 3)
 
 #define XV(I, HELP) { "x" #I, "-", 0, 1, HELP }
@@ -112,13 +112,6 @@ static const tn_design_var x12[] = {
     XV(1, "first variable (the position along the front)"), XV(2, "second variable"),
     XV(3, "third variable"), XV(4, "fourth variable"), XS(5), XS(6),
     XS(7), XS(8), XS(9), XS(10), XS(11), XS(12), { NULL, NULL, 0, 0, NULL } };
-static const tn_design_var x30[] = {
-    XV(1, "first variable (the position along the front)"), XV(2, "second variable"),
-    XV(3, "third variable"), XV(4, "fourth variable"), XS(5), XS(6),
-    XS(7), XS(8), XS(9), XS(10), XS(11), XS(12), XS(13), XS(14), XS(15), XS(16), XS(17),
-    XS(18), XS(19), XS(20), XS(21), XS(22), XS(23), XS(24), XS(25), XS(26), XS(27), XS(28),
-    XS(29), XS(30), { NULL, NULL, 0, 0, NULL } };
-
 static const tn_design_var x2[] = {
     { "x1", "-", 0, 1, "first variable (Branin's 15 x1 - 5)" },
     { "x2", "-", 0, 1, "second variable (Branin's 15 x2)" },
@@ -132,9 +125,9 @@ static const tn_design_var x2[] = {
 MODEL(zdt1_desc, "zdt1", "ZDT1, 4 variables, f1 and f2 minimised; front f2 = 1 - sqrt(f1) (no ODE)", ops_zdt1, x4)
 MODEL(zdt2_desc, "zdt2", "ZDT2, 4 variables, f1 and f2 minimised; front f2 = 1 - f1^2 (no ODE)", ops_zdt2, x4)
 MODEL(zdt3_desc, "zdt3", "ZDT3, 4 variables, f1 and f2 minimised; front in five pieces (no ODE)", ops_zdt3, x4)
-MODEL(zdt1_n30_desc, "zdt1-n30", "ZDT1, 30 variables (the benchmark's size; no ODE)", ops_zdt1_n30, x30)
-MODEL(zdt2_n30_desc, "zdt2-n30", "ZDT2, 30 variables (the benchmark's size; no ODE)", ops_zdt2_n30, x30)
-MODEL(zdt3_n30_desc, "zdt3-n30", "ZDT3, 30 variables (the benchmark's size; no ODE)", ops_zdt3_n30, x30)
+MODEL(zdt1_n12_desc, "zdt1-n12", "ZDT1, 12 variables (the benchmark's size; no ODE)", ops_zdt1_n12, x12)
+MODEL(zdt2_n12_desc, "zdt2-n12", "ZDT2, 12 variables (the benchmark's size; no ODE)", ops_zdt2_n12, x12)
+MODEL(zdt3_n12_desc, "zdt3-n12", "ZDT3, 12 variables (the benchmark's size; no ODE)", ops_zdt3_n12, x12)
 MODEL(dtlz2_3_n12_desc, "dtlz2-3-n12", "DTLZ2, 12 variables, 3 objectives (the benchmark's size; no ODE)",
       ops_dtlz2_3_n12, x12)
 MODEL(dtlz2_2_desc, "dtlz2-2", "DTLZ2, 4 variables, 2 objectives minimised; front the unit circle's quarter (no ODE)",
@@ -167,4 +160,4 @@ static const tn_plugin_desc none_desc = { TN_PLUGIN_DESC_HEAD, .kind = TN_KIND_W
                                           .ops = &none_ops };
 
 TN_PLUGIN_DEFINE(&zdt1_desc, &zdt2_desc, &zdt3_desc, &dtlz2_2_desc, &dtlz2_3_desc, &bc_desc,
-                 &zdt1_n30_desc, &zdt2_n30_desc, &zdt3_n30_desc, &dtlz2_3_n12_desc, &none_desc);
+                 &zdt1_n12_desc, &zdt2_n12_desc, &zdt3_n12_desc, &dtlz2_3_n12_desc, &none_desc);
