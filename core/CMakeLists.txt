@@ -26,6 +26,7 @@ set(TN_HOST_SOURCES
   gif.c
   instance.c
   jobqueue.c
+  model_problem.c
   mpi_world.c
   objectives.c
   outdir.c
@@ -46,11 +47,11 @@ set(TN_HOST_SOURCES
   study.c
   study_final.c
   study_select.c
-  surr.c
-  testproblems.c)
+  surr.c)
 set(TN_CLI_SOURCES
   cli/bench_csv.c
   cli/bench_designs.c
+  cli/bench_fronts.c
   cli/cmd_bench.c
   cli/cmd_bench_integrators.c
   cli/cmd_bench_optimizers.c
