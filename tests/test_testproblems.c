@@ -1,3 +1,4 @@
+#define _POSIX_C_SOURCE 200809L
 /* The testproblems model family: each problem's outputs at known points, the family as
  * optimizer problems through tn_model_problem (values, central-difference gradients against
  * the analytic ones, evaluation counts, refusals), and a whole study on ZDT1 (the `none`
@@ -7,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <tentacle/host/model_problem.h>
 #include <tentacle/host/registry.h>
@@ -165,9 +167,29 @@ START_TEST(study_on_zdt1) {
              "%s run --set model.plugin=zdt1 --set waveform.plugin=none --set sampler.factorial.levels=3"
              " --set surrogate.mlp.hidden='8 8' --set surrogate.mlp.max_epochs=50 --set optimizer.nsga2.population=20"
              " --set optimizer.nsga2.generations=10 --set active.batch=5 --set active.max_iterations=1"
-             " --set active.verify=3 --set study.progress=false --set study.threads=1 -o %s/out",
+             " --set active.verify=3 --set active.hv_reference='1.1 1.1' --set active.hv_scale=1"
+             " --set study.progress=false --set study.threads=1 -o %s/out",
              TN_TEST_BIN, dir);
     ck_assert_int_eq(tt_run(cmd, &out, &err), 0);
+    free(out);
+    free(err);
+    /* report and plot follow the problem's own names and units: two minimised objectives */
+    snprintf(cmd, sizeof cmd, "%s report %s/out", TN_TEST_BIN, dir);
+    ck_assert_int_eq(tt_run(cmd, &out, &err), 0);
+    ck_assert_msg(strstr(out, "\n  best  x1 [-]  x2 [-]  x3 [-]  x4 [-]  f1 [-]  f2 [-]\n  f1  ") != NULL, "%s", out);
+    ck_assert_msg(strstr(out, "\n  f2  ") != NULL && strstr(out, "final hypervolume: ") != NULL, "%s", out);
+    ck_assert_msg(strstr(out, " [-]\nstop reason") != NULL || strstr(out, "[-]\n") != NULL, "%s", out);
+    ck_assert_msg(!strstr(out, "mW") && !strstr(out, "thrust"), "%s", out);
+    free(out);
+    free(err);
+    snprintf(cmd, sizeof cmd, "%s plot %s/out", TN_TEST_BIN, dir);
+    ck_assert_int_eq(tt_run(cmd, &out, &err), 0);
+    static const char *const figs[] = { "fig4.png", "fig5.png", "fig6.svg", "fig7.png" };
+    for (int i = 0; i < 4; i++) {
+        char p[4200];
+        snprintf(p, sizeof p, "%s/out/figures/%s", dir, figs[i]);
+        ck_assert_msg(access(p, R_OK) == 0, "missing %s", p);
+    }
     char path[4096];
     snprintf(path, sizeof path, "%s/out/samples.db", dir);
     sqlite3 *db;

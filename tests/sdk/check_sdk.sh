@@ -169,6 +169,22 @@ run plot-plate.log "$P/bin/tentacle" plot "$W/study-plate" ||
 for f in fig4 fig5 fig6 fig7; do
     [ -s "$W/study-plate/figures/$f.png" ] || fail "tentacle plot wrote no $f.png for the plate study"
 done
+# the same model with two of its outputs as objectives: thrust is reported only
+# shellcheck disable=SC2086
+run run-plate2.log "$P/bin/tentacle" run --set model.plugin=plate --set "study.objectives=speed_cms:max efficiency:max" \
+    $CHEAP -o "$W/study-plate2" || fail "the plate study with 2 objectives (log: $W/run-plate2.log)"
+hdr=$(head -n 1 "$W/study-plate2/pareto.csv")
+[ "${hdr#chord,span,f,A,speed_cms_pred,efficiency_pred,speed_cms_sim,efficiency_sim,thrust_N_sim}" != "$hdr" ] ||
+    fail "the 2-objective plate study's pareto.csv header is '$hdr'"
+run report-plate2.log "$P/bin/tentacle" report "$W/study-plate2" ||
+    fail "tentacle report on the 2-objective plate study (log: $W/report-plate2.log)"
+grep -q "^  speed  " "$W/report-plate2.log" && grep -q "^  efficiency  " "$W/report-plate2.log" ||
+    fail "table 3 of the 2-objective plate study has no speed and efficiency rows (log: $W/report-plate2.log)"
+if grep -q "^  thrust  " "$W/report-plate2.log"; then fail "table 3 has a row for thrust, which is not an objective"; fi
+grep -qF "thrust [N]" "$W/report-plate2.log" || fail "the report of the 2-objective plate study omits thrust [N]"
+run plot-plate2.log "$P/bin/tentacle" plot "$W/study-plate2" ||
+    fail "tentacle plot on the 2-objective plate study (log: $W/plot-plate2.log)"
+[ -s "$W/study-plate2/figures/fig5.png" ] || fail "no fig5.png for the 2-objective plate study"
 
 echo "sdk: ok (install, find_package and pkg-config builds, plugin path, values, three studies)"
 rm -rf "$W"
