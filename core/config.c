@@ -10,6 +10,7 @@
 
 #include <tentacle/host/config.h>
 #include <tentacle/host/fileguard.h>
+#include <tentacle/options.h>
 
 struct tn_config {
     tn_config_entry *e;
@@ -243,14 +244,16 @@ static const char *section_dot(const char *assignment, const char *eq) {
 int tn_config_set(tn_config *cfg, tn_context *ctx, const char *assignment, int index) {
     const char *eq = strchr(assignment, '=');
     const char *dot = section_dot(assignment, eq);
+    char quoted[TN_EXCERPT_CHARS + 64];
+    tn_value_excerpt(assignment, quoted, sizeof quoted); /* a long one is cut, not the message */
     if (!eq || !dot || dot > eq || dot == assignment || eq == dot + 1)
         return tn_error(ctx, TN_ERR_INVALID,
                         "--set #%d '%s': expected section.key=value (for example integrator.rtol=1e-6)",
-                        index, assignment);
+                        index, quoted);
     char section[256], key[256];
     size_t ls = (size_t)(dot - assignment), lk = (size_t)(eq - dot - 1);
     if (ls >= sizeof section || lk >= sizeof key)
-        return tn_error(ctx, TN_ERR_INVALID, "--set #%d '%s': section or key too long", index, assignment);
+        return tn_error(ctx, TN_ERR_INVALID, "--set #%d '%s': section or key too long", index, quoted);
     memcpy(section, assignment, ls);
     section[ls] = 0;
     memcpy(key, dot + 1, lk);

@@ -86,6 +86,14 @@ START_TEST(long_value_cut_not_message) {
     snprintf(want, 400, "tentacle: simulate: design variable c = '%.60s... (100000 characters)' is too "
              "large for a double (above about 1.8e308)\n", args + k);
     expect(args, 2, want);
+    /* a malformed --set (no section.key=) is quoted cut too, with its "expected" part */
+    strcpy(args, "config --set ");
+    k = strlen(args);
+    memset(args + k, 'x', n);
+    args[k + n] = 0;
+    snprintf(want, 400, "tentacle: --set #1 '%.60s... (100000 characters)': expected section.key=value "
+             "(for example integrator.rtol=1e-6)\n", args + k);
+    expect(args, 2, want);
     free(args);
     free(want);
 }
