@@ -275,7 +275,11 @@ int tn_cmd_simulate(int argc, char **argv) {
         if (fclose(f) != 0 && !*why) snprintf(why, sizeof why, "%s", strerror(errno));
         if (*why && (failed_write || res.status == 0)) {
             res.status = TN_ERR_IO;
-            snprintf(res.message, sizeof res.message, "cannot write '%s': %s", ts, why);
+            char msg[sizeof res.message + sizeof why + 32];
+            snprintf(msg, sizeof msg, "cannot write '%s': %s", ts, why);
+            size_t len = strlen(msg) < sizeof res.message ? strlen(msg) : sizeof res.message - 1;
+            memcpy(res.message, msg, len); /* cut to the result's message, as its writer does */
+            res.message[len] = 0;
         }
     }
     if (plot_dir || gif) {
