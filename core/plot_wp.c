@@ -104,18 +104,20 @@ static void draw_legend(const wp *w) {
         lcol[i] = scol[i] = 2 + i % WP_COLOURS;
         lsty[i] = 1 + (i / WP_COLOURS) % 8;
         lw[i] = 2.0;
-        ssc[i] = 1.0;
+        ssc[i] = n > 12 ? 0.6 : 1.0;
         snum[i] = 1;
         sym[i] = glyphs[i % WP_COLOURS];
         text[i] = w->label[i];
     }
     PLFLT lwid, lht;
+    /* one column, in smaller type beyond 12 entries, so that every method fits the subpage */
+    PLINT ncol = 1, nrow = n;
     plcol0(1);
     plwidth(1.0);
-    plschr(0, 0.6);
+    plschr(0, n > 12 ? 0.6 * 12.0 / n > 0.3 ? 0.6 * 12.0 / n : 0.3 : 0.6);
     pllegend(&lwid, &lht, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-             PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_VIEWPORT, 0.0, 0.12, 0.1, 0,
-             1, 1, 0, 0, n, opt, 0.6, 0.8, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol,
+             PL_POSITION_INSIDE | PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_VIEWPORT, 0.0, 0.12, 0.1 / ncol, 0,
+             1, 1, nrow, ncol, n, opt, 0.6, 0.8, 2.0, 0.0, tcol, text, NULL, NULL, NULL, NULL, lcol,
              lsty, lw, scol, ssc, snum, sym);
     plschr(0, 1.0);
 }
