@@ -32,6 +32,7 @@ set(TN_HOST_SOURCES
   outdir.c
   plot.c
   plot_best.c
+  plot_io.c
   plot_sim.c
   plot_wp.c
   progress.c

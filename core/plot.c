@@ -15,6 +15,8 @@
 #include <tentacle/host/objectives.h>
 #include <tentacle/host/report.h>
 
+#include "plot_io.h"
+
 #ifndef TN_HAVE_PLPLOT
 
 int tn_plot_folder(tn_context *ctx, const char *dir) {
@@ -30,7 +32,6 @@ int tn_plot_folder(tn_context *ctx, const char *dir) {
 #include <pthread.h>
 
 /* PLplot's state is process-wide. */
-static pthread_mutex_t plot_lock = PTHREAD_MUTEX_INITIALIZER;
 
 #define PL_MAXV 32
 
@@ -818,12 +819,12 @@ static int draw_one(tn_context *ctx, const plot_data *d, const plot_fig *fg, con
     if (!probe) return tn_error(ctx, TN_ERR, "cannot write '%s': %s", tmp, strerror(errno));
     fclose(probe);
 
-    pthread_mutex_lock(&plot_lock);
+    tn_plot_lock();
     PLINT old = 0, strm = -1;
     plgstrm(&old);
     plmkstrm(&strm);
     if (strm < 0) {
-        pthread_mutex_unlock(&plot_lock);
+        tn_plot_unlock();
         unlink(tmp);
         return tn_error(ctx, TN_ERR, "plot: PLplot has no free stream for '%s'", path);
     }
@@ -840,20 +841,9 @@ static int draw_one(tn_context *ctx, const plot_data *d, const plot_fig *fg, con
     fg->draw(d);
     plend1();
     plsstrm(old);
-    pthread_mutex_unlock(&plot_lock);
+    tn_plot_unlock();
 
-    struct stat st;
-    if (stat(tmp, &st) != 0 || st.st_size == 0) {
-        unlink(tmp);
-        return tn_error(ctx, TN_ERR, "plot: PLplot's %s device wrote nothing for '%s' (is "
-                        "plplot-driver-cairo installed?)", dev, path);
-    }
-    if (rename(tmp, path) != 0) {
-        int e = errno;
-        unlink(tmp);
-        return tn_error(ctx, TN_ERR, "cannot write '%s': %s", path, strerror(e));
-    }
-    return 0;
+    return tn_plot_commit(ctx, dev, tmp, path);
 }
 
 int tn_plot_folder(tn_context *ctx, const char *dir) {

@@ -14,6 +14,8 @@
 
 #include <tentacle/host/simplot.h>
 
+#include "plot_io.h"
+
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
@@ -53,7 +55,6 @@ int tn_plot_sim(tn_context *ctx, const tn_runtime *rt, tn_sim *sim, const double
 #include <plplot.h>
 #include <pthread.h>
 
-static pthread_mutex_t simplot_lock = PTHREAD_MUTEX_INITIALIZER;
 
 enum { C_BG = 0, C_FG = 1, C_BLUE = 2, C_ORANGE = 3, C_GREEN = 4, C_RED = 5, C_GREY = 6,
        C_LIGHT = 7, C_PHASE = 8 /* 8 phase colours: 8..15 */, C_BAND = 16 };
@@ -488,10 +489,10 @@ static int draw_file(tn_context *ctx, const char *dev, const char *path, int w, 
     FILE *probe = fopen(tmp, "wb"); /* PLplot exits the process when it cannot open its file */
     if (!probe) return tn_error(ctx, TN_ERR, "cannot write '%s': %s", tmp, strerror(errno));
     fclose(probe);
-    pthread_mutex_lock(&simplot_lock);
+    tn_plot_lock();
     PLINT old;
     if (stream_begin(&old)) {
-        pthread_mutex_unlock(&simplot_lock);
+        tn_plot_unlock();
         unlink(tmp);
         return tn_error(ctx, TN_ERR, "plot: PLplot has no free stream for '%s'", path);
     }
@@ -499,19 +500,8 @@ static int draw_file(tn_context *ctx, const char *dev, const char *path, int w, 
     plsfnam(tmp);
     stream_body(w, h, nx, ny, chr, fn, p);
     plsstrm(old);
-    pthread_mutex_unlock(&simplot_lock);
-    struct stat st;
-    if (stat(tmp, &st) != 0 || st.st_size == 0) {
-        unlink(tmp);
-        return tn_error(ctx, TN_ERR, "plot: PLplot's %s device wrote nothing for '%s' (is "
-                        "plplot-driver-cairo installed?)", dev, path);
-    }
-    if (rename(tmp, path) != 0) {
-        int e = errno;
-        unlink(tmp);
-        return tn_error(ctx, TN_ERR, "cannot write '%s': %s", path, strerror(e));
-    }
-    return 0;
+    tn_plot_unlock();
+    return tn_plot_commit(ctx, dev, tmp, path);
 }
 
 static int draw_both(tn_context *ctx, const char *dir, const char *prefix, const char *name,
@@ -573,10 +563,10 @@ static int write_gif(tn_context *ctx, const char *path, picture *p, const tn_ani
         double ph = fmod(p->frame_t - d->t0, p->period) / p->period;
         p->frame_phase = ph < 0 ? ph + 1 : ph;
         memset(rgb, 255, npx * 3);
-        pthread_mutex_lock(&simplot_lock);
+        tn_plot_lock();
         PLINT old;
         if (stream_begin(&old)) {
-            pthread_mutex_unlock(&simplot_lock);
+            tn_plot_unlock();
             rc = tn_error(ctx, TN_ERR, "plot: PLplot has no free stream for '%s'", path);
             break;
         }
@@ -584,7 +574,7 @@ static int write_gif(tn_context *ctx, const char *path, picture *p, const tn_ani
         plsmem(w, h, rgb);
         stream_body(0, 0, 1, 1, 0.8, draw_frame, p);
         plsstrm(old);
-        pthread_mutex_unlock(&simplot_lock);
+        tn_plot_unlock();
         for (size_t i = 0; i < npx; i++) {
             const unsigned char *c = rgb + 3 * i;
             if (last < npal && memcmp(pal + 3 * last, c, 3) == 0) {

@@ -14,6 +14,8 @@
 #include <tentacle/host/plot_wp.h>
 #include <tentacle/status.h>
 
+#include "plot_io.h"
+
 #ifndef TN_HAVE_PLPLOT
 
 int tn_plot_wp(tn_context *ctx, const char *path, const char *title, const char *xlabel,
@@ -130,9 +132,11 @@ static int draw_dev(tn_context *ctx, const wp *w, const char *dev, const char *p
     fclose(probe);
     int nx = w->npanels < 3 ? w->npanels + 1 : 3, ny = (w->npanels + 1 + nx - 1) / nx;
     PLINT old = 0, strm = -1;
+    tn_plot_lock();
     plgstrm(&old);
     plmkstrm(&strm);
     if (strm < 0) {
+        tn_plot_unlock();
         unlink(tmp);
         return tn_error(ctx, TN_ERR, "bench --plot: PLplot has no free stream for '%s'", path);
     }
@@ -161,18 +165,8 @@ static int draw_dev(tn_context *ctx, const wp *w, const char *dev, const char *p
     plmtex("t", 0.0, 0.02, 0.0, w->title);
     plend1();
     plsstrm(old);
-    struct stat st;
-    if (stat(tmp, &st) != 0 || st.st_size == 0) {
-        unlink(tmp);
-        return tn_error(ctx, TN_ERR, "bench --plot: PLplot's %s device wrote nothing for '%s' (is "
-                        "plplot-driver-cairo installed?)", dev, path);
-    }
-    if (rename(tmp, path) != 0) {
-        int e = errno;
-        unlink(tmp);
-        return tn_error(ctx, TN_ERR_IO, "cannot write '%s': %s", path, strerror(e));
-    }
-    return 0;
+    tn_plot_unlock();
+    return tn_plot_commit(ctx, dev, tmp, path);
 }
 
 int tn_plot_wp(tn_context *ctx, const char *path, const char *title, const char *xlabel,
