@@ -121,7 +121,8 @@ int tn_outdir_open(const tn_runtime *rt, tn_context *ctx, const char *dir, int r
     struct stat sb;
     if (stat(dir, &sb) == 0 && !S_ISDIR(sb.st_mode))
         return tn_error(ctx, TN_ERR_IO, "output folder '%s' exists and is not a folder", dir);
-    if (stat(dir, &sb) != 0 && mkdir(dir, 0777) != 0)
+    /* another process may create it between the stat and the mkdir: EEXIST is no error */
+    if (stat(dir, &sb) != 0 && mkdir(dir, 0777) != 0 && errno != EEXIST)
         return tn_error(ctx, TN_ERR_IO, "cannot create output folder '%s': %s", dir, strerror(errno));
     if (access(dir, W_OK) != 0)
         return tn_error(ctx, TN_ERR_IO, "output folder '%s' cannot be written: %s", dir, strerror(errno));
