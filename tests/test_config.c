@@ -44,6 +44,29 @@ START_TEST(paper_ini_is_the_builtin) {
 }
 END_TEST
 
+/* examples/studies/branin-currin-ehvi.ini spends at most the 100 evaluations of issue 18: its
+ * budget (the design of experiments and the batches) plus the verified front designs (at least
+ * one: 0 verifies them all), with no polished ends; and the acquisition's settings that reach
+ * 99 % on 5 seeds of 5 (docs/benchmarks.md, "Branin-Currin"). */
+START_TEST(branin_currin_ehvi_ini_spends_100) {
+    char cmd[4096], *a = NULL, *err = NULL;
+    snprintf(cmd, sizeof cmd, "%s config -c %s/../examples/studies/branin-currin-ehvi.ini", TN_TEST_BIN,
+             TN_TEST_SOURCE_DIR);
+    ck_assert_int_eq(tt_run(cmd, &a, &err), 0);
+    const char *b = strstr(a, "\nbudget = "), *v = strstr(a, "\nverify = ");
+    ck_assert_ptr_nonnull(b);
+    ck_assert_ptr_nonnull(v);
+    int budget = atoi(b + strlen("\nbudget = ")), verify = atoi(v + strlen("\nverify = "));
+    ck_assert_int_ge(verify, 1);
+    ck_assert_int_eq(budget + verify, 100);
+    ck_assert_ptr_nonnull(strstr(a, "\npolish = false\n"));
+    ck_assert_ptr_nonnull(strstr(a, "\nstrategy = ehvi\n"));
+    ck_assert_ptr_nonnull(strstr(a, "\nacq_candidates = 4096\nacq_starts = 80\n"));
+    free(a);
+    free(err);
+}
+END_TEST
+
 START_TEST(set_overrides_file) {
     tn_context *ctx = tn_context_new(1);
     tn_config *cfg = tn_config_new();
@@ -245,6 +268,7 @@ static Suite *suite(void) {
     tcase_set_timeout(tc, 60);
     tcase_add_test(tc, round_trip);
     tcase_add_test(tc, paper_ini_is_the_builtin);
+    tcase_add_test(tc, branin_currin_ehvi_ini_spends_100);
     tcase_add_test(tc, set_overrides_file);
     tcase_add_test(tc, missing_file);
     tcase_add_test(tc, bad_set_from_command_line);
