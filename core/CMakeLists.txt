@@ -81,6 +81,7 @@ set(TN_CLI_SOURCES
   cli/cmd_config.c
   cli/cmd_doe.c
   cli/cmd_fit.c
+  cli/fit_folds.c
   cli/cmd_plot.c
   cli/cmd_plugins.c
   cli/cmd_report.c
@@ -150,7 +151,7 @@ add_executable(tentacle_cli ${TN_CLI_SOURCES})
 set_target_properties(tentacle_cli PROPERTIES OUTPUT_NAME tentacle
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(tentacle_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tentacle_cli PRIVATE tentacle_host tentacle tn_gsl PkgConfig::JANSSON m)
+target_link_libraries(tentacle_cli PRIVATE tentacle_host tentacle tn_gsl PkgConfig::JANSSON Threads::Threads m)
 # OpenBLAS as the command's first needed library, so that it comes first in the process's
 # symbol scope: the dynamic loader then finds each of its 13,922 symbolic relocations in the
 # first library it searches instead of the tenth (a quarter of the start-up's instructions).

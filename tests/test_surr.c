@@ -505,6 +505,26 @@ START_TEST(fit_command)
     ck_assert_ptr_nonnull(text);
     free(text);
 
+    /* the folds on 1 and 2 threads: the same pooled predictions, to the printed digit */
+    char *outs[2];
+    for (int t = 0; t < 2; t++) {
+        snprintf(cmd, sizeof cmd, "%s fit %s --set surrogate.plugin=gp --set surrogate.restarts=0 "
+                 "--folds 3 --json --set study.threads=%d", TN_TEST_BIN, dir, t + 1);
+        rc = tt_run(cmd, &out, &err);
+        ck_assert_msg(rc == 0, "exit %d: %s", rc, err);
+        ck_assert_int_eq((int)json_number(out, "\"fold_threads\":"), t + 1);
+        char *o = strstr(out, "\"outputs\":"), *e = o ? strchr(o, '}') : NULL;
+        ck_assert_msg(o && e, "%s", out);
+        e = strchr(e + 1, '}'); /* the outputs' object closes after its last output's */
+        ck_assert_ptr_nonnull(e);
+        outs[t] = strndup(o, (size_t)(e - o));
+        free(out);
+        free(err);
+    }
+    ck_assert_str_eq(outs[0], outs[1]);
+    free(outs[0]);
+    free(outs[1]);
+
     /* refusals: usage (2) with the reason */
     snprintf(cmd, sizeof cmd, "%s fit %s --folds 1", TN_TEST_BIN, dir);
     rc = tt_run(cmd, &out, &err);

@@ -17,6 +17,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "fit_folds.h"
 
 static const char *const fit_usage =
     "tentacle fit DIR [-c FILE] [--set S.K=V]... [--folds K] [--targets A,B] [--bench] [--json]\n"
@@ -29,21 +30,9 @@ static const char *const fit_usage =
     "  once (default: the study's objectives, [study] objectives). --bench: also times predicting 100,000\n"
     "  points and prints the training's epochs per second.";
 
-#define FIT_MAX_OUT 16
-
 typedef struct fit_metrics {
     double r2[FIT_MAX_OUT], rmse[FIT_MAX_OUT], maxerr[FIT_MAX_OUT];
 } fit_metrics;
-
-typedef struct fit_data {
-    const char *plugin;            /* --set surrogate.plugin, or NULL: the configured one */
-    const char *kv[2 * TN_CLI_MAX_SETS + 1]; /* the other --set surrogate.K=V, as K, V pairs */
-    char *kvbuf[TN_CLI_MAX_SETS];
-    int nkv;
-    int n, dim, nout;
-    double *x, *y;                 /* n x dim (space order), n x nout (selected outputs) */
-    const char *names[FIT_MAX_OUT];
-} fit_data;
 
 /* Fills the outputs to fit: the --targets list, or the model's objectives, or all. */
 static int select_outputs(tn_cli *cli, const tn_samples *smp, const char *list, int *col,
@@ -135,14 +124,6 @@ static int read_data(tn_cli *cli, const char *dir, const char *list, fit_data *d
     return 0;
 }
 
-/* The process's CPU seconds (all threads): less sensitive than wall time to a busy machine. */
-static double cpu_now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* Takes the --set surrogate.K=V flags out of the runtime's overrides: the study's [surrogate]
  * section holds the options of the plugin it selects, so that another plugin's options are
  * applied to the instance (after that section, where it selects the same plugin) instead. */
@@ -188,49 +169,6 @@ static void take_surrogate_sets(tn_cli *cli, fit_data *d)
     d->kv[2 * k] = NULL;
 }
 
-/* Fits on the rows of perm outside [t0, t1) and predicts those inside, into pred (n x nout,
- * row i holding the prediction of sample perm[i]). */
-static int fit_fold(tn_cli *cli, const fit_data *d, const int *perm, int t0, int t1,
-                    uint64_t seed, tn_surr **out, double *pred, double *train_s,
-                    double *train_cpu, tn_fit_report *rep)
-{
-    const int n = d->n, dim = d->dim, nout = d->nout, ntest = t1 - t0, ntrain = n - ntest;
-    double *xt = malloc(sizeof(double) * (size_t)ntrain * dim);
-    double *yt = malloc(sizeof(double) * (size_t)ntrain * nout);
-    double *xv = malloc(sizeof(double) * (size_t)(ntest ? ntest : 1) * dim);
-    int rc = 0;
-    if (!xt || !yt || !xv)
-        rc = tn_error(cli->ctx, TN_ERR_NOMEM, "no memory");
-    for (int i = 0, a = 0, b = 0; !rc && i < n; i++) {
-        int r = perm[i];
-        if (i >= t0 && i < t1) {
-            memcpy(xv + (long)b++ * dim, d->x + (long)r * dim, sizeof(double) * dim);
-        } else {
-            memcpy(xt + (long)a * dim, d->x + (long)r * dim, sizeof(double) * dim);
-            memcpy(yt + (long)a++ * nout, d->y + (long)r * nout, sizeof(double) * nout);
-        }
-    }
-    tn_surr *s = NULL;
-    if (!rc)
-        rc = tn_surr_new_kv(cli->rt, cli->ctx, d->plugin, d->kv, &s);
-    double t = tn_now(), c = cpu_now();
-    if (!rc)
-        rc = tn_surr_fit(s, cli->ctx, ntrain, xt, yt, nout, d->names, seed, rep);
-    *train_s = tn_now() - t;
-    *train_cpu = cpu_now() - c;
-    if (!rc && ntest > 0)
-        rc = tn_surr_predict(s, cli->ctx, ntest, xv, pred + (long)t0 * nout, NULL, NULL);
-    free(xt);
-    free(yt);
-    free(xv);
-    if (rc) {
-        tn_surr_free(s);
-        return rc;
-    }
-    *out = s;
-    return 0;
-}
-
 /* R^2, RMSE and max |error| of each output, computed once over the held-out rows [t0, t1) of
  * perm (pred in perm's order): R^2 is NaN when the measured values do not vary. */
 static void measure(const fit_data *d, const int *perm, int t0, int t1, const double *pred,
@@ -270,11 +208,11 @@ static int bench_predict(tn_cli *cli, const tn_surr *s, double *secs, double *cp
         tn_space_from_unit(sp, x + (long)i * sp->dim, x + (long)i * sp->dim);
     if (!rc) /* the caller's arrays exist: do not time their first touch */
         memset(m, 0, sizeof(double) * NP * (size_t)tn_surr_nout(s));
-    double t = tn_now(), c = cpu_now();
+    double t = tn_now(), c = fit_cpu_now();
     if (!rc)
         rc = tn_surr_predict(s, cli->ctx, NP, x, m, NULL, NULL);
     *secs = tn_now() - t;
-    *cpu = cpu_now() - c;
+    *cpu = fit_cpu_now() - c;
     if (r)
         tn_rng_free(r);
     free(x);
@@ -285,6 +223,8 @@ static int bench_predict(tn_cli *cli, const tn_surr *s, double *secs, double *cp
 typedef struct fit_times {
     double train_s, train_cpu_s, predict_s, predict_cpu_s; /* predict: < 0 if not measured */
     double model_s, model_cpu_s; /* the fit of the model written (rep's epochs) */
+    double folds_s;              /* the wall time of all the folds */
+    int fold_threads;            /* the threads they ran on */
 } fit_times;
 
 static void print_json(const char *name, const fit_data *d, const fit_metrics *m,
@@ -310,6 +250,10 @@ static void print_json(const char *name, const fit_data *d, const fit_metrics *m
     json_object_set_new(root, "n_train", json_integer(ntrain));
     json_object_set_new(root, "n_test", json_integer(ntest));
     json_object_set_new(root, "folds", json_integer(folds));
+    if (folds > 1) {
+        json_object_set_new(root, "folds_wall_s", json_real(ft->folds_s));
+        json_object_set_new(root, "fold_threads", json_integer(ft->fold_threads));
+    }
     json_object_set_new(root, "epochs", json_integer(rep->epochs));
     if (isfinite(rep->log_likelihood))
         json_object_set_new(root, "log_likelihood", json_real(rep->log_likelihood));
@@ -336,8 +280,9 @@ static void print_text(const char *name, const fit_data *d, const fit_metrics *m
     if (folds > 1)
         printf("surrogate %s: %d samples, %d-fold cross-validation (metrics over the pooled "
                "out-of-fold predictions), "
-               "%.2f s of training per fold (%.2f s CPU)\n", name, d->n, folds, ft->train_s,
-               ft->train_cpu_s);
+               "%.2f s of training per fold (%.2f s CPU), %.2f s for all on %d thread%s\n",
+               name, d->n, folds, ft->train_s, ft->train_cpu_s, ft->folds_s, ft->fold_threads,
+               ft->fold_threads == 1 ? "" : "s");
     else
         printf("surrogate %s: %d training samples, %d held out (seeded tenth), trained in "
                "%.2f s (%.2f s CPU)\n", name, ntrain, ntest, ft->train_s, ft->train_cpu_s);
@@ -451,7 +396,7 @@ int tn_cmd_fit(int argc, char **argv)
     memset(&m, 0, sizeof m);
     tn_fit_report rep;
     memset(&rep, 0, sizeof rep);
-    fit_times ft = { 0, 0, -1, -1, 0, 0 };
+    fit_times ft = { 0, 0, -1, -1, 0, 0, 0, 0 };
     int ntest = 0;
     const char *name = NULL;
     double *pred = NULL;
@@ -469,17 +414,8 @@ int tn_cmd_fit(int argc, char **argv)
         ft.model_cpu_s = ft.train_cpu_s;
     } else if (!rc) {
         /* every sample is held out once; the metrics are computed once over all of them */
-        for (int f = 0; !rc && f < folds; f++) {
-            int t0 = (int)((long)f * d.n / folds), t1 = (int)((long)(f + 1) * d.n / folds);
-            double ts = 0, tc = 0;
-            tn_surr *s = NULL;
-            if (!cli.quiet && !cli.json)
-                fprintf(stderr, "fit: fold %d of %d...\n", f + 1, folds);
-            rc = fit_fold(&cli, &d, perm, t0, t1, seed, &s, pred, &ts, &tc, &rep);
-            tn_surr_free(s);
-            ft.train_s += ts / folds;
-            ft.train_cpu_s += tc / folds;
-        }
+        rc = fit_folds(&cli, &d, perm, folds, seed, tn_runtime_study(cli.rt)->threads, pred,
+                       &ft.train_s, &ft.train_cpu_s, &ft.folds_s, &ft.fold_threads);
         if (!rc)
             measure(&d, perm, 0, d.n, pred, &m);
         if (!rc) {

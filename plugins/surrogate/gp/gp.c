@@ -22,6 +22,7 @@
 #include <tentacle/pareto.h>
 #include <tentacle/surrogate.h>
 
+#include "../blas_one.h"
 #include "gp_lik.h"
 
 #define GP_MAX_DIM 32
@@ -454,10 +455,9 @@ static int gp_fit(void *self, tn_context *ctx, int n, int din, int dout, const d
         free(yo);
         return tn_error(ctx, TN_ERR_NOMEM, "gp: no memory for %d samples", n);
     }
-    int threads = openblas_get_num_threads();
-    openblas_set_num_threads(1);
+    tn_blas_one_begin();
     int rc = fit_run(g, ctx, n, din, dout, x, y, rng, report, idx, yo);
-    openblas_set_num_threads(threads);
+    tn_blas_one_end();
     free(idx);
     free(yo);
     if (rc)
@@ -609,10 +609,9 @@ static int load_run(gp *g, tn_context *ctx, FILE *f)
 static int gp_load(void *self, tn_context *ctx, FILE *f)
 {
     gp *g = self;
-    int threads = openblas_get_num_threads();
-    openblas_set_num_threads(1);
+    tn_blas_one_begin();
     int rc = load_run(g, ctx, f);
-    openblas_set_num_threads(threads);
+    tn_blas_one_end();
     if (rc)
         gp_clear(g);
     return rc;

@@ -14,6 +14,7 @@
 
 #include <cblas.h>
 
+#include "../blas_one.h"
 #include "mlp.h"
 
 typedef struct mlp {
@@ -302,11 +303,10 @@ static int mlp_fit(void *self, tn_context *ctx, int n, int din, int dout, const 
     fit_buf b;
     memset(&b, 0, sizeof b);
     /* One OpenBLAS thread: small products gain nothing from threads, and the fit must not
-     * depend on their number. The caller's setting is restored. */
-    int threads = openblas_get_num_threads();
-    openblas_set_num_threads(1);
+     * depend on their number (blas_one.h: the caller's setting is restored). */
+    tn_blas_one_begin();
     int rc = fit_run(m, ctx, n, din, dout, x, y, rng, report, &b);
-    openblas_set_num_threads(threads);
+    tn_blas_one_end();
     fit_buf_free(&b);
     if (rc)
         mlp_net_free(&m->net);
@@ -386,8 +386,7 @@ static int mlp_predict(const void *self, tn_context *ctx, int n, const double *x
         jobs[t] = jb;
     }
     /* The chunks are small products: OpenBLAS's own threads would only fight these. */
-    int blas_threads = openblas_get_num_threads();
-    openblas_set_num_threads(1);
+    tn_blas_one_begin();
     for (int t = 1; t < T; t++) started[t] = pthread_create(&th[t], NULL, predict_chunks, &jobs[t]) == 0;
     predict_chunks(&jobs[0]);
     int rc = jobs[0].rc;
@@ -396,7 +395,7 @@ static int mlp_predict(const void *self, tn_context *ctx, int n, const double *x
         else predict_chunks(&jobs[t]);
         if (!rc) rc = jobs[t].rc;
     }
-    openblas_set_num_threads(blas_threads);
+    tn_blas_one_end();
     if (rc) return tn_error(ctx, rc, "mlp: no memory to predict %d points", n);
     return 0;
 }
