@@ -1,7 +1,8 @@
 # Two libraries and the command, from explicit source lists (add a new core file here):
 # - libtentacle (target tentacle): the plugin runtime that plugins link: errors, logging and
-#   the context, options, status codes, random streams, the kinds' contracts, Pareto tools, the
-#   optimizer result and the surrogate save/load helpers;
+#   the context, options, status codes, random streams, the kinds' contracts, Pareto tools
+#   (constrained domination too), the evolutionary variation operators, the optimizer result
+#   and the surrogate save/load helpers;
 # - libtentacle-host (target tentacle_host): what the command uses to run a study: the loader
 #   and registry, instances, configuration and runtime, simulations, the evaluator and MPI, the
 #   store, the surrogate wrapper, the report and plots, with two modules of its own that it loads
@@ -14,10 +15,12 @@ set(TN_RUNTIME_SOURCES
   options.c
   optresult.c
   pareto.c
+  pareto_constrained.c
   pareto_hv.c
   rng.c
   status.c
-  surr_io.c)
+  surr_io.c
+  variation.c)
 set(TN_HOST_SOURCES
   acq_batch.c
   acq_ehvi2d.c

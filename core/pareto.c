@@ -1,5 +1,6 @@
-/* Pareto tools: dominance, non-dominated sorting, crowding distance, the non-dominated set and
- * a spread of picks along a front. The hypervolume is in pareto_hv.c. */
+/* Pareto tools: dominance, non-dominated sorting, crowding distance (in one set, or within
+ * each front), the non-dominated set and a spread of picks along a front. The hypervolume is
+ * in pareto_hv.c, constrained domination in pareto_constrained.c. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -156,6 +157,37 @@ int tn_pareto_crowding(int n, int m, const double *f, const int *idx, double *di
     }
     free(vp);
     return 0;
+}
+
+int tn_pareto_crowding_fronts(int n, int m, const double *f, const int *rank, double *crowd) {
+    if (n <= 0) return 0;
+    int nf = 0;
+    for (int i = 0; i < n; i++) nf = rank[i] + 1 > nf ? rank[i] + 1 : nf;
+    /* the indices grouped by front, in index order: front r is idx[start[r] .. start[r + 1]) */
+    int *idx = malloc((size_t)n * sizeof *idx), *start = calloc((size_t)nf + 1, sizeof *start);
+    double *dist = malloc((size_t)n * sizeof *dist);
+    int rc = idx && start && dist ? 0 : TN_ERR_NOMEM;
+    if (rc == 0) {
+        for (int i = 0; i < n; i++) start[rank[i] + 1]++;
+        for (int r = 0; r < nf; r++) start[r + 1] += start[r];
+        int *fill = malloc((size_t)nf * sizeof *fill);
+        if (!fill) rc = TN_ERR_NOMEM;
+        else {
+            memcpy(fill, start, (size_t)nf * sizeof *fill);
+            for (int i = 0; i < n; i++) idx[fill[rank[i]]++] = i;
+            free(fill);
+        }
+    }
+    for (int r = 0; rc == 0 && r < nf; r++) {
+        int sz = start[r + 1] - start[r];
+        const int *front = idx + start[r];
+        rc = tn_pareto_crowding(sz, m, f, front, dist);
+        for (int t = 0; rc == 0 && t < sz; t++) crowd[front[t]] = dist[t];
+    }
+    free(idx);
+    free(start);
+    free(dist);
+    return rc;
 }
 
 static int int_cmp(const void *va, const void *vb) {

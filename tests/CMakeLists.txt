@@ -96,10 +96,6 @@ endforeach()
 target_sources(test_band PRIVATE ${PROJECT_SOURCE_DIR}/plugins/integrator/sundials/cvode_band.c)
 target_link_libraries(test_band PRIVATE tn_sundials)
 
-# NSGA-II's constrained domination, compiled into its test (the plugin keeps it internal).
-target_sources(test_nsga2 PRIVATE ${PROJECT_SOURCE_DIR}/plugins/optimizer/nsga2/cdom.c)
-target_include_directories(test_nsga2 PRIVATE ${PROJECT_SOURCE_DIR}/plugins/optimizer/nsga2)
-
 # The integrator tests run the GSL and SUNDIALS plugins.
 foreach(t test_bench_integrators test_gsl_integrators)
   if(TARGET ${t} AND TARGET tn_plugin_gsl)

@@ -11,10 +11,6 @@
 
 #include "testutil.h"
 
-/* The plugin's constrained domination, compiled into this test (plugins/optimizer/nsga2/cdom.c). */
-int nsga2_cdominates(int m, const double *fa, double va, const double *fb, double vb);
-int nsga2_crank(int n, int m, const double *f, const double *viol, int *rank);
-
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
@@ -203,26 +199,26 @@ END_TEST
  * violations tie; two feasible ones compare by Pareto domination. */
 START_TEST(constrained_domination_rules) {
     const double good[2] = { 0, 0 }, bad[2] = { 9, 9 }, a[2] = { 1, 3 }, b[2] = { 2, 2 };
-    ck_assert_int_eq(nsga2_cdominates(2, bad, 0.0, good, 0.1), 1);    /* feasible vs infeasible */
-    ck_assert_int_eq(nsga2_cdominates(2, good, 0.1, bad, 0.0), -1);
-    ck_assert_int_eq(nsga2_cdominates(2, bad, 1.0, good, 2.0), 1);    /* smaller violation wins */
-    ck_assert_int_eq(nsga2_cdominates(2, good, 2.0, bad, 1.0), -1);
-    ck_assert_int_eq(nsga2_cdominates(2, good, 0.5, bad, 0.5), 0);    /* equal violations tie */
-    ck_assert_int_eq(nsga2_cdominates(2, good, 0.0, bad, 0.0), 1);    /* feasible: Pareto */
-    ck_assert_int_eq(nsga2_cdominates(2, bad, 0.0, good, 0.0), -1);
-    ck_assert_int_eq(nsga2_cdominates(2, a, 0.0, b, 0.0), 0);
-    ck_assert_int_eq(nsga2_cdominates(2, a, 0.0, a, 0.0), 0);
+    ck_assert_int_eq(tn_pareto_cdominates(2, bad, 0.0, good, 0.1), 1);    /* feasible vs infeasible */
+    ck_assert_int_eq(tn_pareto_cdominates(2, good, 0.1, bad, 0.0), -1);
+    ck_assert_int_eq(tn_pareto_cdominates(2, bad, 1.0, good, 2.0), 1);    /* smaller violation wins */
+    ck_assert_int_eq(tn_pareto_cdominates(2, good, 2.0, bad, 1.0), -1);
+    ck_assert_int_eq(tn_pareto_cdominates(2, good, 0.5, bad, 0.5), 0);    /* equal violations tie */
+    ck_assert_int_eq(tn_pareto_cdominates(2, good, 0.0, bad, 0.0), 1);    /* feasible: Pareto */
+    ck_assert_int_eq(tn_pareto_cdominates(2, bad, 0.0, good, 0.0), -1);
+    ck_assert_int_eq(tn_pareto_cdominates(2, a, 0.0, b, 0.0), 0);
+    ck_assert_int_eq(tn_pareto_cdominates(2, a, 0.0, a, 0.0), 0);
     /* the ranking: the feasible fronts first, then one front per violation, smallest first */
     const double f[7 * 2] = { 1, 2, 2, 1, 3, 3, 0, 0, 0, 0, 9, 9, 5, 5 };
     const double v[7] = { 0, 0, 0, 0.5, 0.2, 0.2, 0 };
     int rank[7];
-    ck_assert_int_eq(nsga2_crank(7, 2, f, v, rank), 5);
+    ck_assert_int_eq(tn_pareto_rank_constrained(7, 2, f, v, rank), 5);
     const int want[7] = { 0, 0, 1, 4, 3, 3, 2 };
     for (int i = 0; i < 7; i++) ck_assert_msg(rank[i] == want[i], "point %d: rank %d, expected %d", i, rank[i], want[i]);
     /* every pair ordered by the rule is ordered by the ranks */
     for (int i = 0; i < 7; i++)
         for (int j = 0; j < 7; j++)
-            if (nsga2_cdominates(2, f + 2 * i, v[i], f + 2 * j, v[j]) == 1) ck_assert_int_lt(rank[i], rank[j]);
+            if (tn_pareto_cdominates(2, f + 2 * i, v[i], f + 2 * j, v[j]) == 1) ck_assert_int_lt(rank[i], rank[j]);
 }
 END_TEST
 

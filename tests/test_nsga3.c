@@ -132,7 +132,7 @@ START_TEST(constrained_domination_order) {
     const double f[] = { 1, 1, 2, 2, 0.5, 0.5, 0, 0, 3, 0.1 };
     const double cv[] = { 0, 0, 0.5, 0.2, 0.5 };
     int rank[5], order[5];
-    ck_assert_int_eq(nsga3_rank(5, 2, f, cv, rank, order), 4);
+    ck_assert_int_eq(tn_pareto_rank_constrained(5, 2, f, cv, rank), 4);
     ck_assert_int_eq(rank[0], 0);
     ck_assert_int_eq(rank[1], 1);
     ck_assert_int_eq(rank[3], 2);
@@ -145,7 +145,7 @@ START_TEST(constrained_domination_order) {
     ck_assert_int_eq(nsga3_select(5, 2, f, rank, 3, 2, w, NULL, sel), 0);
     ck_assert(sel[0] == 0 && sel[1] == 1 && sel[2] == 3);
     /* without violations: Pareto ranks, where point 3, (0, 0), dominates every other */
-    ck_assert_int_eq(nsga3_rank(5, 2, f, NULL, rank, order), tn_pareto_rank(5, 2, f, order));
+    ck_assert_int_eq(tn_pareto_rank_constrained(5, 2, f, NULL, rank), tn_pareto_rank(5, 2, f, order));
     ck_assert_int_eq(rank[3], 0);
 }
 END_TEST

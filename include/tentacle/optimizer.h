@@ -71,6 +71,13 @@ typedef struct tn_optimizer_ops {
 /** Frees the arrays of a result and zeroes it. */
 TN_API void tn_opt_result_free(tn_opt_result *res);
 
+/** Fills res->x, res->f and res->n (res's arrays allocated with malloc) with the distinct
+ * non-dominated points of the n points x (n x dim) with objectives f (n x nobj), in
+ * lexicographic order of their objectives (tn_pareto_nondominated, then tn_pareto_spread's
+ * order): an optimizer's final front. Returns 0 or TN_ERR_NOMEM. */
+TN_API int tn_opt_result_front(tn_opt_result *res, int n, int dim, int nobj, const double *x,
+                               const double *f);
+
 #ifdef __cplusplus
 }
 #endif

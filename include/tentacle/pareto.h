@@ -40,6 +40,11 @@ TN_API int tn_pareto_rank(int n, int m, const double *f, int *rank);
  * TN_ERR_NOMEM. */
 TN_API int tn_pareto_crowding(int n, int m, const double *f, const int *idx, double *dist);
 
+/** Crowding distances within each front: crowd[i] is the tn_pareto_crowding distance of point
+ * i among the points of its rank (rank[i] >= 0, from tn_pareto_rank or
+ * tn_pareto_rank_constrained), each front taken in index order. Returns 0 or TN_ERR_NOMEM. */
+TN_API int tn_pareto_crowding_fronts(int n, int m, const double *f, const int *rank, double *crowd);
+
 /** Writes the indices (ascending) of the non-dominated points into idx (room for n) and
  * returns their number, or TN_ERR_NOMEM. With unique nonzero only the first of identical
  * objective vectors is kept. */
@@ -58,6 +63,26 @@ TN_API double tn_pareto_hv(int n, int m, const double *f, const double *ref);
  * TN_ERR_NOMEM / TN_ERR_INVALID for k < 0. The caller passes the front it wants spread
  * (tn_pareto_nondominated with unique = 1 gives one). */
 TN_API int tn_pareto_spread(int n, int m, const double *f, int k, int *idx);
+
+/* ---- Constrained domination (Deb 2000, "An efficient constraint handling method for
+ * genetic algorithms"): a point's total violation v is 0 when it is feasible (a negative v
+ * counts as 0, a NaN as +inf); a feasible point dominates an infeasible one, of two infeasible
+ * points the smaller violation dominates, and two feasible points compare by Pareto
+ * domination. ---- */
+
+/** The total violation of each of n points from their ncon constraint values g (n x ncon,
+ * feasible when every g <= 0) into viol (n): the sum of max(0, g), +inf where one is NaN. */
+TN_API void tn_pareto_violations(int n, int ncon, const double *g, double *viol);
+
+/** Constrained domination of point a (objectives fa, total violation va) over b: 1 when a
+ * dominates b, -1 when b dominates a, 0 when neither (equal violations tie). */
+TN_API int tn_pareto_cdominates(int m, const double *fa, double va, const double *fb, double vb);
+
+/** Non-dominated sorting under constrained domination: the feasible points by their Pareto
+ * fronts (as tn_pareto_rank), then the infeasible ones, one front per distinct violation, the
+ * smallest first. viol (n entries) may be NULL: all feasible, the ranks of tn_pareto_rank.
+ * Returns the number of fronts, 0 for n = 0, or TN_ERR_NOMEM. */
+TN_API int tn_pareto_rank_constrained(int n, int m, const double *f, const double *viol, int *rank);
 
 #ifdef __cplusplus
 }

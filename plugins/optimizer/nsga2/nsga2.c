@@ -3,8 +3,10 @@
  * polynomial mutation, elitist (mu + lambda) survival by rank and crowding. One call of the
  * problem's eval per generation for the whole offspring population; every random number from
  * the generator passed in, so the same seed gives the same front bit for bit. With constraints
- * (ABI 2.2), Deb's constrained domination (cdom.c) replaces Pareto domination in the ranking,
- * hence in the tournaments and the survival, and the front returned is the feasible one. */
+ * (ABI 2.2), Deb's constrained domination (tn_pareto_rank_constrained) replaces Pareto
+ * domination in the ranking, hence in the tournaments and the survival, and the front returned
+ * is the feasible one. The ranking, crowding, SBX and mutation are the runtime's (pareto.h,
+ * variation.h), shared with nsga3. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,20 +52,6 @@ static void sanitize(int n, double *f) {
         if (isnan(f[i])) f[i] = INFINITY;
 }
 
-/* Total violations viol (n) of the constraint values g (n x ncon): sum of max(0, g), +inf
- * where one is NaN. */
-static void violations(int n, int ncon, const double *g, double *viol) {
-    for (int i = 0; i < n; i++) {
-        double s = 0;
-        for (int c = 0; c < ncon; c++) {
-            double v = g[(size_t)i * ncon + c];
-            if (isnan(v)) s = INFINITY;
-            else if (v > 0) s += v;
-        }
-        viol[i] = s;
-    }
-}
-
 /* Calls the problem's eval (and eval_con into g and viol when constrained); on failure, keeps an
  * error it recorded in ctx and says where. */
 static int evaluate(const tn_problem *p, tn_context *ctx, int gen, int n, const double *x,
@@ -73,7 +61,7 @@ static int evaluate(const tn_problem *p, tn_context *ctx, int gen, int n, const 
     int rc = p->eval(p->user, n, x, f, NULL);
     if (rc == 0 && viol) {
         rc = p->eval_con(p->user, n, x, g, NULL);
-        if (rc == 0) violations(n, p->ncon, g, viol);
+        if (rc == 0) tn_pareto_violations(n, p->ncon, g, viol);
     }
     if (rc == 0) {
         sanitize(n * p->nobj, f);
@@ -100,7 +88,11 @@ static double front_hv(const tn_problem *p, int n, const double *f, const double
 
 /* The result: the population's distinct non-dominated points, in order of the objectives. */
 static int final_front(tn_context *ctx, const tn_problem *p, int n, const double *x,
-                       const double *f, tn_opt_result *res);
+                       const double *f, tn_opt_result *res) {
+    if (tn_opt_result_front(res, n, p->dim, p->nobj, x, f))
+        return tn_error(ctx, TN_ERR_NOMEM, "nsga2: out of memory for the final front");
+    return 0;
+}
 
 /* With constraints: the front of the feasible members, or when none is feasible, of those with
  * the smallest violation (rank 0 holds exactly these). */
@@ -119,36 +111,6 @@ static int final_front_con(tn_context *ctx, const tn_problem *p, int n, const do
     free(kx);
     free(kf);
     return rc;
-}
-
-static int final_front(tn_context *ctx, const tn_problem *p, int n, const double *x,
-                       const double *f, tn_opt_result *res) {
-    const int d = p->dim, m = p->nobj;
-    int *nd = malloc((size_t)n * sizeof *nd), *ord = malloc((size_t)n * sizeof *ord);
-    double *fs = malloc((size_t)n * m * sizeof *fs);
-    int k = -1;
-    if (nd && ord && fs) k = tn_pareto_nondominated(n, m, f, 1, nd);
-    if (k >= 0) {
-        for (int t = 0; t < k; t++) memcpy(fs + (size_t)t * m, f + (size_t)nd[t] * m, (size_t)m * sizeof *f);
-        k = tn_pareto_spread(k, m, fs, k, ord); /* with k = n: all, sorted on the objectives */
-    }
-    if (k >= 0) {
-        res->x = malloc((size_t)(k > 0 ? k : 1) * d * sizeof *res->x);
-        res->f = malloc((size_t)(k > 0 ? k : 1) * m * sizeof *res->f);
-        if (!res->x || !res->f) k = -1;
-    }
-    if (k >= 0) {
-        for (int t = 0; t < k; t++) {
-            int i = nd[ord[t]];
-            memcpy(res->x + (size_t)t * d, x + (size_t)i * d, (size_t)d * sizeof *x);
-            memcpy(res->f + (size_t)t * m, f + (size_t)i * m, (size_t)m * sizeof *f);
-        }
-        res->n = k;
-    }
-    free(nd);
-    free(ord);
-    free(fs);
-    return k < 0 ? tn_error(ctx, TN_ERR_NOMEM, "nsga2: out of memory for the final front") : 0;
 }
 
 static int nsga2_minimize(void *self, tn_context *ctx, const tn_problem *p, tn_rng *rng,
@@ -195,7 +157,7 @@ static int nsga2_minimize(void *self, tn_context *ctx, const tn_problem *p, tn_r
             x[(size_t)i * d + j] = p->lo[j] + (p->hi[j] - p->lo[j]) * tn_rng_uniform(rng);
     if ((rc = evaluate(p, ctx, 0, n, x, f, g, viol))) goto done;
     long evals = n;
-    if ((rc = nsga2_assess(n, m, f, viol, rank, crowd, &w))) goto nomem;
+    if ((rc = nsga2_assess(n, m, f, viol, rank, crowd))) goto nomem;
     res->hv[0] = front_hv(p, n, f, viol, rank, buf);
     res->evals[0] = evals;
     res->ngen = 1;

@@ -28,25 +28,15 @@ typedef struct nsga2_work {
 int nsga2_work_alloc(nsga2_work *w, int n, int dim, int nobj);
 void nsga2_work_free(nsga2_work *w);
 
-/* Ranks and crowds the n individuals of f in place (rank and crowd get n entries); viol (n
- * total violations, 0 feasible) ranks by constrained domination, NULL by Pareto alone. Returns
+/* Ranks the n individuals of f (tn_pareto_rank_constrained: viol, n total violations, or NULL
+ * for Pareto alone) and crowds them within their fronts (rank and crowd get n entries). Returns
  * 0 or TN_ERR_NOMEM. */
-int nsga2_assess(int n, int m, const double *f, const double *viol, int *rank, double *crowd,
-                 nsga2_work *w);
+int nsga2_assess(int n, int m, const double *f, const double *viol, int *rank, double *crowd);
 
 /* Keeps the best n of the 2n individuals in x, f and viol (parents then children; viol NULL
  * without constraints) by rank then crowding, moved into the first n rows, with their rank and
  * crowding (within their front of the 2n). Returns 0 or TN_ERR_NOMEM. */
 int nsga2_survive(int n, int dim, int m, double *x, double *f, double *viol, int *rank,
                   double *crowd, nsga2_work *w);
-
-/* cdom.c: Deb's constrained domination of point a (objectives fa, total violation va, 0:
- * feasible) over b: 1 when a dominates b, -1 when b dominates a, 0 when neither. */
-int nsga2_cdominates(int m, const double *fa, double va, const double *fb, double vb);
-
-/* Ranks n points by constrained domination: the feasible ones by Pareto fronts (0, 1, ...), then
- * the infeasible ones one front per distinct violation, smallest first. Returns the number of
- * fronts, or TN_ERR_NOMEM. */
-int nsga2_crank(int n, int m, const double *f, const double *viol, int *rank);
 
 #endif

@@ -40,13 +40,16 @@ void nsga2_work_free(nsga2_work *w) {
     memset(w, 0, sizeof *w);
 }
 
-/* Ranks the n points, groups their indices by front into w->order (front r is
- * order[fstart[r] .. fstart[r+1])), and fills the crowding within each front. Returns the
- * number of fronts or TN_ERR_NOMEM. */
+/* Ranks the n points (constrained domination when viol is given), fills the crowding within
+ * each front, and groups their indices by front into w->order (front r is
+ * order[fstart[r] .. fstart[r+1]), in index order). Returns the number of fronts or
+ * TN_ERR_NOMEM. */
 static int fronts(int n, int m, const double *f, const double *viol, int *rank, double *crowd,
                   nsga2_work *w) {
-    int nf = viol ? nsga2_crank(n, m, f, viol, rank) : tn_pareto_rank(n, m, f, rank);
+    int nf = tn_pareto_rank_constrained(n, m, f, viol, rank);
     if (nf < 0) return nf;
+    int st = tn_pareto_crowding_fronts(n, m, f, rank, crowd);
+    if (st < 0) return st;
     int *fs = w->fstart;
     memset(fs, 0, ((size_t)nf + 1) * sizeof *fs);
     for (int i = 0; i < n; i++) fs[rank[i] + 1]++;
@@ -54,20 +57,13 @@ static int fronts(int n, int m, const double *f, const double *viol, int *rank, 
     int *fill = w->sel; /* next free slot per front */
     for (int r = 0; r < nf; r++) fill[r] = fs[r];
     for (int i = 0; i < n; i++) w->order[fill[rank[i]]++] = i;
-    for (int r = 0; r < nf; r++) {
-        int sz = fs[r + 1] - fs[r];
-        const int *idx = w->order + fs[r];
-        int st = tn_pareto_crowding(sz, m, f, idx, w->dtmp);
-        if (st < 0) return st;
-        for (int t = 0; t < sz; t++) crowd[idx[t]] = w->dtmp[t];
-    }
     return nf;
 }
 
-int nsga2_assess(int n, int m, const double *f, const double *viol, int *rank, double *crowd,
-                 nsga2_work *w) {
-    int nf = fronts(n, m, f, viol, rank, crowd, w);
-    return nf < 0 ? nf : 0;
+int nsga2_assess(int n, int m, const double *f, const double *viol, int *rank, double *crowd) {
+    int nf = tn_pareto_rank_constrained(n, m, f, viol, rank);
+    if (nf < 0) return nf;
+    return tn_pareto_crowding_fronts(n, m, f, rank, crowd);
 }
 
 /* A member of the last front taken, sorted by crowding, largest first (ties by index). */

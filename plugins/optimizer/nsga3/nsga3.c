@@ -111,15 +111,7 @@ static int violations(const tn_problem *p, tn_context *ctx, int gen, int n, cons
         return tn_error(ctx, rc < 0 ? rc : TN_ERR_SOLVER,
                         "nsga3: the constraints failed evaluating generation %d (status %d)", gen, rc);
     }
-    for (int i = 0; i < n; i++) {
-        double s = 0;
-        for (int c = 0; c < nc; c++) {
-            double v = g[(size_t)i * nc + c];
-            if (isnan(v)) s = INFINITY;
-            else if (v > 0) s += v;
-        }
-        cv[i] = s;
-    }
+    tn_pareto_violations(n, nc, g, cv);
     return 0;
 }
 
@@ -138,32 +130,9 @@ static double history_hv(const tn_problem *p, const nsga3_archive *ar, int n, co
 /* The result: the given points' distinct non-dominated ones, in order of the objectives. */
 static int final_front(tn_context *ctx, const tn_problem *p, int n, const double *x,
                        const double *f, tn_opt_result *res) {
-    const int d = p->dim, m = p->nobj;
-    int *nd = malloc((size_t)(n > 0 ? n : 1) * sizeof *nd), *ord = malloc((size_t)(n > 0 ? n : 1) * sizeof *ord);
-    double *fs = malloc((size_t)(n > 0 ? n : 1) * m * sizeof *fs);
-    int k = -1;
-    if (nd && ord && fs) k = tn_pareto_nondominated(n, m, f, 1, nd);
-    if (k >= 0) {
-        for (int t = 0; t < k; t++) memcpy(fs + (size_t)t * m, f + (size_t)nd[t] * m, (size_t)m * sizeof *f);
-        k = tn_pareto_spread(k, m, fs, k, ord); /* with k = n: all, sorted on the objectives */
-    }
-    if (k >= 0) {
-        res->x = malloc((size_t)(k > 0 ? k : 1) * d * sizeof *res->x);
-        res->f = malloc((size_t)(k > 0 ? k : 1) * m * sizeof *res->f);
-        if (!res->x || !res->f) k = -1;
-    }
-    if (k >= 0) {
-        for (int t = 0; t < k; t++) {
-            int i = nd[ord[t]];
-            memcpy(res->x + (size_t)t * d, x + (size_t)i * d, (size_t)d * sizeof *x);
-            memcpy(res->f + (size_t)t * m, f + (size_t)i * m, (size_t)m * sizeof *f);
-        }
-        res->n = k;
-    }
-    free(nd);
-    free(ord);
-    free(fs);
-    return k < 0 ? tn_error(ctx, TN_ERR_NOMEM, "nsga3: out of memory for the final front") : 0;
+    if (tn_opt_result_front(res, n, p->dim, p->nobj, x, f))
+        return tn_error(ctx, TN_ERR_NOMEM, "nsga3: out of memory for the final front");
+    return 0;
 }
 
 /* Moves the rows sel[0..n) of x, f, cv into the first n rows (through the tmp buffers). */
@@ -227,7 +196,7 @@ static int nsga3_minimize(void *self, tn_context *ctx, const tn_problem *p, tn_r
     if ((rc = violations(p, ctx, 0, n, x, gc, cv))) goto done;
     long evals = n;
     if (ar.cap > 0 && (rc = nsga3_archive_add(&ar, n, x, f, cv, rng))) goto nomem;
-    if ((rc = nsga3_rank(n, m, f, cv, rank, order)) < 0) goto nomem;
+    if ((rc = tn_pareto_rank_constrained(n, m, f, cv, rank)) < 0) goto nomem;
     res->hv[0] = history_hv(p, &ar, n, f, rank, ft);
     res->evals[0] = evals;
     res->ngen = 1;
@@ -243,7 +212,7 @@ static int nsga3_minimize(void *self, tn_context *ctx, const tn_problem *p, tn_r
         if ((rc = violations(p, ctx, g, n, cx, gc, cv + n))) goto done;
         evals += n;
         if (ar.cap > 0 && (rc = nsga3_archive_add(&ar, n, cx, cf, cv + n, rng))) goto nomem;
-        if ((rc = nsga3_rank(2 * n, m, f, cv, rank, order)) < 0) goto nomem;
+        if ((rc = tn_pareto_rank_constrained(2 * n, m, f, cv, rank)) < 0) goto nomem;
         if ((rc = nsga3_select(2 * n, m, f, rank, n, (int)nr, w, rng, sel))) goto nomem;
         keep_rows(n, d, m, sel, x, f, cv, xt, ft, ct);
         for (int t = 0; t < n; t++) order[t] = rank[sel[t]];

@@ -1,5 +1,6 @@
-/* NSGA-III's parts, private to the plugin (tests/nsga3 compiles refdirs.c, niching.c and
- * ranking.c to test them directly).
+/* NSGA-III's parts, private to the plugin (tests/nsga3 compiles refdirs.c and niching.c to
+ * test them directly). The ranking under constrained domination is the runtime's
+ * (tn_pareto_rank_constrained, pareto.h), as are SBX and polynomial mutation (variation.h).
  *
  * Deb and Jain (2014), "An evolutionary many-objective optimization algorithm using
  * reference-point-based nondominated sorting approach, Part I: solving problems with box
@@ -32,16 +33,6 @@ int nsga3_das_dennis(int m, int h, double *w);
 /** The largest h >= 1 whose direction count does not exceed n (1 if even h = 1 exceeds it). */
 int nsga3_divisions_for(int m, int n);
 
-/* ---- ranking.c: non-dominated sorting with constrained domination ---- */
-
-/** Ranks n points (rank[i] = 0 for the best front). cv is NULL (all feasible) or each point's
- * total constraint violation (>= 0; 0 feasible). Constrained domination (Deb 2000): a feasible
- * point dominates an infeasible one, of two infeasible ones the smaller violation dominates
- * (equal violations share a front), and feasible points are ranked by Pareto dominance. So
- * the feasible fronts come first, then one front per distinct violation, in increasing order.
- * order (n ints) is scratch. Returns the number of fronts or TN_ERR_NOMEM. */
-int nsga3_rank(int n, int m, const double *f, const double *cv, int *rank, int *order);
-
 /* ---- niching.c: normalisation, association and niche-preserving selection ---- */
 
 /** The normalisation of the members idx[0..k) of f (Deb and Jain, section IV-C): the ideal
@@ -72,7 +63,8 @@ void nsga3_associate(int n, int m, const double *fn, int nr, const double *w, in
 int nsga3_niche_select(int nl, const int *niche, const double *dist, int nr, int *count,
                        int need, tn_rng *rng, int *pick);
 
-/** The whole environmental selection of NSGA-III on n points (f, their rank from nsga3_rank):
+/** The whole environmental selection of NSGA-III on n points (f, their rank from
+ * tn_pareto_rank_constrained):
  * whole fronts while they fit in keep, then the niche-preserving operation on the front that
  * overflows, after normalising the selected fronts with nsga3_normalize. Writes the kept
  * indices into sel (keep entries; the whole fronts in index order, then the picks). w holds
