@@ -66,6 +66,7 @@ set(TN_PLOT_MODULE_SOURCES
   plot_best.c
   plot_hvcurve.c
   plot_io.c
+  plot_panels.c
   plot_sim.c
   plot_wp.c)
 # the MPI module (tentacle-mpi.so), built when MPI is found

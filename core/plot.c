@@ -824,41 +824,19 @@ static void set_cmap0(void) {
     plscol0(C_LIGHT, 190, 190, 190);
 }
 
-/* Draws one figure on one device into path (through a temporary file). */
-static int draw_one(tn_context *ctx, const plot_data *d, const plot_fig *fg, const char *dev,
-                    const char *path) {
-    char tmp[4400];
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-    /* PLplot exits the process when it cannot open its file: check first */
-    FILE *probe = fopen(tmp, "wb");
-    if (!probe) return tn_error(ctx, TN_ERR, "cannot write '%s': %s", tmp, strerror(errno));
-    fclose(probe);
+/* One figure of an output folder on its stream (tn_plot_file). */
+typedef struct fig_job {
+    const plot_data *d;
+    const plot_fig *fg;
+} fig_job;
 
-    tn_plot_lock();
-    PLINT old = 0, strm = -1;
-    plgstrm(&old);
-    plmkstrm(&strm);
-    if (strm < 0) {
-        tn_plot_unlock();
-        unlink(tmp);
-        return tn_error(ctx, TN_ERR, "plot: PLplot has no free stream for '%s'", path);
-    }
-    plsdev(dev);
-    plsfnam(tmp);
-    plscolbg(255, 255, 255);
-    plspage(0, 0, fg->width, fg->height, 0, 0);
-    plssub(fg->nx, fg->ny);
-    plinit();
+static void draw_job(const void *user) {
+    const fig_job *j = user;
     set_cmap0();
     set_cmap1();
-    plschr(0, fg->chr);
+    plschr(0, j->fg->chr);
     plfont(1);
-    fg->draw(d);
-    plend1();
-    plsstrm(old);
-    tn_plot_unlock();
-
-    return tn_plot_commit(ctx, dev, tmp, path);
+    j->fg->draw(j->d);
 }
 
 int tn_plot_folder(tn_context *ctx, const char *dir) {
@@ -886,8 +864,10 @@ int tn_plot_folder(tn_context *ctx, const char *dir) {
         for (int j = 0; j < 2 && !rc; j++) {
             char path[4200];
             snprintf(path, sizeof path, "%s/%s.%s", figdir, figs[i].name, dev[j][1]);
+            fig_job job = { &d, &figs[i] };
             if (tn_interrupted()) rc = tn_error(ctx, TN_ERR_INTERRUPTED, "interrupted while plotting");
-            else rc = draw_one(ctx, &d, &figs[i], dev[j][0], path);
+            else rc = tn_plot_file(ctx, dev[j][0], path, figs[i].width, figs[i].height, figs[i].nx,
+                                   figs[i].ny, draw_job, &job);
         }
     free_data(&d);
     return rc;

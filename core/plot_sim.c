@@ -442,7 +442,7 @@ static void set_colours(void) {
 
 typedef void (*draw_fn)(const picture *p);
 
-/* Starts a stream on a device (the caller holds the lock). */
+/* Starts a stream of its own for an animation's frame (the caller holds the lock). */
 static int stream_begin(PLINT *old) {
     PLINT strm = -1;
     plgstrm(old);
@@ -450,53 +450,31 @@ static int stream_begin(PLINT *old) {
     return strm < 0 ? -1 : 0;
 }
 
-static void stream_body(int w, int h, int nx, int ny, double chr, draw_fn fn, const picture *p) {
-    plscolbg(255, 255, 255);
-    if (w) plspage(0, 0, w, h, 0, 0);
-    plssub(nx, ny);
-    plinit();
+/* One picture on its stream (tn_plot_file). */
+typedef struct pic_job {
+    double chr;
+    draw_fn fn;
+    const picture *p;
+} pic_job;
+
+static void draw_job(const void *user) {
+    const pic_job *j = user;
     set_colours();
-    plschr(0, chr);
+    plschr(0, j->chr);
     plfont(1);
-    fn(p);
-    plend1();
+    j->fn(j->p);
 }
 
-/* Draws one picture on a cairo device into path (through a temporary file). */
-static int draw_file(tn_context *ctx, const char *dev, const char *path, int w, int h, int nx,
-                     int ny, double chr, draw_fn fn, const picture *p) {
-    char tmp[4400];
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-    FILE *probe = fopen(tmp, "wb"); /* PLplot exits the process when it cannot open its file */
-    if (!probe) return tn_error(ctx, TN_ERR, "cannot write '%s': %s", tmp, strerror(errno));
-    fclose(probe);
-    tn_plot_lock();
-    PLINT old;
-    if (stream_begin(&old)) {
-        tn_plot_unlock();
-        unlink(tmp);
-        return tn_error(ctx, TN_ERR, "plot: PLplot has no free stream for '%s'", path);
-    }
-    plsdev(dev);
-    plsfnam(tmp);
-    stream_body(w, h, nx, ny, chr, fn, p);
-    plsstrm(old);
-    tn_plot_unlock();
-    return tn_plot_commit(ctx, dev, tmp, path);
-}
-
+/* Draws one picture into DIR/PREFIXNAME.png and .svg. */
 static int draw_both(tn_context *ctx, const char *dir, const char *prefix, const char *name,
                      int w, int h, int nx, int ny, double chr, draw_fn fn, const picture *p,
                      int quiet) {
-    static const char *const dev[2][2] = { { "pngcairo", "png" }, { "svgcairo", "svg" } };
-    for (int j = 0; j < 2; j++) {
-        char path[4200];
-        snprintf(path, sizeof path, "%s/%s%s.%s", dir, prefix, name, dev[j][1]);
-        int rc = draw_file(ctx, dev[j][0], path, w, h, nx, ny, chr, fn, p);
-        if (rc) return rc;
-        if (!quiet) printf("wrote %s\n", path);
-    }
-    return 0;
+    char stem[4200];
+    snprintf(stem, sizeof stem, "%s/%s%s", dir, prefix, name);
+    pic_job job = { chr, fn, p };
+    int rc = tn_plot_files(ctx, stem, w, h, nx, ny, draw_job, &job);
+    if (!rc && !quiet) printf("wrote %s.png\nwrote %s.svg\n", stem, stem);
+    return rc;
 }
 
 /* The palette index of an RGB pixel: exact colours first (the memory driver does not blend),
@@ -553,7 +531,11 @@ static int write_gif(tn_context *ctx, const char *path, picture *p, const tn_ani
         }
         plsdev("mem");
         plsmem(w, h, rgb);
-        stream_body(0, 0, 1, 1, 0.8, draw_frame, p);
+        plscolbg(255, 255, 255);
+        plssub(1, 1);
+        plinit();
+        draw_job(&(pic_job){ 0.8, draw_frame, p });
+        plend1();
         plsstrm(old);
         tn_plot_unlock();
         for (size_t i = 0; i < npx; i++) {
