@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include <tentacle/host/fileguard.h>
-#include <tentacle/host/report.h>
+#include <tentacle/host/report_csv.h>
 
 typedef struct csv_fields {
     char **v;

@@ -6,7 +6,7 @@
 
 #include <gsl/gsl_qrng.h>
 
-#include <tentacle/host/report.h>
+#include <tentacle/host/report_csv.h>
 
 #include "bench.h"
 
