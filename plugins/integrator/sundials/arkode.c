@@ -52,24 +52,14 @@ static void ark_release(ark *s) {
         if (s->implicit) ARKStepFree(&s->mem);
         else ERKStepFree(&s->mem);
     }
-    if (s->LS) SUNLinSolFree(s->LS);
-    if (s->A) SUNMatDestroy(s->A);
-    if (s->y) N_VDestroy(s->y);
-    free(s->g.scratch);
-    s->g.scratch = NULL;
     s->mem = NULL;
-    s->LS = NULL;
-    s->A = NULL;
-    s->y = NULL;
-    s->g.neq = 0;
+    tn_sun_release(&s->g, &s->LS, &s->A, &s->y);
 }
 
 static int init_common(ark *s, tn_context *ctx, int implicit, const char *name) {
     s->implicit = implicit;
     s->name = name;
-    if (SUNContext_Create(NULL, &s->sun) != 0)
-        return tn_error(ctx, TN_ERR_NOMEM, "%s: SUNContext_Create failed", name);
-    return 0;
+    return tn_sun_context(ctx, name, &s->sun);
 }
 static int erk_init(void *self, tn_context *ctx) { return init_common(self, ctx, 0, "arkode-erk"); }
 static int dirk_init(void *self, tn_context *ctx) { return init_common(self, ctx, 1, "arkode-dirk"); }

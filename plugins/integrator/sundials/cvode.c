@@ -49,24 +49,14 @@ static const tn_option cv_opts[] = {
 
 static void cv_release(cv *s) {
     if (s->mem) CVodeFree(&s->mem);
-    if (s->LS) SUNLinSolFree(s->LS);
-    if (s->A) SUNMatDestroy(s->A);
-    if (s->y) N_VDestroy(s->y);
-    free(s->g.scratch);
-    s->g.scratch = NULL;
     s->mem = NULL;
-    s->LS = NULL;
-    s->A = NULL;
-    s->y = NULL;
-    s->g.neq = 0;
+    tn_sun_release(&s->g, &s->LS, &s->A, &s->y);
 }
 
 static int init_common(cv *s, tn_context *ctx, int lmm, const char *name) {
     s->lmm = lmm;
     s->name = name;
-    if (SUNContext_Create(NULL, &s->sun) != 0)
-        return tn_error(ctx, TN_ERR_NOMEM, "%s: SUNContext_Create failed", name);
-    return 0;
+    return tn_sun_context(ctx, name, &s->sun);
 }
 static int bdf_init(void *self, tn_context *ctx) { return init_common(self, ctx, CV_BDF, "cvode-bdf"); }
 static int adams_init(void *self, tn_context *ctx) { return init_common(self, ctx, CV_ADAMS, "cvode-adams"); }

@@ -11,6 +11,24 @@
 
 const char *const tn_sun_jac_choices[] = { "dq-dense", "dq-band", "analytic", "analytic-band", "auto", NULL };
 
+int tn_sun_context(tn_context *ctx, const char *name, SUNContext *sun) {
+    if (SUNContext_Create(NULL, sun) != 0)
+        return tn_error(ctx, TN_ERR_NOMEM, "%s: SUNContext_Create failed", name);
+    return 0;
+}
+
+void tn_sun_release(tn_sun_glue *g, SUNLinearSolver *LS, SUNMatrix *A, N_Vector *y) {
+    if (*LS) SUNLinSolFree(*LS);
+    if (*A) SUNMatDestroy(*A);
+    if (*y) N_VDestroy(*y);
+    free(g->scratch);
+    g->scratch = NULL;
+    *LS = NULL;
+    *A = NULL;
+    *y = NULL;
+    g->neq = 0;
+}
+
 int tn_sun_jac_kind(int option, const tn_ode *ode) {
     if (option != JAC_AUTO) return option;
     if (!ode->jac) return JAC_DQ_DENSE;

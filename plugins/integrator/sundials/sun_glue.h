@@ -1,6 +1,6 @@
 /* What the CVODE and ARKODE integrators share: the bridge from SUNDIALS' callbacks to a
- * tn_ode (right-hand side, Jacobians dense and banded, error messages) and the choice of the
- * Newton matrix. Each integrator's state starts with a tn_sun_glue and passes itself as the
+ * tn_ode (right-hand side, Jacobians dense and banded, error messages), the choice of the
+ * Newton matrix, the SUNDIALS context and the release of the objects kept across solves. Each integrator's state starts with a tn_sun_glue and passes itself as the
  * SUNDIALS user data. Internal to the sundials plugin. */
 #ifndef TN_SUN_GLUE_H
 #define TN_SUN_GLUE_H
@@ -8,6 +8,8 @@
 #include <math.h>
 
 #include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
 
 #include <tentacle/integrator.h>
@@ -32,6 +34,14 @@ typedef struct tn_sun_glue {
     double *scratch;    /* analytic-band: the model's dense Jacobian, neq x neq */
     char msg[512];      /* SUNDIALS' last error message */
 } tn_sun_glue;
+
+/* An instance's SUNDIALS context (its init), or TN_ERR_NOMEM with a message naming it. */
+int tn_sun_context(tn_context *ctx, const char *name, SUNContext *sun);
+
+/* Frees the SUNDIALS objects an integrator keeps across solves besides its own memory (which
+ * the family frees first): the linear solver, the matrix, the state vector and g's scratch,
+ * each set to NULL, and forgets what they were made for (tn_sun_reusable is then false). */
+void tn_sun_release(tn_sun_glue *g, SUNLinearSolver *LS, SUNMatrix *A, N_Vector *y);
 
 /* auto: the model's analytic Jacobian (restricted to its band when it has one), else the
  * dense difference quotient. */
