@@ -41,6 +41,7 @@ set(TN_HOST_SOURCES
   mpi_world.c
   objectives.c
   outdir.c
+  output_names.c
   plot_module.c
   plugin_cache.c
   progress.c

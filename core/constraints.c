@@ -9,13 +9,7 @@
 #include <tentacle/host/constraints.h>
 #include <tentacle/options.h>
 
-/* "a, b, ..." of the model's outputs, for messages. */
-static void offered(const tn_output_desc *outs, int nout, char *buf, size_t n) {
-    size_t len = 0;
-    buf[0] = 0;
-    for (int i = 0; i < nout && len < n; i++)
-        len += (size_t)snprintf(buf + len, n - len, "%s%s", i ? ", " : "", outs[i].name);
-}
+#include "output_names.h"
 
 /* One entry OUTPUT<=VALUE / OUTPUT>=VALUE into c. */
 static int parse_one(tn_context *ctx, const tn_output_desc *outs, int nout, const char *tok, tn_constraints *c) {
@@ -34,7 +28,7 @@ static int parse_one(tn_context *ctx, const tn_output_desc *outs, int nout, cons
     while (i < nout && !(strlen(outs[i].name) == nl && strncmp(outs[i].name, tok, nl) == 0)) i++;
     if (i == nout) {
         char names[512];
-        offered(outs, nout, names, sizeof names);
+        tn_output_names(outs, nout, names, sizeof names);
         return tn_error(ctx, TN_ERR_INVALID, "'%s': the model has no output '%.*s' (outputs: %s)", tok, (int)nl, tok, names);
     }
     int upper = op[0] == '<';

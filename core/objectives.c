@@ -8,15 +8,8 @@
 
 #include <tentacle/host/objectives.h>
 
+#include "output_names.h"
 #include "si_units.h"
-
-/* "a (unit), b (unit), ..." of the model's outputs, for messages. */
-static void offered(const tn_output_desc *outs, int nout, char *buf, size_t n) {
-    size_t len = 0;
-    buf[0] = 0;
-    for (int i = 0; i < nout && len < n; i++)
-        len += (size_t)snprintf(buf + len, n - len, "%s%s", i ? ", " : "", outs[i].name);
-}
 
 static int add(tn_context *ctx, tn_objectives *o, const tn_output_desc *outs, int nout, int i,
                double sign) {
@@ -39,7 +32,7 @@ int tn_objectives_resolve(tn_context *ctx, const tn_output_desc *outs, int nout,
     o->outs = outs;
     o->nout = nout;
     char names[512];
-    offered(outs, nout, names, sizeof names);
+    tn_output_names(outs, nout, names, sizeof names);
     int rc = 0;
     if (!list || !*list) {
         for (int i = 0; !rc && i < nout; i++)

@@ -242,12 +242,9 @@ int tn_cmd_bench_optimizers(int argc, char **argv) {
                 usage_text);
         return 2;
     }
-    if (cli.config_file || cli.nsets > 0 || cli.output || cli.resume) {
-        fprintf(stderr, "tentacle: bench optimizers: %s does not apply: the benchmark runs each optimizer at fixed "
-                "settings on the test problems\n%s",
-                cli.config_file ? "-c" : cli.nsets > 0 ? "--set" : cli.output ? "-o" : "--resume", usage_text);
+    if (tn_cli_no_config(&cli, "bench optimizers",
+                         "the benchmark runs each optimizer at fixed settings on the test problems", usage_text))
         return 2;
-    }
     bench b = { .quick = tn_cli_flag(&cli, "--quick") != NULL, .k = 10, .seed = 1 };
     if (b.quick) b.k = 4;
     long v;

@@ -352,12 +352,9 @@ int tn_cmd_bench_studies(int argc, char **argv) {
         fprintf(stderr, "tentacle: bench studies: unexpected argument '%s'\n%s", cli.rest[0], usage_text);
         return 2;
     }
-    if (cli.config_file || cli.nsets > 0 || cli.output || cli.resume) {
-        fprintf(stderr, "tentacle: bench studies: %s does not apply: each problem has its own configuration "
-                "(docs/benchmarks.md)\n%s",
-                cli.config_file ? "-c" : cli.nsets > 0 ? "--set" : cli.output ? "-o" : "--resume", usage_text);
+    if (tn_cli_no_config(&cli, "bench studies", "each problem has its own configuration (docs/benchmarks.md)",
+                         usage_text))
         return 2;
-    }
     bench b;
     memset(&b, 0, sizeof b);
     b.cli = &cli;

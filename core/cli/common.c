@@ -114,6 +114,13 @@ const char *tn_cli_flag(const tn_cli *cli, const char *flag) {
     return NULL;
 }
 
+int tn_cli_no_config(const tn_cli *cli, const char *cmd, const char *why, const char *usage) {
+    if (!cli->config_file && cli->nsets == 0 && !cli->output && !cli->resume) return 0;
+    fprintf(stderr, "tentacle: %s: %s does not apply: %s\n%s", cmd,
+            cli->config_file ? "-c" : cli->nsets > 0 ? "--set" : cli->output ? "-o" : "--resume", why, usage);
+    return 2;
+}
+
 int tn_cli_fail(tn_cli *cli, int status) {
     const char *m = cli->ctx ? tn_errmsg(cli->ctx) : "";
     fprintf(stderr, "tentacle: %s\n", *m ? m : tn_status_message(status));

@@ -35,6 +35,11 @@ int tn_cli_parse(tn_cli *cli, int argc, char **argv, const char *usage,
 /** The value of an extra flag from the parsed rest ("--timeseries" -> its value), or NULL. */
 const char *tn_cli_flag(const tn_cli *cli, const char *flag);
 
+/** For a command that sets its own configuration: when -c, --set, -o or --resume was given,
+ * prints "tentacle: CMD: FLAG does not apply: WHY" and the usage to stderr and returns 2;
+ * else 0. */
+int tn_cli_no_config(const tn_cli *cli, const char *cmd, const char *why, const char *usage);
+
 /** Creates the context and opens the runtime; prints the error and returns 2 (or 1 for a
  * failure that is not the user's input) on failure. */
 int tn_cli_open(tn_cli *cli);
