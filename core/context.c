@@ -1,4 +1,5 @@
-/* The context object: logger, last error, seed of the random-number streams. */
+/* The context object: logger, last error, seed of the random-number streams; and the library's
+ * version (tn_version). */
 #define _POSIX_C_SOURCE 200809L
 #include <signal.h>
 #include <stdio.h>
@@ -144,3 +145,5 @@ static volatile sig_atomic_t interrupt_flag = 0;
 int tn_interrupted(void) { return interrupt_flag != 0; }
 
 void tn_set_interrupted(int on) { interrupt_flag = on ? 1 : 0; }
+
+const char *tn_version(void) { return TN_VERSION; }

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 
 #include <tentacle/sampler.h>
-#include <tentacle/host/study.h>
+#include <tentacle/host/doe.h>
 
 #define TN_DOE_MAX_POINTS 100000000L
 

@@ -10,7 +10,7 @@
 #include <unistd.h>
 
 #include <tentacle/host/fileguard.h>
-#include <tentacle/host/study.h>
+#include <tentacle/host/outdir.h>
 
 #define TN_MAX_OUTDIR_PATH 480
 

@@ -1,7 +1,6 @@
 /* Status codes: names and messages. */
 #include <stddef.h>
 
-#include <tentacle/context.h>
 #include <tentacle/status.h>
 
 typedef struct { int code; const char *name, *message; } status_row;
@@ -39,5 +38,3 @@ const char *tn_status_message(int status) {
     const status_row *r = find(status);
     return r ? r->message : (status > 0 ? "recoverable failure" : "unknown failure");
 }
-
-const char *tn_version(void) { return TN_VERSION; }

@@ -4,7 +4,7 @@
 
 
 #include <tentacle/pareto.h>
-#include <tentacle/host/study.h>
+#include <tentacle/host/study_select.h>
 
 int tn_study_select(const tn_space *s, int nf, const double *x, const double *f, int m, int batch,
                     const double *sigma, tn_rng *rng, double *out) {

@@ -1,57 +1,19 @@
-/* tentacle: the study: the output folder, the design of experiments, and the active-learning
- * loop of the paper's section 4. */
+/* tentacle: the study: the active-learning loop of the paper's section 4, run in an output
+ * folder (outdir.h) from a design of experiments (doe.h), with the batch selection and the
+ * stopping rule of study_select.h; this header includes all three. */
 #ifndef TENTACLE_STUDY_H
 #define TENTACLE_STUDY_H
 
+#include "tentacle/host/doe.h"
 #include "tentacle/host/evaluator.h"
+#include "tentacle/host/outdir.h"
 #include "tentacle/host/runtime.h"
 #include "tentacle/host/store.h"
+#include "tentacle/host/study_select.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/** Prepares an output folder: creates it, refuses one holding another configuration (compared
- * with its study.ini, ignoring [study] threads, progress and output), refuses an existing study
- * without resume when require_new is set, writes study.ini (atomically) and opens the store.
- * Nothing is written before every check has passed. */
-TN_API int tn_outdir_open(const tn_runtime *rt, tn_context *ctx, const char *dir, int resume,
-                          int require_new, const tn_output_desc *outputs, int nout, tn_store **st);
-
-/** Writes text to DIR/name through a temporary file and a rename: never half-written. */
-TN_API int tn_write_file_atomic(tn_context *ctx, const char *dir, const char *name, const char *text);
-
-/** The design of experiments: the configured sampler's points mapped to the design bounds,
- * seeded by [study] seed. *x (n x dim) is malloc'd. */
-TN_API int tn_doe_points(const tn_runtime *rt, tn_context *ctx, double **x, int *n);
-
-/** Chooses batch designs spread along a front of nf points (x: nf x dim; f: nf x m objectives)
- * and perturbs each variable with Gaussian noise of standard deviation sigma[i], clipped to
- * the bounds; out is batch x dim. A front smaller than the batch is used several times over,
- * each time with fresh noise. */
-TN_API int tn_study_select(const tn_space *s, int nf, const double *x, const double *f, int m,
-                           int batch, const double *sigma, tn_rng *rng, double *out);
-
-/** As tn_study_select, also giving in from[b] (batch entries, may be NULL) the front point that
- * design b perturbs; the draws are the same. */
-TN_API int tn_study_select_from(const tn_space *s, int nf, const double *x, const double *f, int m,
-                                int batch, const double *sigma, tn_rng *rng, double *out,
-                                int *from);
-
-/** One perturbation of src (s->dim values): Gaussian noise of standard deviation sigma[i] on
- * each variable, clipped to the bounds, into out; the draws of tn_study_select. */
-TN_API void tn_study_perturb(const tn_space *s, const double *src, const double *sigma,
-                             tn_rng *rng, double *out);
-
-/** The stopping rule: nonzero when each of the last patience changes |hv[i] - hv[i-1]| of the
- * n hypervolumes is below tol. */
-TN_API int tn_study_should_stop(int n, const double *hv, double tol, int patience);
-
-/** The stopping rule with the batches counted: iteration i (i >= 1) makes no progress when
- * |hv[i] - hv[i-1]| < tol or when the batch before it, of iteration i-1, brought added[i-1] == 0
- * new designs (its fit saw the same samples); nonzero when the last patience iterations made
- * none. added may be NULL (tn_study_should_stop); a negative entry means unknown. */
-TN_API int tn_study_stalled(int n, const double *hv, const int *added, double tol, int patience);
 
 /** Runs the whole study (design of experiments, then active learning, then verification) in
  * dir; resume continues a killed study. Writes the files of the output folder. */
