@@ -19,11 +19,26 @@ add_library(tn_csv INTERFACE)
 target_include_directories(tn_csv SYSTEM INTERFACE ${CSV_INCLUDE_DIR})
 target_link_libraries(tn_csv INTERFACE ${CSV_LIB})
 
-# GSL's pkg-config links gslcblas; the surrogates use OpenBLAS's CBLAS instead.
+# GSL, for what each target uses of it (random streams, Sobol and Halton sequences, odeiv2, LU).
+# Linked statically where the distribution ships libgsl.a (Debian's is PIC), each library, module
+# and program with its own hidden copy (--exclude-libs) of the few objects it calls: none of them
+# then NEEDs libgsl.so, whose undefined CBLAS symbols would make every start load a CBLAS
+# (OpenBLAS: 5 ms). No GSL object crosses a module boundary (the runtime's tn_rng is opaque), and
+# what needs GSL's CBLAS (its linear algebra: the gsl integrator, nsga3) links tn_gsl_cblas,
+# OpenBLAS, as it bound before. Without libgsl.a: the shared library with OpenBLAS, as before.
+# (GSL's pkg-config links gslcblas; the surrogates use OpenBLAS's CBLAS instead.)
+find_library(GSL_STATIC_LIB NAMES libgsl.a)
 find_library(GSL_ONLY_LIB gsl REQUIRED)
 add_library(tn_gsl INTERFACE)
 target_include_directories(tn_gsl INTERFACE ${GSL_INCLUDE_DIRS})
-target_link_libraries(tn_gsl INTERFACE ${GSL_ONLY_LIB} PkgConfig::OPENBLAS m)
+add_library(tn_gsl_cblas INTERFACE)
+target_link_libraries(tn_gsl_cblas INTERFACE tn_gsl PkgConfig::OPENBLAS)
+if(GSL_STATIC_LIB AND NOT TN_GSL_SHARED)
+  target_link_libraries(tn_gsl INTERFACE ${GSL_STATIC_LIB} m)
+  target_link_options(tn_gsl INTERFACE "LINKER:--exclude-libs,libgsl.a")
+else()
+  target_link_libraries(tn_gsl INTERFACE ${GSL_ONLY_LIB} PkgConfig::OPENBLAS m)
+endif()
 
 foreach(lib sundials_cvode sundials_arkode sundials_nvecserial sundials_sunmatrixdense
             sundials_sunmatrixband sundials_sunlinsoldense sundials_sunlinsolband

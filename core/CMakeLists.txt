@@ -151,13 +151,8 @@ set_target_properties(tentacle_cli PROPERTIES OUTPUT_NAME tentacle
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(tentacle_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tentacle_cli PRIVATE tentacle_host tentacle tn_gsl PkgConfig::JANSSON m)
-# OpenBLAS as the command's first needed library, so that it comes first in the process's
-# symbol scope: the dynamic loader then finds each of its 13,922 symbolic relocations in the
-# first library it searches instead of the tenth (a quarter of the start-up's instructions).
-# It defines no symbol that another library of the scope does, but for libgslcblas's CBLAS,
-# which it already came before (libtentacle links it ahead of libgsl), so no binding changes.
-target_link_options(tentacle_cli BEFORE PRIVATE "LINKER:--push-state,--no-as-needed"
-  ${OPENBLAS_LDFLAGS} "LINKER:--pop-state")
+# No CBLAS in the command or its libraries (GSL is linked statically, cmake/TentacleDeps.cmake):
+# OpenBLAS is loaded (with its threads) only with a plugin that links it, such as mlp or gp.
 add_dependencies(tentacle_cli tentacle_plot)
 if(TN_HAVE_MPI)
   add_dependencies(tentacle_cli tentacle_mpi)
