@@ -40,6 +40,7 @@ set(TN_HOST_SOURCES
   outdir.c
   plot_module.c
   plugin_cache.c
+  plugin_snapshot.c
   progress.c
   registry.c
   report.c

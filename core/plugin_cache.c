@@ -1,6 +1,8 @@
 /* The plugin cache (plugin_cache.h): one line per plugin file,
- * "PATH<TAB>DEV INO SIZE MTIME_S MTIME_NS CTIME_S CTIME_NS<TAB>KIND:NAME KIND:NAME...", after a
- * first line naming the core's version and ABI (another core's cache is ignored). */
+ * "PATH<TAB>DEV INO SIZE MTIME_S MTIME_NS CTIME_S CTIME_NS<TAB>KIND:NAME KIND:NAME...", then
+ * optionally "<TAB>SNAPSHOT" (one line of JSON) and "<TAB>NAME=HASH NAME=HASH..." (the init
+ * verdicts, hex hashes), after a first line naming the core's version and ABI (another core's
+ * cache is ignored). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <limits.h>
@@ -16,6 +18,8 @@
 
 typedef struct pc_entry {
     char *path, *plugins;
+    char *snapshot; /* NULL: none */
+    char *verdicts; /* "NAME=HASH ..." or NULL */
     tn_pcache_key key;
 } pc_entry;
 
@@ -66,7 +70,8 @@ static pc_entry *find(const tn_pcache *c, const char *path) {
     return NULL;
 }
 
-static int add(tn_pcache *c, const char *path, const tn_pcache_key *k, const char *plugins) {
+static int add(tn_pcache *c, const char *path, const tn_pcache_key *k, const char *plugins, const char *snapshot,
+               const char *verdicts) {
     if (c->n == c->cap) {
         int cap = c->cap ? 2 * c->cap : 32;
         pc_entry *e = realloc(c->e, (size_t)cap * sizeof *e);
@@ -77,10 +82,14 @@ static int add(tn_pcache *c, const char *path, const tn_pcache_key *k, const cha
     pc_entry *e = &c->e[c->n];
     e->path = strdup(path);
     e->plugins = strdup(plugins);
+    e->snapshot = snapshot && *snapshot ? strdup(snapshot) : NULL;
+    e->verdicts = verdicts && *verdicts ? strdup(verdicts) : NULL;
     e->key = *k;
-    if (!e->path || !e->plugins) {
+    if (!e->path || !e->plugins || (snapshot && *snapshot && !e->snapshot) || (verdicts && *verdicts && !e->verdicts)) {
         free(e->path);
         free(e->plugins);
+        free(e->snapshot);
+        free(e->verdicts);
         return -1;
     }
     c->n++;
@@ -95,11 +104,16 @@ static void parse_line(tn_pcache *c, char *line) {
     *t1 = *t2 = 0;
     char *nl = strchr(t2 + 1, '\n');
     if (nl) *nl = 0;
+    char *t3 = strchr(t2 + 1, '\t'), *t4 = NULL;
+    if (t3) {
+        *t3 = 0;
+        if ((t4 = strchr(t3 + 1, '\t'))) *t4 = 0;
+    }
     tn_pcache_key k;
     if (sscanf(t1 + 1, "%llu %llu %llu %lld %lld %lld %lld", &k.dev, &k.ino, &k.size, &k.mtime_s, &k.mtime_ns,
                &k.ctime_s, &k.ctime_ns) != 7 || line[0] != '/' || !t2[1])
         return;
-    if (!find(c, line)) add(c, line, &k, t2 + 1);
+    if (!find(c, line)) add(c, line, &k, t2 + 1, t3 ? t3 + 1 : NULL, t4 ? t4 + 1 : NULL);
 }
 
 tn_pcache *tn_pcache_open(void) {
@@ -111,10 +125,12 @@ tn_pcache *tn_pcache_open(void) {
     }
     FILE *f = fopen(c->file, "r");
     if (!f) return c;
-    char head[256], want[256], line[PATH_MAX + 4096];
+    char head[256], want[256], *line = NULL;
+    size_t cap = 0;
     snprintf(want, sizeof want, PC_HEAD_FMT, tn_version(), TN_ABI_MAJOR, TN_ABI_MINOR);
     if (fgets(head, sizeof head, f) && strcmp(head, want) == 0)
-        while (fgets(line, sizeof line, f)) parse_line(c, line);
+        while (getline(&line, &cap, f) > 0) parse_line(c, line);
+    free(line);
     fclose(f);
     return c;
 }
@@ -125,18 +141,76 @@ const char *tn_pcache_lookup(const tn_pcache *c, const char *path, const tn_pcac
     return e && key_eq(&e->key, k) ? e->plugins : NULL;
 }
 
-void tn_pcache_put(tn_pcache *c, const char *path, const tn_pcache_key *k, const char *plugins) {
+const char *tn_pcache_snapshot(const tn_pcache *c, const char *path, const tn_pcache_key *k) {
+    if (!c) return NULL;
+    const pc_entry *e = find(c, path);
+    return e && key_eq(&e->key, k) ? e->snapshot : NULL;
+}
+
+void tn_pcache_put(tn_pcache *c, const char *path, const tn_pcache_key *k, const char *plugins,
+                   const char *snapshot) {
     if (!c || path[0] != '/' || strpbrk(path, "\t\n") || !*plugins || strpbrk(plugins, "\t\n")) return;
+    if (snapshot && strpbrk(snapshot, "\t\n")) snapshot = NULL;
     pc_entry *e = find(c, path);
     if (e) {
-        char *p = strdup(plugins);
-        if (!p) return;
+        char *p = strdup(plugins), *sn = snapshot ? strdup(snapshot) : NULL;
+        if (!p || (snapshot && !sn)) {
+            free(p);
+            free(sn);
+            return;
+        }
         free(e->plugins);
+        free(e->snapshot);
+        free(e->verdicts);
         e->plugins = p;
+        e->snapshot = sn;
+        e->verdicts = NULL;
         e->key = *k;
-    } else if (add(c, path, k, plugins)) {
+    } else if (add(c, path, k, plugins, snapshot, NULL)) {
         return;
     }
+    c->dirty = 1;
+}
+
+/* "NAME=HASH" into buf; -1 if it does not fit or the name has a space, '=', a tab or a newline. */
+static int verdict_word(char *buf, size_t size, const char *name, unsigned long long hash) {
+    if (!*name || strpbrk(name, " =\t\n")) return -1;
+    int n = snprintf(buf, size, "%s=%llx", name, hash);
+    return n > 0 && (size_t)n < size ? 0 : -1;
+}
+
+int tn_pcache_verdict(const tn_pcache *c, const char *path, const tn_pcache_key *k, const char *name,
+                      unsigned long long hash) {
+    if (!c) return 0;
+    const pc_entry *e = find(c, path);
+    char w[512];
+    if (!e || !key_eq(&e->key, k) || !e->verdicts || verdict_word(w, sizeof w, name, hash)) return 0;
+    size_t n = strlen(w);
+    for (const char *p = strstr(e->verdicts, w); p; p = strstr(p + 1, w))
+        if ((p == e->verdicts || p[-1] == ' ') && (p[n] == 0 || p[n] == ' ')) return 1;
+    return 0;
+}
+
+void tn_pcache_put_verdict(tn_pcache *c, const char *path, const tn_pcache_key *k, const char *name,
+                           unsigned long long hash) {
+    char w[512];
+    if (!c || tn_pcache_verdict(c, path, k, name, hash) || verdict_word(w, sizeof w, name, hash)) return;
+    pc_entry *e = find(c, path);
+    if (!e || !key_eq(&e->key, k)) return;
+    /* the last TN_PCACHE_MAX_VERDICTS - 1 words, then the new one */
+    const char *keep = e->verdicts ? e->verdicts : "";
+    int words = *keep ? 1 : 0;
+    for (const char *p = keep; *p; p++) words += *p == ' ';
+    while (words-- >= TN_PCACHE_MAX_VERDICTS) {
+        const char *sp = strchr(keep, ' ');
+        keep = sp ? sp + 1 : "";
+    }
+    size_t len = strlen(keep) + strlen(w) + 2;
+    char *v = malloc(len);
+    if (!v) return;
+    snprintf(v, len, "%s%s%s", keep, *keep ? " " : "", w);
+    free(e->verdicts);
+    e->verdicts = v;
     c->dirty = 1;
 }
 
@@ -166,18 +240,28 @@ static void write_cache(const tn_pcache *c) {
     for (int i = 0; i < c->n; i++) {
         const pc_entry *e = &c->e[i];
         if (access(e->path, F_OK) != 0) continue;
-        fprintf(f, "%s\t%llu %llu %llu %lld %lld %lld %lld\t%s\n", e->path, e->key.dev, e->key.ino, e->key.size,
+        fprintf(f, "%s\t%llu %llu %llu %lld %lld %lld %lld\t%s", e->path, e->key.dev, e->key.ino, e->key.size,
                 e->key.mtime_s, e->key.mtime_ns, e->key.ctime_s, e->key.ctime_ns, e->plugins);
+        if (e->snapshot) fprintf(f, "\t%s%s%s", e->snapshot, e->verdicts ? "\t" : "", e->verdicts ? e->verdicts : "");
+        fputc('\n', f);
     }
     if (fclose(f) != 0 || rename(tmp, c->file) != 0) unlink(tmp);
 }
 
+void tn_pcache_flush(tn_pcache *c) {
+    if (!c || !c->dirty) return;
+    write_cache(c);
+    c->dirty = 0;
+}
+
 void tn_pcache_close(tn_pcache *c) {
     if (!c) return;
-    if (c->dirty) write_cache(c);
+    tn_pcache_flush(c);
     for (int i = 0; i < c->n; i++) {
         free(c->e[i].path);
         free(c->e[i].plugins);
+        free(c->e[i].snapshot);
+        free(c->e[i].verdicts);
     }
     free(c->e);
     free(c);

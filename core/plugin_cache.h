@@ -4,7 +4,9 @@
  * TENTACLE_PLUGIN_CACHE names another file, or turns the cache off when empty or "off". An
  * entry is keyed by the file's path, device, inode, size, modification and change times, so a
  * file rebuilt, replaced or touched is loaded again. Only files that loaded and passed every
- * check are entered. Internal to libtentacle-host (registry.c). */
+ * check are entered, each with a snapshot of its descriptors (plugin_snapshot.h) and the
+ * verdicts of its plugins' init on the option states it accepted (tn_runtime_open). Internal to
+ * libtentacle-host (registry.c). */
 #ifndef TENTACLE_CORE_PLUGIN_CACHE_H
 #define TENTACLE_CORE_PLUGIN_CACHE_H
 
@@ -27,8 +29,29 @@ int tn_pcache_key_of(const char *path, tn_pcache_key *k);
  * the kind's number), or NULL if the cache has no entry for this version of the file. */
 const char *tn_pcache_lookup(const tn_pcache *c, const char *path, const tn_pcache_key *k);
 
-/* Enters (or replaces) the file's entry. Paths with a tab or a newline are not entered. */
-void tn_pcache_put(tn_pcache *c, const char *path, const tn_pcache_key *k, const char *plugins);
+/* The snapshot of the descriptors of the file at path with key k (one line of JSON, see
+ * plugin_snapshot.h), or NULL if the cache has none for this version of the file. */
+const char *tn_pcache_snapshot(const tn_pcache *c, const char *path, const tn_pcache_key *k);
+
+/* Enters (or replaces) the file's entry, with its snapshot (NULL for none) and no verdicts.
+ * Paths with a tab or a newline, and a plugin list or snapshot with one, are not entered. */
+void tn_pcache_put(tn_pcache *c, const char *path, const tn_pcache_key *k, const char *plugins,
+                   const char *snapshot);
+
+/* Whether the cache records that the init of the plugin name of the file at path (key k)
+ * accepted an option state of this hash. */
+int tn_pcache_verdict(const tn_pcache *c, const char *path, const tn_pcache_key *k, const char *name,
+                      unsigned long long hash);
+
+/* Records that verdict for the file's entry (which must exist for this version of the file);
+ * an entry keeps its last TN_PCACHE_MAX_VERDICTS. */
+#define TN_PCACHE_MAX_VERDICTS 32
+void tn_pcache_put_verdict(tn_pcache *c, const char *path, const tn_pcache_key *k, const char *name,
+                           unsigned long long hash);
+
+/* Writes the cache now if an entry or verdict was put since it was read or last written (as
+ * tn_pcache_close does). NULL is allowed. */
+void tn_pcache_flush(tn_pcache *c);
 
 /* Writes the cache if an entry was put (to a temporary file renamed into place, dropping the
  * entries of files that no longer exist; a failure to write is ignored), and frees it. NULL

@@ -2,7 +2,8 @@
  * of the search path that the plugin cache (plugin_cache.c) knows, unchanged, is listed by its
  * plugins' kinds and names without being loaded; it is loaded, with every check, when one of
  * its plugins is looked up (tn_registry_find) or when the whole registry is read
- * (tn_registry_count, tn_registry_at). */
+ * (tn_registry_count, tn_registry_at). tn_registry_peek reads such a plugin's descriptor from
+ * the cache's snapshot (plugin_snapshot.c) instead, loading nothing. */
 #define _GNU_SOURCE
 #include <dirent.h>
 #include <dlfcn.h>
@@ -16,13 +17,18 @@
 #include <tentacle/host/registry.h>
 
 #include "plugin_cache.h"
+#include "plugin_snapshot.h"
 
 typedef struct reg_entry {
     const tn_plugin_desc *desc; /* NULL: listed from the cache, not loaded yet */
+    const tn_plugin_desc *snap; /* listed: its snapshot once read (tn_registry_peek), else NULL */
+    int snap_init;              /* whether the snapshot's plugin has an init */
     int kind;
     char *name;
     char *file;
     char *dir;  /* the folder it was found in, for "first match wins" */
+    tn_pcache_key key;          /* the file's, when keyed */
+    int keyed;
 } reg_entry;
 
 typedef struct reg_refusal {
@@ -40,7 +46,9 @@ struct tn_registry {
     void **handles;
     int nh, caph;
     int nlazy;          /* entries listed from the cache, not loaded yet */
-    tn_pcache *cache;   /* while the search path is scanned */
+    tn_pcache *cache;   /* from the scan of the search path until the registry is freed */
+    tn_snapshot **snaps; /* every snapshot read, freed with the registry */
+    int nsnaps, capsnaps;
     tn_context *log;    /* the scan's logger, for files loaded later (a clone) */
 };
 
@@ -62,6 +70,8 @@ void tn_registry_free(tn_registry *reg) {
     free(reg->r);
     for (int i = 0; i < reg->nh; i++) dlclose(reg->handles[i]);
     free(reg->handles);
+    for (int i = 0; i < reg->nsnaps; i++) tn_snapshot_free(reg->snaps[i]);
+    free(reg->snaps);
     tn_pcache_close(reg->cache);
     tn_context_free(reg->log);
     free(reg);
@@ -85,7 +95,7 @@ const tn_plugin_desc *tn_registry_at(const tn_registry *reg, int i, const char *
 
 const char *tn_registry_file(const tn_registry *reg, const tn_plugin_desc *desc) {
     for (int i = 0; desc && i < reg->n; i++)
-        if (reg->e[i].desc == desc) return reg->e[i].file;
+        if (reg->e[i].desc == desc || reg->e[i].snap == desc) return reg->e[i].file;
     return NULL;
 }
 
@@ -223,6 +233,7 @@ static int push_entry(tn_registry *reg, const tn_plugin_desc *d, int kind, const
         reg->cap = cap;
     }
     reg_entry *e = &reg->e[reg->n];
+    memset(e, 0, sizeof *e);
     e->desc = d;
     e->kind = kind;
     e->name = strdup(name);
@@ -326,7 +337,8 @@ int tn_registry_load(tn_registry *reg, tn_context *ctx, const char *path) {
 /* Loads a file whose plugins were listed from the cache, in their place in the registry: a
  * refusal is remembered and logged as the scan would have. */
 static void load_listed(tn_registry *reg, const char *file) {
-    int at = -1;
+    int at = -1, keyed = 0;
+    tn_pcache_key key;
     char *path = strdup(file), *dir = NULL; /* file is an entry's, freed below */
     for (int i = 0; path && i < reg->n; i++) {
         reg_entry *e = &reg->e[i];
@@ -334,6 +346,8 @@ static void load_listed(tn_registry *reg, const char *file) {
         if (at < 0) {
             at = i;
             dir = strdup(e->dir);
+            key = e->key;
+            keyed = e->keyed;
         }
         drop_entry(reg, i--);
         reg->nlazy--;
@@ -345,6 +359,10 @@ static void load_listed(tn_registry *reg, const char *file) {
         if (rc < 0) tn_log(ctx, TN_LOG_WARN, "%s", tn_errmsg(ctx));
         /* the new entries back where the listed ones were */
         int added = reg->n - before;
+        for (int i = before; i < reg->n; i++) {
+            reg->e[i].key = key;
+            reg->e[i].keyed = keyed;
+        }
         if (added > 0 && at < before) {
             reg_entry tmp[64];
             if (added <= 64) {
@@ -368,7 +386,8 @@ static void load_all_listed(tn_registry *reg) {
  * because a plugin of it was found in an earlier folder (first match wins), -1 when the file
  * must be loaded (no entry for this version of it, or a name that an earlier file of the same
  * folder holds, which loading refuses). */
-static int list_cached(tn_registry *reg, const char *path, const char *dir, const char *plugins) {
+static int list_cached(tn_registry *reg, const char *path, const char *dir, const char *plugins,
+                       const tn_pcache_key *key) {
     char buf[4096];
     if (snprintf(buf, sizeof buf, "%s", plugins) >= (int)sizeof buf) return -1;
     int kinds[64], n = 0;
@@ -388,25 +407,95 @@ static int list_cached(tn_registry *reg, const char *path, const char *dir, cons
         if (dup) return strcmp(dup->dir, dir) != 0 ? 0 : -1;
     }
     int first = reg->n;
-    for (int i = 0; i < n; i++)
+    for (int i = 0; i < n; i++) {
         if (push_entry(reg, NULL, kinds[i], names[i], path, dir)) {
             while (reg->n > first) drop_entry(reg, reg->n - 1);
             return -1;
         }
+        reg->e[reg->n - 1].key = *key;
+        reg->e[reg->n - 1].keyed = 1;
+    }
     reg->nlazy += n;
     return 1;
 }
 
-/* Enters the plugins just loaded from path (entries first.. of the registry) in the cache. */
+/* Enters the plugins just loaded from path (entries first.. of the registry) in the cache, with
+ * the snapshot of their descriptors. */
 static void cache_loaded(tn_registry *reg, const char *path, const tn_pcache_key *key, int first) {
     char buf[4096];
     size_t len = 0;
+    const tn_plugin_desc *descs[64];
+    if (reg->n - first > 64) return;
     for (int i = first; i < reg->n; i++) {
         int k = snprintf(buf + len, sizeof buf - len, "%s%d:%s", len ? " " : "", reg->e[i].kind, reg->e[i].name);
         if (k < 0 || (size_t)k >= sizeof buf - len || strpbrk(reg->e[i].name, " :")) return;
         len += (size_t)k;
+        descs[i - first] = reg->e[i].desc;
+        reg->e[i].key = *key;
+        reg->e[i].keyed = 1;
     }
-    if (len) tn_pcache_put(reg->cache, path, key, buf);
+    if (!len) return;
+    char *snap = tn_snapshot_write(descs, reg->n - first);
+    tn_pcache_put(reg->cache, path, key, buf, snap);
+    free(snap);
+}
+
+/* Reads the snapshot of a listed entry's file into every listed entry of that file; 0 if this
+ * entry has one then. */
+static int read_snapshot(tn_registry *reg, reg_entry *e) {
+    if (e->snap) return 0;
+    const char *text = e->keyed ? tn_pcache_snapshot(reg->cache, e->file, &e->key) : NULL;
+    tn_snapshot *s = text ? tn_snapshot_read(text) : NULL;
+    if (!s) return -1;
+    if (reg->nsnaps == reg->capsnaps) {
+        int cap = reg->capsnaps ? 2 * reg->capsnaps : 8;
+        tn_snapshot **ss = realloc(reg->snaps, (size_t)cap * sizeof *ss);
+        if (!ss) {
+            tn_snapshot_free(s);
+            return -1;
+        }
+        reg->snaps = ss;
+        reg->capsnaps = cap;
+    }
+    reg->snaps[reg->nsnaps++] = s;
+    for (int j = 0; j < tn_snapshot_count(s); j++) {
+        const tn_plugin_desc *d = tn_snapshot_at(s, j);
+        for (int i = 0; i < reg->n; i++) {
+            reg_entry *o = &reg->e[i];
+            if (!o->desc && !o->snap && o->kind == (int)d->kind && strcmp(o->name, d->name) == 0 &&
+                strcmp(o->file, e->file) == 0) {
+                o->snap = d;
+                o->snap_init = tn_snapshot_has_init(s, j);
+            }
+        }
+    }
+    return e->snap ? 0 : -1;
+}
+
+const tn_plugin_desc *tn_registry_peek(const tn_registry *reg, int kind, const char *name) {
+    reg_entry *e = (reg_entry *)find_entry(reg, kind, name);
+    if (!e) return NULL;
+    if (e->desc) return e->desc;
+    if (read_snapshot((tn_registry *)reg, e) == 0) return e->snap;
+    return tn_registry_find(reg, kind, name);
+}
+
+int tn_registry_is_snapshot(const tn_registry *reg, const tn_plugin_desc *desc) {
+    for (int i = 0; desc && i < reg->n; i++)
+        if (reg->e[i].snap == desc) return !reg->e[i].desc;
+    return 0;
+}
+
+int tn_registry_init_known_ok(const tn_registry *reg, int kind, const char *name, uint64_t state_hash) {
+    const reg_entry *e = find_entry(reg, kind, name);
+    if (!e) return 0;
+    if (e->desc ? !e->desc->init : e->snap && !e->snap_init) return 1;
+    return e->keyed && tn_pcache_verdict(reg->cache, e->file, &e->key, e->name, (unsigned long long)state_hash);
+}
+
+void tn_registry_note_init_ok(const tn_registry *reg, int kind, const char *name, uint64_t state_hash) {
+    const reg_entry *e = find_entry(reg, kind, name);
+    if (e && e->keyed) tn_pcache_put_verdict(reg->cache, e->file, &e->key, e->name, (unsigned long long)state_hash);
 }
 
 static int cmp_str(const void *a, const void *b) {
@@ -441,7 +530,7 @@ int tn_registry_scan(tn_registry *reg, tn_context *ctx, const char *dir) {
         tn_pcache_key key;
         int keyed = reg->cache && path[0] == '/' && tn_pcache_key_of(path, &key) == 0;
         const char *listed = keyed ? tn_pcache_lookup(reg->cache, path, &key) : NULL;
-        int lc = listed ? list_cached(reg, path, dir, listed) : -1;
+        int lc = listed ? list_cached(reg, path, dir, listed, &key) : -1;
         if (lc >= 0) {
             loaded += reg->n - before;
             continue;
@@ -472,8 +561,7 @@ int tn_registry_load_search_path(tn_registry *reg, tn_context *ctx, const char *
     tn_pcache_close(reg->cache);
     reg->cache = tn_pcache_open();
     int rc = scan_search_path(reg, ctx, extra, nextra);
-    tn_pcache_close(reg->cache);
-    reg->cache = NULL;
+    tn_pcache_flush(reg->cache); /* what the scan entered; verdicts are written when it is freed */
     return rc;
 }
 

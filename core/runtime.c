@@ -15,6 +15,7 @@
 typedef struct kind_sel {
     const tn_plugin_desc *desc;
     const tn_config_entry *plugin_entry;  /* the "plugin = NAME" line, or NULL for the default */
+    int snap;                             /* desc is the plugin cache's snapshot (peek_kinds) */
 } kind_sel;
 
 struct tn_runtime {
@@ -30,6 +31,7 @@ struct tn_runtime {
     tn_space space;
     kind_sel kinds[TN_KIND_LAST + 1];
     int sigma_set;
+    unsigned peek_kinds;
 };
 
 static const char *const kind_default[TN_KIND_LAST + 1] = {
@@ -44,7 +46,27 @@ const tn_active_opts *tn_runtime_active(const tn_runtime *rt) { return &rt->acti
 const tn_objectives *tn_runtime_objectives(const tn_runtime *rt) { return &rt->obj; }
 const tn_constraints *tn_runtime_constraints(const tn_runtime *rt) { return &rt->con; }
 const char *tn_runtime_plot_colour(const tn_runtime *rt) { return rt->plot.colour; }
-const tn_plugin_desc *tn_runtime_plugin(const tn_runtime *rt, int kind) { return rt->kinds[kind].desc; }
+/* Two descriptors of the same plugin (a snapshot and its loaded descriptor compare equal). */
+static int same_plugin(const tn_plugin_desc *a, const tn_plugin_desc *b) {
+    return a == b || (a && b && a->kind == b->kind && strcmp(a->name, b->name) == 0);
+}
+
+/* The kind's selected plugin loaded: its file loaded first when it was chosen from a snapshot.
+ * The registry is logically const for its readers (registry.c), and so is the runtime: this
+ * changes what is loaded, not what is selected. */
+static const tn_plugin_desc *loaded_plugin(const tn_runtime *rt, int kind) {
+    kind_sel *ks = (kind_sel *)&rt->kinds[kind];
+    if (ks->snap) {
+        const tn_plugin_desc *d = tn_registry_find(rt->reg, kind, ks->desc->name);
+        if (d) {
+            ks->desc = d;
+            ks->snap = 0;
+        }
+    }
+    return ks->desc;
+}
+
+const tn_plugin_desc *tn_runtime_plugin(const tn_runtime *rt, int kind) { return loaded_plugin(rt, kind); }
 
 void tn_runtime_free(tn_runtime *rt) {
     if (!rt) return;
@@ -119,7 +141,7 @@ static int check_plugin_section(const tn_runtime *rt, tn_context *ctx, const tn_
                  e->section);
         return entry_error(ctx, e, TN_ERR_INVALID);
     }
-    if (!tn_registry_find(rt->reg, kind, name)) {
+    if (!tn_registry_peek(rt->reg, kind, name)) {
         char known[1024];
         tn_error(ctx, TN_ERR_INVALID, "unknown section [%s]: no %s plugin '%s' is loaded (known: %s)", e->section,
                  tn_kind_name(kind), name, kind_plugins(rt->reg, kind, known, sizeof known));
@@ -179,7 +201,7 @@ static int check_plugin_sections(const tn_runtime *rt, tn_context *ctx) {
         const char *name;
         int kind = plugin_section(e->section, &name);
         if (!kind || !name) continue;
-        const tn_plugin_desc *d = tn_registry_find(rt->reg, kind, name);
+        const tn_plugin_desc *d = tn_registry_peek(rt->reg, kind, name);
         if (strcmp(e->key, "plugin") == 0) {
             tn_error(ctx, TN_ERR_INVALID, "the plugin is selected in [%s], not in its own section", tn_kind_name(kind));
             return entry_error(ctx, e, TN_ERR_INVALID);
@@ -190,7 +212,7 @@ static int check_plugin_sections(const tn_runtime *rt, tn_context *ctx) {
         rc = apply_entry(ctx, d->options, in->state, e, d->name);
         tn_instance_free(in);
         if (rc) return rc;
-        if (d != rt->kinds[kind].desc || strcmp(e->file, "--set") == 0) continue;
+        if (!same_plugin(d, rt->kinds[kind].desc) || strcmp(e->file, "--set") == 0) continue;
         const tn_config_entry *s = tn_config_find(rt->cfg, tn_kind_name(kind), e->key);
         if (s && strcmp(s->file, "--set") != 0) {
             char w[600];
@@ -207,7 +229,8 @@ static int choose_plugins(tn_runtime *rt, tn_context *ctx) {
         const char *kname = tn_kind_name(k);
         const tn_config_entry *e = tn_config_find(rt->cfg, kname, "plugin");
         const char *name = e ? e->value : kind_default[k];
-        const tn_plugin_desc *d = tn_registry_find(rt->reg, k, name);
+        int peek = (rt->peek_kinds >> k) & 1u;
+        const tn_plugin_desc *d = peek ? tn_registry_peek(rt->reg, k, name) : tn_registry_find(rt->reg, k, name);
         if (!d) {
             char known[1024];
             kind_plugins(rt->reg, k, known, sizeof known);
@@ -226,6 +249,7 @@ static int choose_plugins(tn_runtime *rt, tn_context *ctx) {
         }
         rt->kinds[k].desc = d;
         rt->kinds[k].plugin_entry = e;
+        rt->kinds[k].snap = peek && tn_registry_is_snapshot(rt->reg, d);
     }
     return 0;
 }
@@ -457,23 +481,53 @@ static int make_instance(const tn_runtime *rt, tn_context *ctx, int kind, const 
 }
 
 int tn_runtime_instance(const tn_runtime *rt, tn_context *ctx, int kind, tn_instance **out) {
-    return make_instance(rt, ctx, kind, rt->kinds[kind].desc, 1, NULL, out);
+    const tn_plugin_desc *d = loaded_plugin(rt, kind);
+    if (rt->kinds[kind].snap) {
+        const char *why = tn_registry_refusal(rt->reg, kind, d->name);
+        *out = NULL;
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' is unavailable: %s", tn_kind_name(kind), d->name,
+                        why ? why : "its file could not be loaded again");
+    }
+    return make_instance(rt, ctx, kind, d, 1, NULL, out);
+}
+
+/* The check of tn_runtime_open for a kind of peek_kinds: the selected plugin's configured state,
+ * and its init's verdict on it from the plugin cache; without one, the plugin is loaded and
+ * initialised, and an accepting verdict recorded. */
+static int check_peeked(const tn_runtime *rt, tn_context *ctx, int kind) {
+    const tn_plugin_desc *d = rt->kinds[kind].desc;
+    tn_instance *in = NULL;
+    int rc = configured_state(rt, ctx, kind, d, 1, NULL, &in);
+    if (rc) return rc;
+    uint64_t h = tn_hash_bytes(TN_HASH_INIT, in->state, d->state_size);
+    tn_instance_free(in);
+    if (tn_registry_init_known_ok(rt->reg, kind, d->name, h)) return 0;
+    in = NULL;
+    rc = tn_runtime_instance(rt, ctx, kind, &in);
+    tn_instance_free(in);
+    if (!rc) tn_registry_note_init_ok(rt->reg, kind, d->name, h);
+    return rc;
 }
 
 int tn_runtime_instance_named(const tn_runtime *rt, tn_context *ctx, int kind, const char *name,
                               const char *const *kv, tn_instance **out) {
     const tn_plugin_desc *d = tn_registry_find(rt->reg, kind, name);
     if (!d) return tn_error(ctx, TN_ERR_PLUGIN, "no %s plugin named '%s' is loaded", tn_kind_name(kind), name);
-    return make_instance(rt, ctx, kind, d, d == rt->kinds[kind].desc, kv, out);
+    return make_instance(rt, ctx, kind, d, same_plugin(d, rt->kinds[kind].desc), kv, out);
 }
 
 int tn_runtime_open(tn_context *ctx, const tn_runtime_args *args, tn_runtime **out) {
+    return tn_runtime_open_lazy(ctx, args, 0, out);
+}
+
+int tn_runtime_open_lazy(tn_context *ctx, const tn_runtime_args *args, unsigned peek_kinds, tn_runtime **out) {
     *out = NULL;
     tn_runtime *rt = calloc(1, sizeof *rt);
     if (!rt) return tn_error(ctx, TN_ERR_NOMEM, "out of memory");
     rt->reg = tn_registry_new();
     rt->cfg = tn_config_new();
     int rc = (!rt->reg || !rt->cfg) ? tn_error(ctx, TN_ERR_NOMEM, "out of memory") : 0;
+    rt->peek_kinds = peek_kinds;
     if (!rc) rc = tn_registry_load_search_path(rt->reg, ctx, args->plugin_paths, args->npaths);
     if (!rc && args->config_file) rc = tn_config_read_file(rt->cfg, ctx, args->config_file);
     for (int i = 0; !rc && i < args->nsets; i++) rc = tn_config_set(rt->cfg, ctx, args->sets[i], i + 1);
@@ -490,6 +544,10 @@ int tn_runtime_open(tn_context *ctx, const tn_runtime_args *args, tn_runtime **o
     /* Every kind's options are checked now, so that a study fails before it starts. */
     for (int k = TN_KIND_FIRST; !rc && k <= TN_KIND_LAST; k++) {
         tn_instance *in = NULL;
+        if ((rt->peek_kinds >> k) & 1u && !(k == TN_KIND_OPTIMIZER && rt->con.n)) {
+            rc = check_peeked(rt, ctx, k);
+            continue;
+        }
         rc = tn_runtime_instance(rt, ctx, k, &in);
         if (!rc && k == TN_KIND_OPTIMIZER) rc = check_constrained_optimizer(rt, ctx, in);
         tn_instance_free(in);
@@ -518,7 +576,7 @@ static void write_plugin(const tn_runtime *rt, FILE *out, int kind, const tn_plu
     fprintf(out, "\n[%s.%s]\n", tn_kind_name(kind), d->name);
     tn_context *c = tn_context_new(0);
     tn_instance *in = NULL;
-    if (c && configured_state(rt, c, kind, d, d == rt->kinds[kind].desc, NULL, &in) == 0)
+    if (c && configured_state(rt, c, kind, d, same_plugin(d, rt->kinds[kind].desc), NULL, &in) == 0)
         write_table(out, d->options, in->state);
     tn_instance_free(in);
     tn_context_free(c);
@@ -552,7 +610,7 @@ static int write_ini(const tn_runtime *rt, FILE *out, int all) {
         write_plugin(rt, out, k, sel);
         for (int i = 0; all && i < tn_registry_count(rt->reg); i++) {
             const tn_plugin_desc *d = tn_registry_at(rt->reg, i, NULL);
-            if ((int)d->kind == k && d != sel) write_plugin(rt, out, k, d);
+            if ((int)d->kind == k && !same_plugin(d, sel)) write_plugin(rt, out, k, d);
         }
     }
     return ferror(out) ? TN_ERR_IO : 0;
@@ -568,7 +626,7 @@ uint64_t tn_runtime_sim_hash(const tn_runtime *rt) {
     static const int kinds[] = { TN_KIND_MODEL, TN_KIND_WAVEFORM, TN_KIND_INTEGRATOR };
     char buf[4096];
     for (int j = 0; j < 3; j++) {
-        const tn_plugin_desc *d = rt->kinds[kinds[j]].desc;
+        const tn_plugin_desc *d = loaded_plugin(rt, kinds[j]);
         h = tn_hash_bytes(h, d->name, strlen(d->name) + 1);
         tn_context *c = tn_context_new(0);
         tn_instance *in = NULL;

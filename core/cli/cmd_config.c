@@ -14,6 +14,8 @@ int tn_cmd_config(int argc, char **argv) {
         fprintf(stderr, "tentacle: config: unexpected argument '%s'\n", cli.rest[0]);
         return 2;
     }
+    /* config runs no plugin: with a warm plugin cache it loads none (tn_runtime_open_lazy) */
+    for (int k = TN_KIND_FIRST; k <= TN_KIND_LAST; k++) cli.peek_kinds |= 1u << k;
     if ((rc = tn_cli_open(&cli))) return rc;
     rc = (tn_cli_flag(&cli, "--all") ? tn_runtime_write_ini_all(cli.rt, stdout) : tn_runtime_write_ini(cli.rt, stdout)) ? 1 : 0;
     tn_cli_close(&cli);

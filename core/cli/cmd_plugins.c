@@ -190,9 +190,10 @@ int tn_cmd_plugins(int argc, char **argv) {
     } else {
         for (int j = 0; j < cli.nrest; j++) {
             int found = 0;
-            /* by kind and name: only the files holding NAME are loaded */
+            /* by kind and name: only the files holding NAME are loaded, and none of those that
+             * the plugin cache holds a snapshot of */
             for (int k = TN_KIND_FIRST; k <= TN_KIND_LAST; k++) {
-                const tn_plugin_desc *d = tn_registry_find(reg, k, cli.rest[j]);
+                const tn_plugin_desc *d = tn_registry_peek(reg, k, cli.rest[j]);
                 if (d) {
                     print_one(d, tn_registry_file(reg, d));
                     found = 1;

@@ -222,6 +222,9 @@ int tn_cmd_simulate(int argc, char **argv) {
                                          "--fps=", "--size=", "--span=", NULL };
     int rc = tn_cli_parse(&cli, argc, argv, usage, extra);
     if (rc) return rc;
+    /* simulate runs the model, waveform and integrator only: the others are checked, from the
+     * plugin cache when it is warm, not loaded */
+    cli.peek_kinds = 1u << TN_KIND_SAMPLER | 1u << TN_KIND_SURROGATE | 1u << TN_KIND_OPTIMIZER;
     if ((rc = tn_cli_open(&cli)) != 0) return rc;
     const tn_space *sp = tn_runtime_space(cli.rt);
     double x[TN_MAX_DIM];

@@ -127,7 +127,7 @@ int tn_cli_open(tn_cli *cli) {
         return 1;
     }
     tn_runtime_args a = { cli->config_file, cli->sets, cli->nsets, cli->paths, cli->npaths };
-    int rc = tn_runtime_open(cli->ctx, &a, &cli->rt);
+    int rc = tn_runtime_open_lazy(cli->ctx, &a, cli->peek_kinds, &cli->rt);
     if (rc) return tn_cli_fail(cli, rc);
     tn_context_set_seed(cli->ctx, (uint64_t)tn_runtime_study(cli->rt)->seed);
     return 0;

@@ -22,6 +22,7 @@ typedef struct tn_cli {
     const char *flag_name[32];  /* extra flags seen, and their values ("" for a switch) */
     const char *flag_value[32];
     int nflags;
+    unsigned peek_kinds;  /* set before tn_cli_open: the kinds the command only checks (tn_runtime_open_lazy) */
     tn_context *ctx;
     tn_runtime *rt;
 } tn_cli;

@@ -1,11 +1,15 @@
 #!/bin/sh
 # Start-up (issue 17): each command loads only what it needs, and the plugin cache never changes
 # what a command shows.
-# - `config` initialises the six selected plugins' files and no other plugin file; `--version`,
-#   `config`, `simulate` and `plugins NAME` load neither libmpi nor PLplot; `plugins tentacle`
-#   loads only tentacle.so of the plugins (LD_DEBUG=files: "calling init: FILE");
-# - the listing, `plugins NAME`, `config --all` and `plugins --markdown` are byte for byte the
-#   same with the cache off, with a cold cache and with a warm one;
+# - with a warm cache, `config` and `plugins NAME` load no plugin file (the descriptors' snapshots
+#   and the inits' verdicts come from the cache), and `simulate` only the model's, waveform's and
+#   integrator's; with a cold one `config` loads the six selected plugins' files and no other;
+#   a cache without snapshots (an older one) loads the file of `plugins NAME`, as before;
+#   `--version`, `config`, `simulate` and `plugins NAME` load neither libmpi, PLplot, giflib,
+#   OpenBLAS nor libgsl (LD_DEBUG=files: "calling init: FILE");
+# - the listing, `plugins NAME`, `config`, `config --all`, `plugins --markdown` and configurations
+#   refused by a plugin's init or by its option table are byte for byte the same (with the exit
+#   status) with the cache off, with a cold cache and with a warm one;
 # - a cached plugin file replaced by another plugin shows the new descriptor (the old name is
 #   gone), touched is loaded again once, replaced by a broken file is refused (exit 2, the
 #   loader's reason), and a garbage cache file is ignored.
@@ -20,7 +24,10 @@ export TENTACLE_PLUGIN_CACHE="$TMP/cache.tsv"
 inits() { LD_DEBUG=files "$@" 2>&1 >/dev/null | sed -n 's/.*calling init: //p'; }
 
 # 1. The same outputs with the cache off, cold and warm.
-for args in "plugins" "plugins tentacle" "plugins cvode-bdf" "plugins sawtooth" "config --all" "plugins --markdown"; do
+for args in "plugins" "plugins tentacle" "plugins cvode-bdf" "plugins sawtooth" "plugins mlp" "config" "config --all" \
+            "plugins --markdown" "config --set optimizer.population=6" "config --set surrogate.mlp.hidden=0" \
+            "config --set sampler.plugin=lhs --set optimizer.nsga2.population=6" \
+            "simulate l=0.4 c=0.4 f=0.5 A=60 --set optimizer.population=6"; do
     ref=$(TENTACLE_PLUGIN_CACHE=off $BIN $args 2>&1; echo "rc=$?")
     rm -f "$TMP/cache.tsv"
     cold=$($BIN $args 2>&1; echo "rc=$?")
@@ -32,26 +39,51 @@ done
 [ -s "$TMP/cache.tsv" ] || fail "no cache written to $TMP/cache.tsv"
 grep -q "/waveforms.so	" "$TMP/cache.tsv" || fail "the cache has no entry for waveforms.so"
 
-# 2. What each command loads, the cache warm.
-$BIN plugins >/dev/null 2>&1
+# 2. What each command loads: cold, then warm.
+rm -f "$TMP/cache.tsv"
 loaded=$(inits $BIN config)
 for so in tentacle.so waveforms.so sundials.so samplers.so mlp.so nsga2.so; do
-    echo "$loaded" | grep -q "/plugins/$so\$" || fail "config did not load $so: $loaded"
+    echo "$loaded" | grep -q "/plugins/$so\$" || fail "config (cold cache) did not load $so: $loaded"
 done
+echo "ok: config with a cold cache loads the six selected plugins' files"
+loaded=$(inits $BIN config)
 for so in gp.so nlopt.so gsl.so testproblems.so; do
     echo "$loaded" | grep -q "/plugins/$so\$" && fail "config loaded $so, which it does not need"
 done
-echo "ok: config loads the six selected plugins' files only"
-for args in "--version" "config" "plugins tentacle" "simulate l=0.4 c=0.4 f=0.5 A=60 --set integrator.max_steps=1"; do
-    libs=$(inits $BIN $args)
-    echo "$libs" | grep -q "libmpi" && fail "'$args' loads libmpi"
-    echo "$libs" | grep -q "libplplot" && fail "'$args' loads PLplot"
-    echo "$libs" | grep -q "libgif" && fail "'$args' loads giflib"
+n=$(echo "$loaded" | grep -c "/plugins/")
+[ "$n" = 0 ] || fail "config with a warm cache loaded $n plugin files, expected none: $loaded"
+echo "ok: config with a warm cache loads no plugin file"
+# a new option value: the init runs once (the file loaded), then its verdict is cached
+inits $BIN config --set optimizer.population=8 | grep -q "/plugins/nsga2.so\$" || fail "config did not run nsga2's init on a new population"
+n=$(inits $BIN config --set optimizer.population=8 | grep -c "/plugins/")
+[ "$n" = 0 ] || fail "config --set optimizer.population=8 loaded $n plugin files the second time, expected none"
+echo "ok: a new option state loads the plugin once, to run its init, and then no more"
+loaded=$(inits $BIN simulate l=0.4 c=0.4 f=0.5 A=60 --set integrator.max_steps=1)
+for so in tentacle.so waveforms.so sundials.so; do
+    echo "$loaded" | grep -q "/plugins/$so\$" || fail "simulate did not load $so: $loaded"
 done
-echo "ok: --version, config, plugins NAME and simulate load neither libmpi, PLplot nor giflib"
-n=$(inits $BIN plugins tentacle | grep -c "/plugins/")
-[ "$n" = 1 ] || fail "plugins tentacle loaded $n plugin files, expected 1 (tentacle.so)"
-echo "ok: plugins tentacle loads tentacle.so alone"
+n=$(echo "$loaded" | grep -c "/plugins/")
+[ "$n" = 3 ] || fail "simulate loaded $n plugin files, expected 3 (the model's, waveform's and integrator's): $loaded"
+echo "ok: simulate loads the model's, waveform's and integrator's files only"
+for args in "--version" "config" "plugins tentacle" "plugins mlp" "simulate l=0.4 c=0.4 f=0.5 A=60 --set integrator.max_steps=1"; do
+    libs=$(inits $BIN $args)
+    for lib in libmpi libplplot libgif libopenblas libgsl; do
+        echo "$libs" | grep -q "$lib" && fail "'$args' loads $lib"
+    done
+done
+echo "ok: --version, config, plugins NAME and simulate load neither libmpi, PLplot, giflib, OpenBLAS nor libgsl"
+for name in tentacle mlp; do
+    n=$(inits $BIN plugins $name | grep -c "/plugins/")
+    [ "$n" = 0 ] || fail "plugins $name loaded $n plugin files with a warm cache, expected none"
+done
+echo "ok: plugins NAME loads no plugin file with a warm cache"
+# a cache without the snapshots (as an older core wrote it): the plugin's file is loaded
+ref=$($BIN plugins tentacle 2>&1)
+{ head -1 "$TMP/cache.tsv"; tail -n +2 "$TMP/cache.tsv" | cut -f1-3; } >"$TMP/cache.old"
+mv "$TMP/cache.old" "$TMP/cache.tsv"
+[ "$(inits $BIN plugins tentacle | grep -c "/plugins/")" = 1 ] || fail "plugins tentacle without snapshots did not load tentacle.so alone"
+[ "$($BIN plugins tentacle 2>&1)" = "$ref" ] || fail "plugins tentacle without snapshots shows another output"
+echo "ok: without snapshots, plugins tentacle loads tentacle.so alone and shows the same"
 
 # 3. A cached file replaced, touched, broken.
 D="$TMP/plugins"
@@ -59,7 +91,7 @@ mkdir -p "$D"
 cp "$FIX/fx_good.so" "$D/x.so"
 $BIN plugins fx-good --plugin-path "$D" >"$TMP/out" 2>&1 || fail "plugins fx-good: $(cat "$TMP/out")"
 grep -q "^waveform fx-good 0.0.1" "$TMP/out" || fail "plugins fx-good: $(cat "$TMP/out")"
-grep -q "^$D/x.so	.*	2:fx-good\$" "$TMP/cache.tsv" || fail "x.so not cached as fx-good: $(grep x.so "$TMP/cache.tsv")"
+grep -q "^$D/x.so	[^	]*	2:fx-good	" "$TMP/cache.tsv" || fail "x.so not cached as fx-good: $(grep x.so "$TMP/cache.tsv")"
 # listed, not loaded, by a command that does not need it; loaded again once touched
 inits $BIN config --plugin-path "$D" | grep -q "$D/x.so" && fail "config loaded the cached x.so"
 sleep 0.01

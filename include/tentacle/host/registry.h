@@ -55,8 +55,33 @@ TN_API const tn_plugin_desc *tn_registry_at(const tn_registry *reg, int i, const
 /** The plugin of a kind with this name, or NULL. */
 TN_API const tn_plugin_desc *tn_registry_find(const tn_registry *reg, int kind, const char *name);
 
-/** The file a loaded descriptor came from, or NULL (a descriptor the registry does not hold, or
- * one added with tn_registry_add: its origin). Loads nothing. */
+/** The plugin of a kind with this name without loading its file when the plugin cache holds a
+ * snapshot of its descriptor: the loaded descriptor if its file is loaded, else the snapshot's
+ * (data only: init, fini and every op NULL, ops NULL but for a model, whose ops table holds
+ * only its outputs), else as tn_registry_find (which loads the file). NULL if there is no such
+ * plugin. For what the core reads of a plugin without running it: its name, version, summary,
+ * options, state size, design variables and outputs. A snapshot stays valid (and stays a
+ * snapshot, even once the file is loaded) until the registry is freed. */
+TN_API const tn_plugin_desc *tn_registry_peek(const tn_registry *reg, int kind, const char *name);
+
+/** Whether desc, from tn_registry_peek, is a snapshot rather than a loaded descriptor. */
+TN_API int tn_registry_is_snapshot(const tn_registry *reg, const tn_plugin_desc *desc);
+
+/** Whether the plugin's init is known to accept an option state whose tn_hash_bytes is
+ * state_hash without running it: 1 if the plugin has no init, or if the plugin cache records
+ * (tn_registry_note_init_ok) that the init of this version of its file returned 0 on such a
+ * state; else 0. */
+TN_API int tn_registry_init_known_ok(const tn_registry *reg, int kind, const char *name,
+                                     uint64_t state_hash);
+
+/** Records in the plugin cache (written when the registry is freed) that the plugin's init
+ * returned 0 on an option state whose hash is state_hash. Nothing without a cache. */
+TN_API void tn_registry_note_init_ok(const tn_registry *reg, int kind, const char *name,
+                                     uint64_t state_hash);
+
+/** The file a loaded descriptor (or a snapshot from tn_registry_peek) came from, or NULL (a
+ * descriptor the registry does not hold, or one added with tn_registry_add: its origin). Loads
+ * nothing. */
 TN_API const char *tn_registry_file(const tn_registry *reg, const tn_plugin_desc *desc);
 
 /** The plugin of any kind with this name (the first), or NULL. */

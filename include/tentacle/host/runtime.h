@@ -77,6 +77,18 @@ typedef struct tn_runtime tn_runtime;
  * (or TN_ERR_PLUGIN / TN_ERR_IO). */
 TN_API int tn_runtime_open(tn_context *ctx, const tn_runtime_args *args, tn_runtime **out);
 
+/** As tn_runtime_open, for a caller that does not run the plugins of the kinds peek_kinds (bit
+ * 1u << KIND), only checks and prints them (tn_runtime_write_ini): the selected one is read with
+ * tn_registry_peek, so that a warm plugin cache spares loading its file, and its init is run
+ * (loading the file) only when the cache does not record that it accepted these options
+ * (tn_registry_init_known_ok). The same configurations are accepted and refused, with the same
+ * messages, as by tn_runtime_open (for a plugin whose init depends on its options alone; an
+ * optimizer with [study] constraints is always loaded, for its constraints op).
+ * tn_runtime_plugin and tn_runtime_instance load such a plugin on demand. peek_kinds 0 is
+ * tn_runtime_open. */
+TN_API int tn_runtime_open_lazy(tn_context *ctx, const tn_runtime_args *args, unsigned peek_kinds,
+                                tn_runtime **out);
+
 /** Frees the runtime and unloads its plugins. NULL is allowed. */
 TN_API void tn_runtime_free(tn_runtime *rt);
 
@@ -97,7 +109,9 @@ TN_API const tn_constraints *tn_runtime_constraints(const tn_runtime *rt);
 /** [plot] colour: the output figure 5 colours the front by ("" for the default). */
 TN_API const char *tn_runtime_plot_colour(const tn_runtime *rt);
 
-/** The plugin selected for a kind. */
+/** The plugin selected for a kind: its loaded descriptor (loading its file first if the kind
+ * was opened from a snapshot, tn_runtime_open_lazy; the snapshot if that load is refused). Like every
+ * lookup that loads a file, call it from one thread at a time. */
 TN_API const tn_plugin_desc *tn_runtime_plugin(const tn_runtime *rt, int kind);
 
 /** A new initialised instance of a kind's selected plugin, with the configured options. */

@@ -1,0 +1,287 @@
+/* Descriptor snapshots (plugin_snapshot.h), written and read with jansson: an array of objects
+ * {"abi": [MAJOR, MINOR, STRUCT_SIZE], "kind", "name", "version", "summary", "state", "init",
+ *  "options": [[name, help, type, offset, def, min, max, choices, min_len, max_len, unit]...],
+ *  "design": [[name, unit, lo, hi, help]...], "sigma": [...] or null, "outputs": [[name, unit,
+ *  objective]...] (models)}; a string may be null, a double is a "%a" string. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <jansson.h>
+
+#include <tentacle/model.h>
+
+#include "plugin_snapshot.h"
+
+typedef struct snap_desc {
+    tn_plugin_desc d;
+    tn_model_ops mops;
+    tn_output_desc out[TN_MAX_OUTPUTS];
+    int has_init;
+} snap_desc;
+
+struct tn_snapshot {
+    snap_desc *s;
+    int n;
+    void **mem; /* every other allocation, freed with the snapshot */
+    int nmem, capmem;
+};
+
+/* ---- writing ---- */
+
+static json_t *jstr(const char *s) { return s ? json_string(s) : json_null(); }
+
+static json_t *jdbl(double v) {
+    char b[64];
+    snprintf(b, sizeof b, "%a", v);
+    return json_string(b);
+}
+
+/* Appends v to a (stealing it); -1 if v is NULL (a string json_string refused, no memory). */
+static int push(json_t *a, json_t *v) { return v ? json_array_append_new(a, v) : -1; }
+
+static int set(json_t *o, const char *k, json_t *v) { return v ? json_object_set_new(o, k, v) : -1; }
+
+static json_t *write_options(const tn_option *t) {
+    json_t *a = json_array();
+    for (const tn_option *o = t; a && o && o->name; o++) {
+        json_t *r = json_array(), *ch = json_null();
+        if (o->choices) {
+            json_decref(ch);
+            ch = json_array();
+            for (const char *const *c = o->choices; ch && *c; c++)
+                if (push(ch, json_string(*c))) json_decref(ch), ch = NULL;
+        }
+        int bad = !r || push(r, jstr(o->name)) || push(r, jstr(o->help)) || push(r, json_integer(o->type)) ||
+                  push(r, json_integer((json_int_t)o->offset)) || push(r, jstr(o->def)) || push(r, jdbl(o->min)) ||
+                  push(r, jdbl(o->max)) || push(r, ch) || push(r, json_integer(o->min_len)) ||
+                  push(r, json_integer(o->max_len)) || push(r, jstr(o->unit)) || push(a, r);
+        if (bad) {
+            json_decref(a);
+            return NULL;
+        }
+    }
+    return a;
+}
+
+static json_t *write_desc(const tn_plugin_desc *d) {
+    json_t *o = json_object(), *abi = json_array(), *design = json_array(), *sigma = json_null();
+    int bad = !o || !abi || !design || push(abi, json_integer(d->abi_major)) || push(abi, json_integer(d->abi_minor)) ||
+              push(abi, json_integer(d->struct_size));
+    int nd = 0;
+    for (const tn_design_var *v = d->design; !bad && v && v->name; v++, nd++) {
+        json_t *r = json_array();
+        bad = !r || push(r, jstr(v->name)) || push(r, jstr(v->unit)) || push(r, jdbl(v->lo)) || push(r, jdbl(v->hi)) ||
+              push(r, jstr(v->help)) || push(design, r);
+    }
+    if (!bad && TN_HAS_OP(d, design_sigma)) {
+        json_decref(sigma);
+        sigma = json_array();
+        for (int i = 0; !bad && i < nd; i++) bad = !sigma || push(sigma, jdbl(d->design_sigma[i]));
+    }
+    bad = bad || set(o, "abi", abi) || set(o, "kind", json_integer(d->kind)) || set(o, "name", jstr(d->name)) ||
+          set(o, "version", jstr(d->version)) || set(o, "summary", jstr(d->summary)) ||
+          set(o, "state", json_integer((json_int_t)d->state_size)) || set(o, "init", json_boolean(d->init != NULL)) ||
+          set(o, "options", write_options(d->options)) || set(o, "design", design) || set(o, "sigma", sigma);
+    abi = design = sigma = NULL; /* owned by o now (or freed by a failed set) */
+    if (!bad && d->kind == TN_KIND_MODEL) {
+        const tn_model_ops *m = d->ops;
+        json_t *out = json_array();
+        bad = !out || m->n_outputs < 0 || m->n_outputs > TN_MAX_OUTPUTS;
+        for (int i = 0; !bad && i < m->n_outputs; i++) {
+            json_t *r = json_array();
+            bad = !r || push(r, jstr(m->outputs[i].name)) || push(r, jstr(m->outputs[i].unit)) ||
+                  push(r, json_integer(m->outputs[i].objective)) || push(out, r);
+        }
+        if (set(o, "outputs", out)) bad = 1;
+    }
+    if (bad) {
+        json_decref(o);
+        return NULL;
+    }
+    return o;
+}
+
+char *tn_snapshot_write(const tn_plugin_desc *const *descs, int n) {
+    json_t *a = json_array();
+    for (int i = 0; a && i < n; i++)
+        if (push(a, write_desc(descs[i]))) json_decref(a), a = NULL;
+    if (!a) return NULL;
+    char *text = json_dumps(a, JSON_COMPACT);
+    json_decref(a);
+    if (text && strpbrk(text, "\t\n")) {
+        free(text);
+        return NULL;
+    }
+    return text;
+}
+
+/* ---- reading ---- */
+
+static void *keep(tn_snapshot *s, void *p) {
+    if (!p) return NULL;
+    if (s->nmem == s->capmem) {
+        int cap = s->capmem ? 2 * s->capmem : 64;
+        void **m = realloc(s->mem, (size_t)cap * sizeof *m);
+        if (!m) {
+            free(p);
+            return NULL;
+        }
+        s->mem = m;
+        s->capmem = cap;
+    }
+    return s->mem[s->nmem++] = p;
+}
+
+/* A string or null into *out (a copy the snapshot owns); -1 if j is neither, or no memory. */
+static int rd_str(tn_snapshot *s, json_t *j, const char **out) {
+    *out = NULL;
+    if (json_is_null(j)) return 0;
+    if (!json_is_string(j)) return -1;
+    return (*out = keep(s, strdup(json_string_value(j)))) ? 0 : -1;
+}
+
+static int rd_dbl(json_t *j, double *out) {
+    if (!json_is_string(j)) return -1;
+    char *end;
+    *out = strtod(json_string_value(j), &end);
+    return *end ? -1 : 0;
+}
+
+static int rd_int(json_t *j, long long lo, long long hi, long long *out) {
+    if (!json_is_integer(j)) return -1;
+    *out = json_integer_value(j);
+    return *out < lo || *out > hi ? -1 : 0;
+}
+
+static int rd_options(tn_snapshot *s, json_t *a, const tn_option **out) {
+    *out = NULL;
+    if (!json_is_array(a)) return -1;
+    size_t n = json_array_size(a);
+    tn_option *t = keep(s, calloc(n + 1, sizeof *t));
+    if (!t) return -1;
+    for (size_t i = 0; i < n; i++) {
+        json_t *r = json_array_get(a, i), *ch;
+        tn_option *o = &t[i];
+        long long type, off, minl, maxl;
+        if (!json_is_array(r) || json_array_size(r) != 11 || rd_str(s, json_array_get(r, 0), &o->name) || !o->name ||
+            rd_str(s, json_array_get(r, 1), &o->help) || rd_int(json_array_get(r, 2), 0, 1000, &type) ||
+            rd_int(json_array_get(r, 3), 0, 1LL << 40, &off) || rd_str(s, json_array_get(r, 4), &o->def) ||
+            rd_dbl(json_array_get(r, 5), &o->min) || rd_dbl(json_array_get(r, 6), &o->max) ||
+            rd_int(json_array_get(r, 8), -(1LL << 30), 1LL << 30, &minl) ||
+            rd_int(json_array_get(r, 9), -(1LL << 30), 1LL << 30, &maxl) || rd_str(s, json_array_get(r, 10), &o->unit))
+            return -1;
+        o->type = (tn_opt_type)type;
+        o->offset = (size_t)off;
+        o->min_len = (int)minl;
+        o->max_len = (int)maxl;
+        ch = json_array_get(r, 7);
+        if (json_is_array(ch)) {
+            size_t nc = json_array_size(ch);
+            const char **c = keep(s, calloc(nc + 1, sizeof *c));
+            if (!c) return -1;
+            for (size_t k = 0; k < nc; k++)
+                if (rd_str(s, json_array_get(ch, k), &c[k]) || !c[k]) return -1;
+            o->choices = c;
+        } else if (!json_is_null(ch)) {
+            return -1;
+        }
+    }
+    *out = t;
+    return 0;
+}
+
+static int rd_desc(tn_snapshot *s, json_t *o, snap_desc *sd) {
+    tn_plugin_desc *d = &sd->d;
+    json_t *abi = json_object_get(o, "abi"), *design = json_object_get(o, "design"), *sigma = json_object_get(o, "sigma");
+    long long v[3], kind, state;
+    if (!json_is_object(o) || !json_is_array(abi) || json_array_size(abi) != 3 || !json_is_array(design) ||
+        !json_is_boolean(json_object_get(o, "init")))
+        return -1;
+    for (int i = 0; i < 3; i++)
+        if (rd_int(json_array_get(abi, (size_t)i), 0, 0xffffffffLL, &v[i])) return -1;
+    if (rd_int(json_object_get(o, "kind"), TN_KIND_FIRST, TN_KIND_LAST, &kind) ||
+        rd_int(json_object_get(o, "state"), 0, 1LL << 40, &state) || rd_str(s, json_object_get(o, "name"), &d->name) ||
+        !d->name || rd_str(s, json_object_get(o, "version"), &d->version) ||
+        rd_str(s, json_object_get(o, "summary"), &d->summary) || rd_options(s, json_object_get(o, "options"), &d->options))
+        return -1;
+    d->abi_major = (uint32_t)v[0];
+    d->abi_minor = (uint32_t)v[1];
+    d->struct_size = (uint32_t)v[2];
+    d->kind = (uint32_t)kind;
+    d->state_size = (size_t)state;
+    sd->has_init = json_is_true(json_object_get(o, "init"));
+    size_t nd = json_array_size(design);
+    if (nd) {
+        tn_design_var *dv = keep(s, calloc(nd + 1, sizeof *dv));
+        if (!dv) return -1;
+        for (size_t i = 0; i < nd; i++) {
+            json_t *r = json_array_get(design, i);
+            if (!json_is_array(r) || json_array_size(r) != 5 || rd_str(s, json_array_get(r, 0), &dv[i].name) ||
+                !dv[i].name || rd_str(s, json_array_get(r, 1), &dv[i].unit) || rd_dbl(json_array_get(r, 2), &dv[i].lo) ||
+                rd_dbl(json_array_get(r, 3), &dv[i].hi) || rd_str(s, json_array_get(r, 4), &dv[i].help))
+                return -1;
+        }
+        d->design = dv;
+    }
+    if (json_is_array(sigma)) {
+        if (json_array_size(sigma) != nd) return -1;
+        double *sg = keep(s, calloc(nd + 1, sizeof *sg));
+        if (!sg) return -1;
+        for (size_t i = 0; i < nd; i++)
+            if (rd_dbl(json_array_get(sigma, i), &sg[i])) return -1;
+        d->design_sigma = sg;
+    } else if (!json_is_null(sigma)) {
+        return -1;
+    }
+    if (d->kind == TN_KIND_MODEL) {
+        json_t *out = json_object_get(o, "outputs");
+        if (!json_is_array(out) || json_array_size(out) > TN_MAX_OUTPUTS) return -1;
+        sd->mops.struct_size = sizeof sd->mops;
+        sd->mops.n_outputs = (int)json_array_size(out);
+        sd->mops.outputs = sd->out;
+        for (int i = 0; i < sd->mops.n_outputs; i++) {
+            json_t *r = json_array_get(out, (size_t)i);
+            long long objective;
+            if (!json_is_array(r) || json_array_size(r) != 3 || rd_str(s, json_array_get(r, 0), &sd->out[i].name) ||
+                rd_str(s, json_array_get(r, 1), &sd->out[i].unit) || rd_int(json_array_get(r, 2), -1000, 1000, &objective))
+                return -1;
+            sd->out[i].objective = (int)objective;
+        }
+        d->ops = &sd->mops;
+    }
+    return 0;
+}
+
+tn_snapshot *tn_snapshot_read(const char *text) {
+    json_t *a = json_loads(text, 0, NULL);
+    tn_snapshot *s = calloc(1, sizeof *s);
+    int bad = !s || !json_is_array(a) || json_array_size(a) == 0;
+    if (!bad) {
+        s->s = calloc(json_array_size(a), sizeof *s->s);
+        bad = !s->s;
+    }
+    for (size_t i = 0; !bad && i < json_array_size(a); i++, s->n++) bad = rd_desc(s, json_array_get(a, i), &s->s[i]);
+    json_decref(a);
+    if (bad) {
+        tn_snapshot_free(s);
+        return NULL;
+    }
+    return s;
+}
+
+int tn_snapshot_count(const tn_snapshot *s) { return s->n; }
+
+const tn_plugin_desc *tn_snapshot_at(const tn_snapshot *s, int i) { return &s->s[i].d; }
+
+int tn_snapshot_has_init(const tn_snapshot *s, int i) { return s->s[i].has_init; }
+
+void tn_snapshot_free(tn_snapshot *s) {
+    if (!s) return;
+    for (int i = 0; i < s->nmem; i++) free(s->mem[i]);
+    free(s->mem);
+    free(s->s);
+    free(s);
+}
