@@ -79,6 +79,7 @@ void tn_registry_free(tn_registry *reg) {
 
 static void load_listed(tn_registry *reg, const char *file);
 static void load_all_listed(tn_registry *reg);
+static void cache_loaded(tn_registry *reg, const char *path, const tn_pcache_key *key, int first);
 
 /* The registry is logically const for its readers: loading a listed file on demand changes
  * only what is loaded, not which plugins it holds. */
@@ -357,6 +358,9 @@ static void load_listed(tn_registry *reg, const char *file) {
         int before = reg->n;
         int rc = load_in(reg, ctx, path, dir);
         if (rc < 0) tn_log(ctx, TN_LOG_WARN, "%s", tn_errmsg(ctx));
+        /* an entry without a snapshot (an older core's) gets one */
+        if (rc == 0 && keyed && reg->cache && !tn_pcache_snapshot(reg->cache, path, &key))
+            cache_loaded(reg, path, &key, before);
         /* the new entries back where the listed ones were */
         int added = reg->n - before;
         for (int i = before; i < reg->n; i++) {

@@ -4,7 +4,8 @@
 # - with a warm cache, `config` and `plugins NAME` load no plugin file (the descriptors' snapshots
 #   and the inits' verdicts come from the cache), and `simulate` only the model's, waveform's and
 #   integrator's; with a cold one `config` loads the six selected plugins' files and no other;
-#   a cache without snapshots (an older one) loads the file of `plugins NAME`, as before;
+#   a cache without snapshots (an older one) loads the file of `plugins NAME`, as before, and
+#   enters the snapshot;
 #   `--version`, `config`, `simulate` and `plugins NAME` load neither libmpi, PLplot, giflib,
 #   OpenBLAS nor libgsl (LD_DEBUG=files: "calling init: FILE");
 # - the listing, `plugins NAME`, `config`, `config --all`, `plugins --markdown` and configurations
@@ -83,7 +84,8 @@ ref=$($BIN plugins tentacle 2>&1)
 mv "$TMP/cache.old" "$TMP/cache.tsv"
 [ "$(inits $BIN plugins tentacle | grep -c "/plugins/")" = 1 ] || fail "plugins tentacle without snapshots did not load tentacle.so alone"
 [ "$($BIN plugins tentacle 2>&1)" = "$ref" ] || fail "plugins tentacle without snapshots shows another output"
-echo "ok: without snapshots, plugins tentacle loads tentacle.so alone and shows the same"
+[ "$(inits $BIN plugins tentacle | grep -c "/plugins/")" = 0 ] || fail "plugins tentacle loaded a file again after its entry got its snapshot"
+echo "ok: without snapshots, plugins tentacle loads tentacle.so alone, shows the same, and then caches the snapshot"
 
 # 3. A cached file replaced, touched, broken.
 D="$TMP/plugins"
