@@ -1,5 +1,6 @@
 # The dependencies, as imported targets. scripts/install-deps installs them on Debian.
 find_package(PkgConfig REQUIRED)
+option(TN_SHARED_DEPS "link GSL, inih and libcsv as shared libraries even where their archives exist" OFF)
 find_package(Threads REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
@@ -12,12 +13,31 @@ pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
 pkg_check_modules(GIFLIB IMPORTED_TARGET libgif)
 pkg_check_modules(CHECK IMPORTED_TARGET check)
 
+# Small libraries that every start of the command would load (inih, libcsv) are linked statically
+# where the distribution ships the archive: one shared object fewer each to open, map and
+# relocate at each start (issue 17; docs/benchmarks.md, "Start-up"). The target that links one
+# (libtentacle-host) has a hidden copy (--exclude-libs), and no ini or csv handle crosses its
+# API. (Debian's libjansson.a is not PIC, so jansson stays shared.) -DTN_SHARED_DEPS=ON links the
+# shared libraries instead.
+# tn_prefer_static(TARGET ARCHIVE SHARED_TARGET_OR_LIB INCLUDE_DIRS)
+function(tn_prefer_static target archive shared incdirs)
+  string(MAKE_C_IDENTIFIER "TN_STATIC_${archive}" var)
+  find_library(${var} NAMES ${archive})
+  add_library(${target} INTERFACE)
+  target_include_directories(${target} SYSTEM INTERFACE ${incdirs})
+  if(${var} AND NOT TN_SHARED_DEPS)
+    target_link_libraries(${target} INTERFACE ${${var}})
+    target_link_options(${target} INTERFACE "LINKER:--exclude-libs,${archive}")
+  else()
+    target_link_libraries(${target} INTERFACE ${shared})
+  endif()
+endfunction()
+
 # libcsv (the output folder's CSV reader, core/report_csv.c) has no pkg-config file.
 find_path(CSV_INCLUDE_DIR csv.h REQUIRED)
 find_library(CSV_LIB csv REQUIRED)
-add_library(tn_csv INTERFACE)
-target_include_directories(tn_csv SYSTEM INTERFACE ${CSV_INCLUDE_DIR})
-target_link_libraries(tn_csv INTERFACE ${CSV_LIB})
+tn_prefer_static(tn_csv libcsv.a ${CSV_LIB} "${CSV_INCLUDE_DIR}")
+tn_prefer_static(tn_inih libinih.a PkgConfig::INIH "${INIH_INCLUDE_DIRS}")
 
 # GSL, for what each target uses of it (random streams, Sobol and Halton sequences, odeiv2, LU).
 # Linked statically where the distribution ships libgsl.a (Debian's is PIC), each library, module
@@ -25,7 +45,8 @@ target_link_libraries(tn_csv INTERFACE ${CSV_LIB})
 # then NEEDs libgsl.so, whose undefined CBLAS symbols would make every start load a CBLAS
 # (OpenBLAS: 5 ms). No GSL object crosses a module boundary (the runtime's tn_rng is opaque), and
 # what needs GSL's CBLAS (its linear algebra: the gsl integrator, nsga3) links tn_gsl_cblas,
-# OpenBLAS, as it bound before. Without libgsl.a: the shared library with OpenBLAS, as before.
+# OpenBLAS, as it bound before. Without libgsl.a (or with TN_SHARED_DEPS, below): the shared
+# library with OpenBLAS, as before.
 # (GSL's pkg-config links gslcblas; the surrogates use OpenBLAS's CBLAS instead.)
 find_library(GSL_STATIC_LIB NAMES libgsl.a)
 find_library(GSL_ONLY_LIB gsl REQUIRED)
@@ -33,7 +54,7 @@ add_library(tn_gsl INTERFACE)
 target_include_directories(tn_gsl INTERFACE ${GSL_INCLUDE_DIRS})
 add_library(tn_gsl_cblas INTERFACE)
 target_link_libraries(tn_gsl_cblas INTERFACE tn_gsl PkgConfig::OPENBLAS)
-if(GSL_STATIC_LIB AND NOT TN_GSL_SHARED)
+if(GSL_STATIC_LIB AND NOT TN_SHARED_DEPS)
   target_link_libraries(tn_gsl INTERFACE ${GSL_STATIC_LIB} m)
   target_link_options(tn_gsl INTERFACE "LINKER:--exclude-libs,libgsl.a")
 else()

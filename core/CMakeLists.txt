@@ -105,7 +105,7 @@ target_include_directories(tentacle_host PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(tentacle_host SYSTEM PUBLIC $<BUILD_INTERFACE:${GSL_INCLUDE_DIRS}>)
 target_link_libraries(tentacle_host
   PUBLIC tentacle m
-  PRIVATE tn_gsl tn_csv PkgConfig::INIH PkgConfig::SQLITE PkgConfig::JANSSON PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE tn_gsl tn_csv tn_inih PkgConfig::SQLITE PkgConfig::JANSSON PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(tentacle_host PRIVATE
   TN_VERSION="${PROJECT_VERSION}"
   TN_BUILD_PLUGIN_DIR="${TN_PLUGIN_BUILD_DIR}"

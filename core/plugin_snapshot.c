@@ -1,4 +1,6 @@
-/* Descriptor snapshots (plugin_snapshot.h), written and read with jansson: an array of objects
+/* Descriptor snapshots (plugin_snapshot.h), written and read with jansson: a JSON text sequence
+ * (RFC 7464: each text after an RS, 0x1e, which JSON escapes inside strings), one text per
+ * descriptor, so that a reader parses only the descriptor it needs; each an object
  * {"abi": [MAJOR, MINOR, STRUCT_SIZE], "kind", "name", "version", "summary", "state", "init",
  *  "options": [[name, help, type, offset, def, min, max, choices, min_len, max_len, unit]...],
  *  "design": [[name, unit, lo, hi, help]...], "sigma": [...] or null, "outputs": [[name, unit,
@@ -104,18 +106,29 @@ static json_t *write_desc(const tn_plugin_desc *d) {
     return o;
 }
 
+#define RS '\x1e'
+
 char *tn_snapshot_write(const tn_plugin_desc *const *descs, int n) {
-    json_t *a = json_array();
-    for (int i = 0; a && i < n; i++)
-        if (push(a, write_desc(descs[i]))) json_decref(a), a = NULL;
-    if (!a) return NULL;
-    char *text = json_dumps(a, JSON_COMPACT);
-    json_decref(a);
-    if (text && strpbrk(text, "\t\n")) {
+    char *all = NULL;
+    size_t len = 0;
+    for (int i = 0; i < n; i++) {
+        json_t *o = write_desc(descs[i]);
+        char *text = o ? json_dumps(o, JSON_COMPACT) : NULL;
+        json_decref(o);
+        size_t tl = text ? strlen(text) : 0;
+        char *grown = text && !strpbrk(text, "\t\n\x1e") ? realloc(all, len + tl + 2) : NULL;
+        if (!grown) {
+            free(text);
+            free(all);
+            return NULL;
+        }
+        all = grown;
+        all[len++] = RS;
+        memcpy(all + len, text, tl + 1);
+        len += tl;
         free(text);
-        return NULL;
     }
-    return text;
+    return all;
 }
 
 /* ---- reading ---- */
@@ -255,20 +268,21 @@ static int rd_desc(tn_snapshot *s, json_t *o, snap_desc *sd) {
     return 0;
 }
 
-tn_snapshot *tn_snapshot_read(const char *text) {
-    json_t *a = json_loads(text, 0, NULL);
+tn_snapshot *tn_snapshot_read(const char *text, int index) {
+    const char *p = text;
+    for (int i = 0; p && *p == RS && i < index; i++) p = strchr(p + 1, RS);
+    if (!p || *p != RS) return NULL;
+    const char *end = strchr(p + 1, RS);
+    size_t len = end ? (size_t)(end - p - 1) : strlen(p + 1);
+    json_t *o = json_loadb(p + 1, len, 0, NULL);
     tn_snapshot *s = calloc(1, sizeof *s);
-    int bad = !s || !json_is_array(a) || json_array_size(a) == 0;
-    if (!bad) {
-        s->s = calloc(json_array_size(a), sizeof *s->s);
-        bad = !s->s;
-    }
-    for (size_t i = 0; !bad && i < json_array_size(a); i++, s->n++) bad = rd_desc(s, json_array_get(a, i), &s->s[i]);
-    json_decref(a);
+    int bad = !s || !o || !(s->s = calloc(1, sizeof *s->s)) || rd_desc(s, o, &s->s[0]);
+    json_decref(o);
     if (bad) {
         tn_snapshot_free(s);
         return NULL;
     }
+    s->n = 1;
     return s;
 }
 

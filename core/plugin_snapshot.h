@@ -1,5 +1,5 @@
 /* Descriptor snapshots: what the core reads of a plugin's descriptors without running its code,
- * as one line of JSON that the plugin cache keeps beside the file's key, so that a command can
+ * as one line of JSON texts that the plugin cache keeps beside the file's key, so that a command can
  * check and print a configuration from the cache without loading the plugin's shared object.
  * A snapshot holds each descriptor's ABI head, kind, name, version, summary, state size, option
  * table (every field), design variables and their design_sigma, whether it has an init, and a
@@ -14,16 +14,18 @@
 
 typedef struct tn_snapshot tn_snapshot;
 
-/* The snapshot of n descriptors (already checked by the loader) as a NUL-terminated line of
- * JSON without a tab or a newline (malloc'd; the caller frees it), or NULL on no memory or a
- * descriptor that cannot be kept (more than TN_MAX_OUTPUTS outputs). */
+/* The snapshot of n descriptors (already checked by the loader), one JSON text each after an
+ * RS (0x1e, as a JSON text sequence), NUL-terminated, without a tab or a newline (malloc'd; the
+ * caller frees it); NULL on no memory or a descriptor that cannot be kept (more than
+ * TN_MAX_OUTPUTS outputs, a string that is not UTF-8). */
 char *tn_snapshot_write(const tn_plugin_desc *const *descs, int n);
 
-/* The descriptors of a snapshot's text, or NULL if it is malformed. */
-tn_snapshot *tn_snapshot_read(const char *text);
+/* The index-th descriptor of a snapshot's text (only that one is parsed), or NULL if there is
+ * none or it is malformed. */
+tn_snapshot *tn_snapshot_read(const char *text, int index);
 
-/* The number of descriptors, the i-th (valid until tn_snapshot_free), and whether its plugin
- * has an init. */
+/* The number of descriptors read (1), the i-th (valid until tn_snapshot_free), and whether its
+ * plugin has an init. */
 int tn_snapshot_count(const tn_snapshot *s);
 const tn_plugin_desc *tn_snapshot_at(const tn_snapshot *s, int i);
 int tn_snapshot_has_init(const tn_snapshot *s, int i);

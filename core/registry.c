@@ -358,8 +358,9 @@ static void load_listed(tn_registry *reg, const char *file) {
         int before = reg->n;
         int rc = load_in(reg, ctx, path, dir);
         if (rc < 0) tn_log(ctx, TN_LOG_WARN, "%s", tn_errmsg(ctx));
-        /* an entry without a snapshot (an older core's) gets one */
-        if (rc == 0 && keyed && reg->cache && !tn_pcache_snapshot(reg->cache, path, &key))
+        /* an entry without a snapshot that reads (an older core's) gets one */
+        const char *old = keyed ? tn_pcache_snapshot(reg->cache, path, &key) : NULL;
+        if (rc == 0 && keyed && reg->cache && (!old || old[0] != '\x1e'))
             cache_loaded(reg, path, &key, before);
         /* the new entries back where the listed ones were */
         int added = reg->n - before;
@@ -444,12 +445,14 @@ static void cache_loaded(tn_registry *reg, const char *path, const tn_pcache_key
     free(snap);
 }
 
-/* Reads the snapshot of a listed entry's file into every listed entry of that file; 0 if this
- * entry has one then. */
+/* Reads a listed entry's descriptor from its file's snapshot (the entry's place among the
+ * file's entries is the descriptor's in the snapshot); 0 if the entry has one then. */
 static int read_snapshot(tn_registry *reg, reg_entry *e) {
     if (e->snap) return 0;
     const char *text = e->keyed ? tn_pcache_snapshot(reg->cache, e->file, &e->key) : NULL;
-    tn_snapshot *s = text ? tn_snapshot_read(text) : NULL;
+    int index = 0;
+    for (const reg_entry *o = reg->e; o < e; o++) index += !o->desc && strcmp(o->file, e->file) == 0;
+    tn_snapshot *s = text ? tn_snapshot_read(text, index) : NULL;
     if (!s) return -1;
     if (reg->nsnaps == reg->capsnaps) {
         int cap = reg->capsnaps ? 2 * reg->capsnaps : 8;
@@ -462,18 +465,11 @@ static int read_snapshot(tn_registry *reg, reg_entry *e) {
         reg->capsnaps = cap;
     }
     reg->snaps[reg->nsnaps++] = s;
-    for (int j = 0; j < tn_snapshot_count(s); j++) {
-        const tn_plugin_desc *d = tn_snapshot_at(s, j);
-        for (int i = 0; i < reg->n; i++) {
-            reg_entry *o = &reg->e[i];
-            if (!o->desc && !o->snap && o->kind == (int)d->kind && strcmp(o->name, d->name) == 0 &&
-                strcmp(o->file, e->file) == 0) {
-                o->snap = d;
-                o->snap_init = tn_snapshot_has_init(s, j);
-            }
-        }
-    }
-    return e->snap ? 0 : -1;
+    const tn_plugin_desc *d = tn_snapshot_at(s, 0);
+    if (e->kind != (int)d->kind || strcmp(e->name, d->name) != 0) return -1;
+    e->snap = d;
+    e->snap_init = tn_snapshot_has_init(s, 0);
+    return 0;
 }
 
 const tn_plugin_desc *tn_registry_peek(const tn_registry *reg, int kind, const char *name) {
