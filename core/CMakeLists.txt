@@ -4,9 +4,10 @@
 #   optimizer result and the surrogate save/load helpers;
 # - libtentacle-host (target tentacle_host): what the command uses to run a study: the loader
 #   and registry, instances, configuration and runtime, simulations, the evaluator and MPI, the
-#   store, the surrogate wrapper, the report and plots, with two modules of its own that it loads
-#   only when needed (lib/tentacle/): tentacle-plot.so (the figures: PLplot, giflib) and
-#   tentacle-mpi.so (every MPI call: libmpi, under an MPI launcher only);
+#   store, the surrogate wrapper, the report and plots, with three modules of its own that it
+#   loads only when needed (lib/tentacle/): tentacle-store.so (the sample store: SQLite),
+#   tentacle-plot.so (the figures: PLplot, giflib) and tentacle-mpi.so (every MPI call: libmpi,
+#   under an MPI launcher only);
 # - the tentacle command (target tentacle_cli).
 set(TN_RUNTIME_SOURCES
   context.c
@@ -50,7 +51,7 @@ set(TN_HOST_SOURCES
   si_units.c
   sim.c
   space_problem.c
-  store.c
+  store_module.c
   study.c
   study_con.c
   study_final.c
@@ -66,6 +67,9 @@ set(TN_PLOT_MODULE_SOURCES
   plot_io.c
   plot_sim.c
   plot_wp.c)
+# the store module (tentacle-store.so): the sample store, with SQLite
+set(TN_STORE_MODULE_SOURCES
+  store.c)
 # the MPI module (tentacle-mpi.so), built when MPI is found
 set(TN_MPI_MODULE_SOURCES
   mpi_module.c)
@@ -105,7 +109,7 @@ target_include_directories(tentacle_host PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(tentacle_host SYSTEM PUBLIC $<BUILD_INTERFACE:${GSL_INCLUDE_DIRS}>)
 target_link_libraries(tentacle_host
   PUBLIC tentacle m
-  PRIVATE tn_gsl tn_csv tn_inih PkgConfig::SQLITE PkgConfig::JANSSON PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE tn_gsl tn_csv tn_inih PkgConfig::JANSSON PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS})
 target_compile_definitions(tentacle_host PRIVATE
   TN_VERSION="${PROJECT_VERSION}"
   TN_BUILD_PLUGIN_DIR="${TN_PLUGIN_BUILD_DIR}"
@@ -132,6 +136,19 @@ if(GIFLIB_FOUND)
   target_link_libraries(tentacle_plot PRIVATE PkgConfig::GIFLIB)
   target_compile_definitions(tentacle_plot PRIVATE TN_HAVE_GIFLIB=1)
 endif()
+# The sample store: in the module tentacle-store.so (lib/tentacle/), which store_module.c loads on
+# the first tn_store_ call, so that the commands that open no store do not load SQLite (whose
+# 1,600 symbolic relocations were most of the dynamic loader's work at each start).
+add_library(tentacle_store MODULE ${TN_STORE_MODULE_SOURCES})
+target_include_directories(tentacle_store PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tentacle_store PRIVATE tentacle_host tentacle PkgConfig::SQLITE m)
+target_link_options(tentacle_store PRIVATE -Wl,-Bsymbolic)
+if(NOT TN_FUZZ)
+  target_link_options(tentacle_store PRIVATE -Wl,--no-undefined)
+endif()
+set_target_properties(tentacle_store PROPERTIES PREFIX "" OUTPUT_NAME tentacle-store
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/tentacle INSTALL_RPATH "$ORIGIN/..")
+install(TARGETS tentacle_store LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tentacle)
 # MPI: every MPI call is in the module tentacle-mpi.so (lib/tentacle/), which mpi_world.c loads
 # only under an MPI launcher, so that no other start of the command loads libmpi.
 if(TN_HAVE_MPI)
@@ -154,7 +171,7 @@ target_include_directories(tentacle_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tentacle_cli PRIVATE tentacle_host tentacle tn_gsl PkgConfig::JANSSON m)
 # No CBLAS in the command or its libraries (GSL is linked statically, cmake/TentacleDeps.cmake):
 # OpenBLAS is loaded (with its threads) only with a plugin that links it, such as mlp or gp.
-add_dependencies(tentacle_cli tentacle_plot)
+add_dependencies(tentacle_cli tentacle_plot tentacle_store)
 if(TN_HAVE_MPI)
   add_dependencies(tentacle_cli tentacle_mpi)
 endif()

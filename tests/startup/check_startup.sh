@@ -7,7 +7,7 @@
 #   a cache without snapshots (an older one) loads the file of `plugins NAME`, as before, and
 #   enters the snapshot;
 #   `--version`, `config`, `simulate` and `plugins NAME` load neither libmpi, PLplot, giflib,
-#   OpenBLAS nor libgsl (LD_DEBUG=files: "calling init: FILE");
+#   OpenBLAS, libgsl nor SQLite (LD_DEBUG=files: "calling init: FILE");
 # - the listing, `plugins NAME`, `config`, `config --all`, `plugins --markdown` and configurations
 #   refused by a plugin's init or by its option table are byte for byte the same (with the exit
 #   status) with the cache off, with a cold cache and with a warm one;
@@ -68,11 +68,11 @@ n=$(echo "$loaded" | grep -c "/plugins/")
 echo "ok: simulate loads the model's, waveform's and integrator's files only"
 for args in "--version" "config" "plugins tentacle" "plugins mlp" "simulate l=0.4 c=0.4 f=0.5 A=60 --set integrator.max_steps=1"; do
     libs=$(inits $BIN $args)
-    for lib in libmpi libplplot libgif libopenblas libgsl; do
+    for lib in libmpi libplplot libgif libopenblas libgsl libsqlite3; do
         echo "$libs" | grep -q "$lib" && fail "'$args' loads $lib"
     done
 done
-echo "ok: --version, config, plugins NAME and simulate load neither libmpi, PLplot, giflib, OpenBLAS nor libgsl"
+echo "ok: --version, config, plugins NAME and simulate load neither libmpi, PLplot, giflib, OpenBLAS, libgsl nor SQLite"
 for name in tentacle mlp; do
     n=$(inits $BIN plugins $name | grep -c "/plugins/")
     [ "$n" = 0 ] || fail "plugins $name loaded $n plugin files with a warm cache, expected none"
