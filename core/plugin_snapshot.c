@@ -1,10 +1,12 @@
 /* Descriptor snapshots (plugin_snapshot.h), written and read with jansson: a JSON text sequence
- * (RFC 7464: each text after an RS, 0x1e, which JSON escapes inside strings), one text per
- * descriptor, so that a reader parses only the descriptor it needs; each an object
- * {"abi": [MAJOR, MINOR, STRUCT_SIZE], "kind", "name", "version", "summary", "state", "init",
- *  "options": [[name, help, type, offset, def, min, max, choices, min_len, max_len, unit]...],
- *  "design": [[name, unit, lo, hi, help]...], "sigma": [...] or null, "outputs": [[name, unit,
- *  objective]...] (models)}; a string may be null, a double is a "%a" string. */
+ * (RFC 7464: each text after an RS, 0x1e, which JSON escapes inside strings), two texts per
+ * descriptor, so that a reader parses only the descriptor it needs, and its help texts only if
+ * it needs them: the data, an object
+ * {"abi": [MAJOR, MINOR, STRUCT_SIZE], "kind", "name", "version", "state", "init",
+ *  "options": [[name, null, type, offset, def, min, max, choices, min_len, max_len, unit]...],
+ *  "design": [[name, unit, lo, hi, null]...], "sigma": [...] or null, "outputs": [[name, unit,
+ *  objective]...] (models)}, then the texts, {"summary", "options": [help...], "design":
+ *  [help...]}; a string may be null, a double is a "%a" string. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -46,9 +48,13 @@ static int push(json_t *a, json_t *v) { return v ? json_array_append_new(a, v) :
 
 static int set(json_t *o, const char *k, json_t *v) { return v ? json_object_set_new(o, k, v) : -1; }
 
-static json_t *write_options(const tn_option *t) {
+static json_t *write_options(const tn_option *t, json_t *helps) {
     json_t *a = json_array();
     for (const tn_option *o = t; a && o && o->name; o++) {
+        if (push(helps, jstr(o->help))) {
+            json_decref(a);
+            return NULL;
+        }
         json_t *r = json_array(), *ch = json_null();
         if (o->choices) {
             json_decref(ch);
@@ -56,7 +62,7 @@ static json_t *write_options(const tn_option *t) {
             for (const char *const *c = o->choices; ch && *c; c++)
                 if (push(ch, json_string(*c))) json_decref(ch), ch = NULL;
         }
-        int bad = !r || push(r, jstr(o->name)) || push(r, jstr(o->help)) || push(r, json_integer(o->type)) ||
+        int bad = !r || push(r, jstr(o->name)) || push(r, json_null()) || push(r, json_integer(o->type)) ||
                   push(r, json_integer((json_int_t)o->offset)) || push(r, jstr(o->def)) || push(r, jdbl(o->min)) ||
                   push(r, jdbl(o->max)) || push(r, ch) || push(r, json_integer(o->min_len)) ||
                   push(r, json_integer(o->max_len)) || push(r, jstr(o->unit)) || push(a, r);
@@ -68,15 +74,18 @@ static json_t *write_options(const tn_option *t) {
     return a;
 }
 
-static json_t *write_desc(const tn_plugin_desc *d) {
+/* The descriptor's data, and its texts into *texts. */
+static json_t *write_desc(const tn_plugin_desc *d, json_t **texts) {
     json_t *o = json_object(), *abi = json_array(), *design = json_array(), *sigma = json_null();
-    int bad = !o || !abi || !design || push(abi, json_integer(d->abi_major)) || push(abi, json_integer(d->abi_minor)) ||
-              push(abi, json_integer(d->struct_size));
+    json_t *t = json_object(), *ohelp = json_array(), *dhelp = json_array();
+    *texts = NULL;
+    int bad = !o || !abi || !design || !t || !ohelp || !dhelp || push(abi, json_integer(d->abi_major)) ||
+              push(abi, json_integer(d->abi_minor)) || push(abi, json_integer(d->struct_size));
     int nd = 0;
     for (const tn_design_var *v = d->design; !bad && v && v->name; v++, nd++) {
         json_t *r = json_array();
         bad = !r || push(r, jstr(v->name)) || push(r, jstr(v->unit)) || push(r, jdbl(v->lo)) || push(r, jdbl(v->hi)) ||
-              push(r, jstr(v->help)) || push(design, r);
+              push(r, json_null()) || push(design, r) || push(dhelp, jstr(v->help));
     }
     if (!bad && TN_HAS_OP(d, design_sigma)) {
         json_decref(sigma);
@@ -84,9 +93,10 @@ static json_t *write_desc(const tn_plugin_desc *d) {
         for (int i = 0; !bad && i < nd; i++) bad = !sigma || push(sigma, jdbl(d->design_sigma[i]));
     }
     bad = bad || set(o, "abi", abi) || set(o, "kind", json_integer(d->kind)) || set(o, "name", jstr(d->name)) ||
-          set(o, "version", jstr(d->version)) || set(o, "summary", jstr(d->summary)) ||
-          set(o, "state", json_integer((json_int_t)d->state_size)) || set(o, "init", json_boolean(d->init != NULL)) ||
-          set(o, "options", write_options(d->options)) || set(o, "design", design) || set(o, "sigma", sigma);
+          set(o, "version", jstr(d->version)) || set(o, "state", json_integer((json_int_t)d->state_size)) ||
+          set(o, "init", json_boolean(d->init != NULL)) || set(o, "options", write_options(d->options, ohelp)) ||
+          set(o, "design", design) || set(o, "sigma", sigma) || set(t, "summary", jstr(d->summary)) ||
+          set(t, "options", ohelp) || set(t, "design", dhelp);
     abi = design = sigma = NULL; /* owned by o now (or freed by a failed set) */
     if (!bad && d->kind == TN_KIND_MODEL) {
         const tn_model_ops *m = d->ops;
@@ -101,8 +111,10 @@ static json_t *write_desc(const tn_plugin_desc *d) {
     }
     if (bad) {
         json_decref(o);
+        json_decref(t);
         return NULL;
     }
+    *texts = t;
     return o;
 }
 
@@ -112,21 +124,26 @@ char *tn_snapshot_write(const tn_plugin_desc *const *descs, int n) {
     char *all = NULL;
     size_t len = 0;
     for (int i = 0; i < n; i++) {
-        json_t *o = write_desc(descs[i]);
-        char *text = o ? json_dumps(o, JSON_COMPACT) : NULL;
+        json_t *t = NULL, *o = write_desc(descs[i], &t);
+        char *text[2] = { o ? json_dumps(o, JSON_COMPACT) : NULL, t ? json_dumps(t, JSON_COMPACT) : NULL };
         json_decref(o);
-        size_t tl = text ? strlen(text) : 0;
-        char *grown = text && !strpbrk(text, "\t\n\x1e") ? realloc(all, len + tl + 2) : NULL;
-        if (!grown) {
-            free(text);
-            free(all);
-            return NULL;
+        json_decref(t);
+        for (int k = 0; k < 2; k++) {
+            size_t tl = text[k] ? strlen(text[k]) : 0;
+            char *grown = text[k] && !strpbrk(text[k], "\t\n\x1e") ? realloc(all, len + tl + 2) : NULL;
+            if (!grown) {
+                free(text[0]);
+                free(text[1]);
+                free(all);
+                return NULL;
+            }
+            all = grown;
+            all[len++] = RS;
+            memcpy(all + len, text[k], tl + 1);
+            len += tl;
         }
-        all = grown;
-        all[len++] = RS;
-        memcpy(all + len, text, tl + 1);
-        len += tl;
-        free(text);
+        free(text[0]);
+        free(text[1]);
     }
     return all;
 }
@@ -218,7 +235,7 @@ static int rd_desc(tn_snapshot *s, json_t *o, snap_desc *sd) {
     if (rd_int(json_object_get(o, "kind"), TN_KIND_FIRST, TN_KIND_LAST, &kind) ||
         rd_int(json_object_get(o, "state"), 0, 1LL << 40, &state) || rd_str(s, json_object_get(o, "name"), &d->name) ||
         !d->name || rd_str(s, json_object_get(o, "version"), &d->version) ||
-        rd_str(s, json_object_get(o, "summary"), &d->summary) || rd_options(s, json_object_get(o, "options"), &d->options))
+        rd_options(s, json_object_get(o, "options"), &d->options))
         return -1;
     d->abi_major = (uint32_t)v[0];
     d->abi_minor = (uint32_t)v[1];
@@ -268,16 +285,39 @@ static int rd_desc(tn_snapshot *s, json_t *o, snap_desc *sd) {
     return 0;
 }
 
-tn_snapshot *tn_snapshot_read(const char *text, int index) {
-    const char *p = text;
-    for (int i = 0; p && *p == RS && i < index; i++) p = strchr(p + 1, RS);
+/* The help texts into a descriptor read without them. */
+static int rd_texts(tn_snapshot *s, json_t *t, snap_desc *sd) {
+    tn_plugin_desc *d = &sd->d;
+    json_t *oh = json_object_get(t, "options"), *dh = json_object_get(t, "design");
+    size_t no = 0, nd = 0;
+    while (d->options && d->options[no].name) no++;
+    while (d->design && d->design[nd].name) nd++;
+    if (!json_is_object(t) || !json_is_array(oh) || json_array_size(oh) != no || !json_is_array(dh) ||
+        json_array_size(dh) != nd || rd_str(s, json_object_get(t, "summary"), &d->summary))
+        return -1;
+    for (size_t i = 0; i < no; i++)
+        if (rd_str(s, json_array_get(oh, i), &((tn_option *)d->options)[i].help)) return -1;
+    for (size_t i = 0; i < nd; i++)
+        if (rd_str(s, json_array_get(dh, i), &((tn_design_var *)d->design)[i].help)) return -1;
+    return 0;
+}
+
+/* The k-th text of the sequence, parsed, or NULL. */
+static json_t *text_at(const char *seq, int k) {
+    const char *p = seq;
+    for (int i = 0; p && *p == RS && i < k; i++) p = strchr(p + 1, RS);
     if (!p || *p != RS) return NULL;
     const char *end = strchr(p + 1, RS);
-    size_t len = end ? (size_t)(end - p - 1) : strlen(p + 1);
-    json_t *o = json_loadb(p + 1, len, 0, NULL);
+    return json_loadb(p + 1, end ? (size_t)(end - p - 1) : strlen(p + 1), 0, NULL);
+}
+
+tn_snapshot *tn_snapshot_read(const char *text, int index, int texts) {
+    json_t *o = text_at(text, 2 * index), *t = texts ? text_at(text, 2 * index + 1) : NULL;
     tn_snapshot *s = calloc(1, sizeof *s);
-    int bad = !s || !o || !(s->s = calloc(1, sizeof *s->s)) || rd_desc(s, o, &s->s[0]);
+    int bad = !s || !o || (texts && !t) || !(s->s = calloc(1, sizeof *s->s)) || rd_desc(s, o, &s->s[0]) ||
+              (texts && rd_texts(s, t, &s->s[0]));
     json_decref(o);
+    json_decref(t);
     if (bad) {
         tn_snapshot_free(s);
         return NULL;

@@ -14,15 +14,17 @@
 
 typedef struct tn_snapshot tn_snapshot;
 
-/* The snapshot of n descriptors (already checked by the loader), one JSON text each after an
- * RS (0x1e, as a JSON text sequence), NUL-terminated, without a tab or a newline (malloc'd; the
- * caller frees it); NULL on no memory or a descriptor that cannot be kept (more than
- * TN_MAX_OUTPUTS outputs, a string that is not UTF-8). */
+/* The snapshot of n descriptors (already checked by the loader), two JSON texts each (its data,
+ * then its summary and help texts) after an RS (0x1e) each, as a JSON text sequence,
+ * NUL-terminated, without a tab or a newline (malloc'd; the caller frees it); NULL on no memory
+ * or a descriptor that cannot be kept (more than TN_MAX_OUTPUTS outputs, a string that is not
+ * UTF-8). */
 char *tn_snapshot_write(const tn_plugin_desc *const *descs, int n);
 
-/* The index-th descriptor of a snapshot's text (only that one is parsed), or NULL if there is
- * none or it is malformed. */
-tn_snapshot *tn_snapshot_read(const char *text, int index);
+/* The index-th descriptor of a snapshot's text (only its texts are parsed), with its summary
+ * and help texts when texts is nonzero (else they are NULL), or NULL if there is none or it is
+ * malformed. */
+tn_snapshot *tn_snapshot_read(const char *text, int index, int texts);
 
 /* The number of descriptors read (1), the i-th (valid until tn_snapshot_free), and whether its
  * plugin has an init. */

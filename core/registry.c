@@ -23,6 +23,7 @@ typedef struct reg_entry {
     const tn_plugin_desc *desc; /* NULL: listed from the cache, not loaded yet */
     const tn_plugin_desc *snap; /* listed: its snapshot once read (tn_registry_peek), else NULL */
     int snap_init;              /* whether the snapshot's plugin has an init */
+    int snap_texts;             /* whether snap has its summary and help texts */
     int kind;
     char *name;
     char *file;
@@ -335,6 +336,19 @@ int tn_registry_load(tn_registry *reg, tn_context *ctx, const char *path) {
     return load_in(reg, ctx, path, NULL);
 }
 
+/* Whether the cache's snapshot of path reads back to the entries first.. just loaded from it (an
+ * older core's, or none, does not). */
+static int snapshot_reads(const tn_registry *reg, const char *path, const tn_pcache_key *key, int first) {
+    const char *text = tn_pcache_snapshot(reg->cache, path, key);
+    for (int i = first; text && i < reg->n; i++) {
+        tn_snapshot *s = tn_snapshot_read(text, i - first, 1);
+        int same = s && tn_snapshot_at(s, 0)->kind == (uint32_t)reg->e[i].kind && strcmp(tn_snapshot_at(s, 0)->name, reg->e[i].name) == 0;
+        tn_snapshot_free(s);
+        if (!same) return 0;
+    }
+    return text != NULL;
+}
+
 /* Loads a file whose plugins were listed from the cache, in their place in the registry: a
  * refusal is remembered and logged as the scan would have. */
 static void load_listed(tn_registry *reg, const char *file) {
@@ -359,8 +373,7 @@ static void load_listed(tn_registry *reg, const char *file) {
         int rc = load_in(reg, ctx, path, dir);
         if (rc < 0) tn_log(ctx, TN_LOG_WARN, "%s", tn_errmsg(ctx));
         /* an entry without a snapshot that reads (an older core's) gets one */
-        const char *old = keyed ? tn_pcache_snapshot(reg->cache, path, &key) : NULL;
-        if (rc == 0 && keyed && reg->cache && (!old || old[0] != '\x1e'))
+        if (rc == 0 && keyed && reg->cache && !snapshot_reads(reg, path, &key, before))
             cache_loaded(reg, path, &key, before);
         /* the new entries back where the listed ones were */
         int added = reg->n - before;
@@ -446,13 +459,14 @@ static void cache_loaded(tn_registry *reg, const char *path, const tn_pcache_key
 }
 
 /* Reads a listed entry's descriptor from its file's snapshot (the entry's place among the
- * file's entries is the descriptor's in the snapshot); 0 if the entry has one then. */
-static int read_snapshot(tn_registry *reg, reg_entry *e) {
-    if (e->snap) return 0;
+ * file's entries is the descriptor's in the snapshot), with its texts if asked; 0 if the entry
+ * has one then. */
+static int read_snapshot(tn_registry *reg, reg_entry *e, int texts) {
+    if (e->snap && (e->snap_texts || !texts)) return 0;
     const char *text = e->keyed ? tn_pcache_snapshot(reg->cache, e->file, &e->key) : NULL;
     int index = 0;
     for (const reg_entry *o = reg->e; o < e; o++) index += !o->desc && strcmp(o->file, e->file) == 0;
-    tn_snapshot *s = text ? tn_snapshot_read(text, index) : NULL;
+    tn_snapshot *s = text ? tn_snapshot_read(text, index, texts) : NULL;
     if (!s) return -1;
     if (reg->nsnaps == reg->capsnaps) {
         int cap = reg->capsnaps ? 2 * reg->capsnaps : 8;
@@ -469,20 +483,29 @@ static int read_snapshot(tn_registry *reg, reg_entry *e) {
     if (e->kind != (int)d->kind || strcmp(e->name, d->name) != 0) return -1;
     e->snap = d;
     e->snap_init = tn_snapshot_has_init(s, 0);
+    e->snap_texts = texts;
     return 0;
 }
 
-const tn_plugin_desc *tn_registry_peek(const tn_registry *reg, int kind, const char *name) {
+static const tn_plugin_desc *peek(const tn_registry *reg, int kind, const char *name, int texts) {
     reg_entry *e = (reg_entry *)find_entry(reg, kind, name);
     if (!e) return NULL;
     if (e->desc) return e->desc;
-    if (read_snapshot((tn_registry *)reg, e) == 0) return e->snap;
+    if (read_snapshot((tn_registry *)reg, e, texts) == 0) return e->snap;
     return tn_registry_find(reg, kind, name);
 }
 
+const tn_plugin_desc *tn_registry_peek(const tn_registry *reg, int kind, const char *name) {
+    return peek(reg, kind, name, 1);
+}
+
+const tn_plugin_desc *tn_registry_peek_data(const tn_registry *reg, int kind, const char *name) {
+    return peek(reg, kind, name, 0);
+}
+
 int tn_registry_is_snapshot(const tn_registry *reg, const tn_plugin_desc *desc) {
-    for (int i = 0; desc && i < reg->n; i++)
-        if (reg->e[i].snap == desc) return !reg->e[i].desc;
+    for (int i = 0; desc && i < reg->nsnaps; i++)
+        if (tn_snapshot_at(reg->snaps[i], 0) == desc) return 1;
     return 0;
 }
 

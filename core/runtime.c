@@ -141,7 +141,7 @@ static int check_plugin_section(const tn_runtime *rt, tn_context *ctx, const tn_
                  e->section);
         return entry_error(ctx, e, TN_ERR_INVALID);
     }
-    if (!tn_registry_peek(rt->reg, kind, name)) {
+    if (!tn_registry_peek_data(rt->reg, kind, name)) {
         char known[1024];
         tn_error(ctx, TN_ERR_INVALID, "unknown section [%s]: no %s plugin '%s' is loaded (known: %s)", e->section,
                  tn_kind_name(kind), name, kind_plugins(rt->reg, kind, known, sizeof known));
@@ -201,7 +201,7 @@ static int check_plugin_sections(const tn_runtime *rt, tn_context *ctx) {
         const char *name;
         int kind = plugin_section(e->section, &name);
         if (!kind || !name) continue;
-        const tn_plugin_desc *d = tn_registry_peek(rt->reg, kind, name);
+        const tn_plugin_desc *d = tn_registry_peek_data(rt->reg, kind, name);
         if (strcmp(e->key, "plugin") == 0) {
             tn_error(ctx, TN_ERR_INVALID, "the plugin is selected in [%s], not in its own section", tn_kind_name(kind));
             return entry_error(ctx, e, TN_ERR_INVALID);
@@ -230,7 +230,7 @@ static int choose_plugins(tn_runtime *rt, tn_context *ctx) {
         const tn_config_entry *e = tn_config_find(rt->cfg, kname, "plugin");
         const char *name = e ? e->value : kind_default[k];
         int peek = (rt->peek_kinds >> k) & 1u;
-        const tn_plugin_desc *d = peek ? tn_registry_peek(rt->reg, k, name) : tn_registry_find(rt->reg, k, name);
+        const tn_plugin_desc *d = peek ? tn_registry_peek_data(rt->reg, k, name) : tn_registry_find(rt->reg, k, name);
         if (!d) {
             char known[1024];
             kind_plugins(rt->reg, k, known, sizeof known);

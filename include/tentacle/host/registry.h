@@ -64,7 +64,13 @@ TN_API const tn_plugin_desc *tn_registry_find(const tn_registry *reg, int kind, 
  * snapshot, even once the file is loaded) until the registry is freed. */
 TN_API const tn_plugin_desc *tn_registry_peek(const tn_registry *reg, int kind, const char *name);
 
-/** Whether desc, from tn_registry_peek, is a snapshot rather than a loaded descriptor. */
+/** As tn_registry_peek, but a snapshot is read without its texts (its summary and the help of
+ * its options and design variables are NULL): what checking and writing a configuration read,
+ * at half the cost. */
+TN_API const tn_plugin_desc *tn_registry_peek_data(const tn_registry *reg, int kind, const char *name);
+
+/** Whether desc, from tn_registry_peek or tn_registry_peek_data, is a snapshot rather than a
+ * loaded descriptor. */
 TN_API int tn_registry_is_snapshot(const tn_registry *reg, const tn_plugin_desc *desc);
 
 /** Whether the plugin's init is known to accept an option state whose tn_hash_bytes is
