@@ -336,17 +336,15 @@ int tn_registry_load(tn_registry *reg, tn_context *ctx, const char *path) {
     return load_in(reg, ctx, path, NULL);
 }
 
-/* Whether the cache's snapshot of path reads back to the entries first.. just loaded from it (an
- * older core's, or none, does not). */
+/* Whether the cache holds a snapshot of path in this core's layout for the entries first.. just
+ * loaded from it: two texts a descriptor (an older core's, or none, does not). Counted, not
+ * parsed: loading a file must not cost parsing its snapshot. */
 static int snapshot_reads(const tn_registry *reg, const char *path, const tn_pcache_key *key, int first) {
     const char *text = tn_pcache_snapshot(reg->cache, path, key);
-    for (int i = first; text && i < reg->n; i++) {
-        tn_snapshot *s = tn_snapshot_read(text, i - first, 1);
-        int same = s && tn_snapshot_at(s, 0)->kind == (uint32_t)reg->e[i].kind && strcmp(tn_snapshot_at(s, 0)->name, reg->e[i].name) == 0;
-        tn_snapshot_free(s);
-        if (!same) return 0;
-    }
-    return text != NULL;
+    if (!text || text[0] != '\x1e') return 0;
+    int n = 0;
+    for (const char *p = text; (p = strchr(p, '\x1e')) != NULL; p++) n++;
+    return n == 2 * (reg->n - first);
 }
 
 /* Loads a file whose plugins were listed from the cache, in their place in the registry: a
