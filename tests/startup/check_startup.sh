@@ -8,7 +8,8 @@
 #   enters the snapshot;
 #   `--version`, `config`, `simulate` and `plugins NAME` load neither libmpi, PLplot, giflib,
 #   OpenBLAS, libgsl nor SQLite (LD_DEBUG=files: "calling init: FILE");
-# - the listing, `plugins NAME`, `config`, `config --all`, `plugins --markdown` and configurations
+# - the listing, `plugins NAME` and `config --set KIND.plugin=NAME` for every plugin, `config`,
+#   `config --all`, `plugins --markdown` and configurations
 #   refused by a plugin's init or by its option table are byte for byte the same (with the exit
 #   status) with the cache off, with a cold cache and with a warm one;
 # - a cached plugin file replaced by another plugin shows the new descriptor (the old name is
@@ -37,6 +38,23 @@ for args in "plugins" "plugins tentacle" "plugins cvode-bdf" "plugins sawtooth" 
     [ "$ref" = "$warm" ] || fail "'$args': a warm cache changes the output"
     echo "ok: '$args' the same without, with a cold and with a warm cache"
 done
+# every plugin's descriptor, read back from its snapshot: `plugins NAME` (names, version,
+# summary, outputs, design variables, options with their help, defaults and bounds) and
+# `config` selecting it (its options written, its init's verdict) as with the cache off
+$BIN plugins >/dev/null 2>&1
+names=$(TENTACLE_PLUGIN_CACHE=off $BIN plugins 2>/dev/null | awk 'NR > 1 && NF > 1 && $1 ~ /^(model|waveform|integrator|sampler|surrogate|optimizer)$/ {print $1 ":" $2}')
+[ -n "$names" ] || fail "plugins lists no plugin"
+for kn in $names; do
+    kind=${kn%%:*} name=${kn#*:}
+    ref=$(TENTACLE_PLUGIN_CACHE=off $BIN plugins "$name" 2>&1; echo "rc=$?")
+    warm=$($BIN plugins "$name" 2>&1; echo "rc=$?")
+    [ "$ref" = "$warm" ] || fail "'plugins $name': the snapshot shows another output"
+    ref=$(TENTACLE_PLUGIN_CACHE=off $BIN config --set "$kind.plugin=$name" 2>&1; echo "rc=$?")
+    $BIN config --set "$kind.plugin=$name" >/dev/null 2>&1
+    warm=$($BIN config --set "$kind.plugin=$name" 2>&1; echo "rc=$?")
+    [ "$ref" = "$warm" ] || fail "'config --set $kind.plugin=$name': the snapshot gives another output"
+done
+echo "ok: every plugin ($(echo $names | wc -w)) shows and configures the same from its snapshot"
 [ -s "$TMP/cache.tsv" ] || fail "no cache written to $TMP/cache.tsv"
 grep -q "/waveforms.so	" "$TMP/cache.tsv" || fail "the cache has no entry for waveforms.so"
 
