@@ -83,7 +83,8 @@ for so in tentacle.so waveforms.so sundials.so; do
 done
 n=$(echo "$loaded" | grep -c "/plugins/")
 [ "$n" = 3 ] || fail "simulate loaded $n plugin files, expected 3 (the model's, waveform's and integrator's): $loaded"
-echo "ok: simulate loads the model's, waveform's and integrator's files only"
+echo "$loaded" | grep -q "libsundials_arkode" && fail "simulate with cvode-bdf loads ARKODE"
+echo "ok: simulate loads the model's, waveform's and integrator's files only (not ARKODE for cvode-bdf)"
 for args in "--version" "config" "plugins tentacle" "plugins mlp" "simulate l=0.4 c=0.4 f=0.5 A=60 --set integrator.max_steps=1"; do
     libs=$(inits $BIN $args)
     for lib in libmpi libplplot libgif libopenblas libgsl libsqlite3; do

@@ -157,7 +157,13 @@ int tn_sun_march(void *self, const tn_sun_stepper *sp, tn_context *ctx, const ch
     return 0;
 }
 
-TN_PLUGIN_DEFINE(&tn_cvode_bdf_desc, &tn_cvode_adams_desc, &tn_arkode_erk_desc, &tn_arkode_dirk_desc);
+/* Each shared object's entry: sundials.so holds the CVODE methods, sundials_arkode.so the ARKODE
+ * ones (CMakeLists.txt), so that a study with cvode-bdf does not load ARKODE. */
+#if defined(TN_SUN_ARKODE)
+TN_PLUGIN_DEFINE(&tn_arkode_erk_desc, &tn_arkode_dirk_desc);
+#else
+TN_PLUGIN_DEFINE(&tn_cvode_bdf_desc, &tn_cvode_adams_desc);
+#endif
 
 N_Vector tn_sun_abstol(const tn_ode *ode, N_Vector like, double atol, double atol_q) {
     if (!(atol_q > 0) || ode->nquad <= 0) return NULL;
