@@ -53,6 +53,7 @@ set(TN_HOST_SOURCES
   study.c
   study_con.c
   study_final.c
+  study_refine.c
   study_select.c
   study_warm.c
   surr.c)

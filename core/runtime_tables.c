@@ -5,6 +5,7 @@
 #include "runtime_tables.h"
 
 static const char *const strategy_names[] = { "perturb", "ehvi", "parego", NULL };
+static const char *const refine_names[] = { "bobyqa", "cobyla", "neldermead", "sbplx", NULL };
 
 const tn_option tn_study_table[] = {
     TN_OPT_INT_(tn_study_opts, seed, "seed", "1", 0, INT_MAX, "seed of every random-number stream of the study"),
@@ -52,6 +53,12 @@ const tn_option tn_active_table[] = {
                 "ehvi, parego: acquisition evaluations per local search"),
     TN_OPT_INT_(tn_active_opts, acq_mc_samples, "acq_mc_samples", "128", 1, 1000000,
                 "parego, and ehvi with 3 or more objectives: normal draws of the Monte-Carlo expectation (fixed per batch)"),
+    TN_OPT_INT_(tn_active_opts, refine, "refine", "0", 0, 1000000,
+                "at the end, after the verification: simulations per objective of a local derivative-free search (refine_algorithm) of that objective alone on the model, from the best simulated design for it (on top of the budget, as verify); 0: none"),
+    TN_OPT_ENUM_(tn_active_opts, refine_algorithm, "refine_algorithm", "bobyqa", refine_names,
+                 "refine: NLopt's local derivative-free algorithm (bobyqa needs 2 or more free design variables)"),
+    TN_OPT_DOUBLE_(tn_active_opts, refine_step, "refine_step", "0.05", 1e-6, 1, NULL,
+                   "refine: the search's initial step, a fraction of each free variable's range"),
     TN_OPT_END
 };
 

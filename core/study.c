@@ -449,6 +449,7 @@ int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int res
                       where, S.ao->strategy == TN_ACQ_EHVI ? "ehvi" : "parego");
     }
     if (!rc && S.ao->strategy != TN_ACQ_PERTURB) rc = check_variances(&S);
+    if (!rc) rc = tn_study_refine_check(&S);
     if (!rc) rc = tn_outdir_open(rt, ctx, dir, resume, 1, S.outs, S.nout, &S.st);
     if (!rc) tn_store_set_constraints(S.st, S.C);
     if (!rc) rc = tn_surr_new(rt, ctx, NULL, &S.surr);

@@ -1,6 +1,7 @@
 /* The end of a study: simulate the final front (or a spread subset), polish its two ends with
- * the nlopt optimizer on the surrogate and simulate them, then write pareto.csv, sweeps.csv,
- * summary.json and the surrogate's model file. Best designs are simulated, not predicted. */
+ * the nlopt optimizer on the surrogate and simulate them, refine each end on the model with
+ * [active] refine (study_refine.c), then write pareto.csv, sweeps.csv, summary.json and the
+ * surrogate's model file. Best designs are simulated, not predicted. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -86,8 +87,9 @@ int tn_study_finish(study *S) {
     int *vidx = malloc((size_t)nf * sizeof *vidx);
     if (!rc) nv = tn_pareto_spread(nf, m, S->front.f, nv, vidx);
     int npol = S->ao->polish ? m : 0;
-    double *vx = malloc((size_t)(nv + npol + 1) * dim * sizeof *vx);
-    tn_sim_result *vr = calloc((size_t)(nv + npol + 1), sizeof *vr);
+    const int nrmax = S->ao->refine > 0 ? m : 0;  /* the refined ends' slots */
+    double *vx = malloc((size_t)(nv + npol + nrmax + 1) * dim * sizeof *vx);
+    tn_sim_result *vr = calloc((size_t)(nv + npol + nrmax + 1), sizeof *vr);
     for (int i = 0; !rc && i < nv; i++) memcpy(vx + (size_t)i * dim, S->front.x + (size_t)vidx[i] * dim, (size_t)dim * sizeof(double));
     int polished = 0;
     for (int j = 0; !rc && j < npol; j++) {
@@ -103,7 +105,7 @@ int tn_study_finish(study *S) {
         fprintf(stderr, "run: verified %d front designs and %d polished ends with the model (%ld failed) in %.1f s\n", nv,
                 polished, es.failed, es.wall_s);
     /* With constraints: which simulated designs really are feasible; the rest leave the front. */
-    int *feas = calloc((size_t)(nv + npol + 1), sizeof *feas);
+    int *feas = calloc((size_t)(nv + npol + nrmax + 1), sizeof *feas);
     int nfeas = 0, pfeas = 0;
     for (int i = 0; !rc && feas && i < nv + polished; i++) {
         feas[i] = vr[i].status == 0 && (nc == 0 || tn_constraints_violation(S->C, vr[i].outputs) == 0);
@@ -116,6 +118,24 @@ int tn_study_finish(study *S) {
     if (!rc && nc)
         fprintf(stderr, "run: %d of the %d verified front designs are feasible by simulation (%s); %d of %d polished ends; "
                 "pareto.csv keeps the feasible ones\n", nfeas, nv, cons, pfeas, polished);
+    /* [active] refine: each objective's end searched on the model, after the verification; the
+     * best designs join the candidates for summary.json's best. */
+    const int nref = S->ao->refine > 0 ? m : 0;
+    double *rx = nref ? malloc((size_t)nref * dim * sizeof *rx) : NULL;
+    tn_sim_result *rr = nref ? calloc((size_t)nref, sizeof *rr) : NULL;
+    int rhave[TN_MAX_OUTPUTS] = { 0 }, nrefined = 0;
+    json_t *jref = nref ? json_array() : NULL;
+    if (!rc && nref && (!rx || !rr)) rc = tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    if (!rc && nref) rc = tn_study_refine(S, tag + 1, rx, rr, rhave, jref);
+    for (int j = 0; !rc && j < nref; j++)
+        if (rhave[j]) {
+            memcpy(vx + (size_t)(nv + polished + nrefined) * dim, rx + (size_t)j * dim, (size_t)dim * sizeof(double));
+            vr[nv + polished + nrefined] = rr[j];
+            feas[nv + polished + nrefined] = 1;
+            nrefined++;
+        }
+    free(rx);
+    free(rr);
     /* pareto.csv: the front sorted by the first objective's output, descending for a maximised one. */
     sbuf b = { NULL, 0, 0 };
     int *order = malloc((size_t)nf * sizeof *order);
@@ -201,7 +221,7 @@ int tn_study_finish(study *S) {
     int best_of[TN_MAX_OUTPUTS];     /* the best simulated design per objective, or -1 */
     for (int j = 0; !rc && j < m; j++) {
         int best = -1;
-        for (int i = 0; i < nv + polished; i++) {
+        for (int i = 0; i < nv + polished + nrefined; i++) {
             if (!feas[i]) continue;
             double v = -S->sign[j] * vr[i].outputs[S->obj[j]];
             if (best < 0 || v > -S->sign[j] * vr[best].outputs[S->obj[j]]) best = i;
@@ -215,7 +235,7 @@ int tn_study_finish(study *S) {
             json_t *ov = json_object();
             for (int k = 0; k < nout; k++) json_object_set_new(ov, S->outs[k].name, json_real(vr[best].outputs[k]));
             json_object_set_new(o, "outputs", ov);
-            json_object_set_new(o, "source", json_string(best >= nv ? "polished" : "front"));
+            json_object_set_new(o, "source", json_string(best >= nv + polished ? "refined" : best >= nv ? "polished" : "front"));
         }
         json_array_append_new(jbest, o);
     }
@@ -246,6 +266,8 @@ int tn_study_finish(study *S) {
         json_object_set_new(root, "verified_feasible", json_integer(nfeas));
         json_object_set_new(root, "polished_feasible", json_integer(pfeas));
     }
+    if (jref) json_object_set_new(root, "refined", jref);
+    jref = NULL;
     json_object_set_new(root, "iterations", json_integer(S->niter));
     tn_samples all;
     long nsamples = 0, nfailed = 0, ntimeout = 0;
@@ -315,6 +337,7 @@ int tn_study_finish(study *S) {
         rc = tn_error(S->ctx, TN_ERR_SOLVER, "all %d verification simulations failed: no simulated design to stand on "
                       "(the files are written, summary.json has no best design)", nv + polished);
     json_decref(root);
+    json_decref(jref);
     free(sx);
     free(sy);
     free(b.s);

@@ -2,6 +2,8 @@
 #ifndef TENTACLE_STUDY_IMPL_H
 #define TENTACLE_STUDY_IMPL_H
 
+#include <jansson.h>
+
 #include <tentacle/optimizer.h>
 #include <tentacle/host/study.h>
 #include <tentacle/host/surr.h>
@@ -65,6 +67,19 @@ int tn_study_keep_feasible(study *S, tn_opt_result *r, int *nfeas);
 
 /* The end of a study: verification, polish, pareto.csv, summary.json, sweeps.csv. */
 int tn_study_finish(study *S);
+
+/* study_refine.c: [active] refine against the study before anything is written: refuses
+ * [study] constraints, and bobyqa with fewer than 2 free variables (TN_ERR_INVALID, naming the
+ * key). 0 when refine = 0. */
+int tn_study_refine_check(const study *S);
+
+/* study_refine.c: [active] refine = N: for each objective j, up to N simulations of a local
+ * NLopt search of that objective alone on the model, from the best successful sample of the
+ * iterations before tag0 + j, stored under iteration tag0 + j. have[j] = 1 when objective j
+ * was searched, with its best design in x + j * dim and its result in res[j] (the start's
+ * when nothing beat it); report (may be NULL) gets one object per search. Nothing when
+ * refine = 0. 0, or the store's error, TN_ERR_INTERRUPTED. */
+int tn_study_refine(study *S, int tag0, double *x, tn_sim_result *res, int *have, json_t *report);
 
 /* With a warm-starting surrogate (tn_surr_warm_start): keeps iteration k's fitted model in the
  * store; loads iteration k's model back into S->surr (resuming after k). Else both do nothing. */

@@ -60,6 +60,9 @@ typedef struct tn_active_opts {
     int acq_starts;       /* local searches per batch design */
     int acq_evals;        /* acquisition evaluations per local search */
     int acq_mc_samples;   /* draws of the Monte-Carlo estimates (parego; ehvi with 3+ objectives) */
+    int refine;           /* the end's simulations per objective refining the front's ends; 0: none */
+    int refine_algorithm; /* 0 bobyqa, 1 cobyla, 2 neldermead, 3 sbplx (NLopt's local derivative-free) */
+    double refine_step;   /* the search's initial step, a fraction of each free variable's range */
 } tn_active_opts;
 
 typedef struct tn_runtime_args {

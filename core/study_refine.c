@@ -1,0 +1,249 @@
+/* [active] refine = N: the end phase's refinement of the front's ends on the model itself. For
+ * each objective in turn, a local derivative-free NLopt search ([active] refine_algorithm) of
+ * that objective alone, over the free design variables' unit cube, started from the best
+ * feasible design the store holds for it, every evaluation a simulation through the evaluator
+ * (stored as a sample of its own iteration, the end's verification's + 1 + the objective's
+ * index). A failed simulation is stored with its reason and stops that objective's search.
+ *
+ * Reproducible and resumable: the search is sequential and deterministic, the start is chosen
+ * among the samples of the iterations before its own, and an evaluation the store already
+ * holds is taken from it (tn_evaluate looks each design up by its exact bits), so a study
+ * resumed after a kill replays the search to the same designs. The N simulations are counted
+ * as the evaluations whose design the store holds under the search's own iteration: the same
+ * count whether the search simulated them now or a killed run did. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <nlopt.h>
+
+#include "study_impl.h"
+
+static const nlopt_algorithm algorithms[] = { NLOPT_LN_BOBYQA, NLOPT_LN_COBYLA, NLOPT_LN_NELDERMEAD, NLOPT_LN_SBPLX };
+static const char *const algorithm_names[] = { "bobyqa", "cobyla", "neldermead", "sbplx" };
+
+/* The "where: " of an [active] key in the configuration, or "". */
+static void key_where(const study *S, const char *key, char *where, size_t n) {
+    where[0] = 0;
+    const tn_config_entry *e = tn_config_find(tn_runtime_config(S->rt), "active", key);
+    if (e) {
+        tn_config_where(e, where, n);
+        strncat(where, ": ", n - strlen(where) - 1);
+    }
+}
+
+int tn_study_refine_check(const study *S) {
+    const tn_active_opts *ao = S->ao;
+    char where[512];
+    if (ao->refine <= 0) return 0;
+    if (S->C->n > 0) {
+        key_where(S, "refine", where, sizeof where);
+        return tn_error(S->ctx, TN_ERR_INVALID,
+                        "%s[active] refine = %d does not take [study] constraints (its search on the model would ignore "
+                        "them; expected refine = 0 in a constrained study)", where, ao->refine);
+    }
+    int nfree = tn_space_nfree(S->sp);
+    if (algorithms[ao->refine_algorithm] == NLOPT_LN_BOBYQA && nfree < 2) {
+        key_where(S, "refine_algorithm", where, sizeof where);
+        return tn_error(S->ctx, TN_ERR_INVALID,
+                        "%s[active] refine_algorithm = bobyqa needs at least 2 free design variables, and [design] leaves %d "
+                        "(expected cobyla, neldermead or sbplx)", where, nfree);
+    }
+    return 0;
+}
+
+/* One objective's search. */
+typedef struct refine_run {
+    study *S;
+    int j;               /* the objective */
+    int tag;             /* its iteration in the store */
+    int budget;          /* simulations at most */
+    nlopt_opt opt;
+    double *tagged;      /* designs stored under tag (ntagged x dim) */
+    int ntagged, captagged;
+    int counted;         /* evaluations counted against the budget */
+    int evals, failed;
+    int rc;              /* the first error (store, interrupt) */
+    double best;         /* the best minimised value, and its design and result */
+    double *bx;
+    tn_sim_result *br;
+    char reason[600];    /* why the search stopped early, or "" */
+} refine_run;
+
+static int tagged_has(const refine_run *R, const double *x) {
+    const int dim = R->S->sp->dim;
+    for (int i = 0; i < R->ntagged; i++)
+        if (!memcmp(R->tagged + (size_t)i * dim, x, (size_t)dim * sizeof *x)) return 1;
+    return 0;
+}
+
+static int tagged_add(refine_run *R, const double *x) {
+    const int dim = R->S->sp->dim;
+    if (R->ntagged == R->captagged) {
+        int cap = R->captagged ? 2 * R->captagged : 64;
+        double *t = realloc(R->tagged, (size_t)cap * dim * sizeof *t);
+        if (!t) return TN_ERR_NOMEM;
+        R->tagged = t;
+        R->captagged = cap;
+    }
+    memcpy(R->tagged + (size_t)R->ntagged++ * dim, x, (size_t)dim * sizeof *x);
+    return 0;
+}
+
+static double objective(unsigned n, const double *u, double *grad, void *data) {
+    (void)n;
+    (void)grad;
+    refine_run *R = data;
+    study *S = R->S;
+    const int dim = S->sp->dim;
+    double x[TN_MAX_DIM];
+    tn_space_from_unit(S->sp, u, x);
+    tn_sim_result r;
+    tn_eval_stats es = { 0, 0, 0, 0, 0 };
+    int rc = tn_evaluate(S->ev, S->ctx, S->st, 1, x, R->tag, &r, NULL, &es);
+    if (!rc && es.simulated > 0) rc = tagged_add(R, x);
+    if (rc) {
+        R->rc = rc;
+        nlopt_force_stop(R->opt);
+        return HUGE_VAL;
+    }
+    R->evals++;
+    if (es.simulated > 0 || tagged_has(R, x)) R->counted++;
+    double v = S->sign[R->j] * r.outputs[S->obj[R->j]];
+    if (r.status != 0 || !isfinite(v)) {
+        R->failed++;
+        snprintf(R->reason, sizeof R->reason, "a simulation failed (%s): the search stopped there",
+                 r.status ? r.message : "a non-finite objective");
+        nlopt_force_stop(R->opt);
+        return HUGE_VAL;
+    }
+    if (v < R->best) {
+        R->best = v;
+        memcpy(R->bx, x, (size_t)dim * sizeof *x);
+        *R->br = r;
+    }
+    if (R->counted >= R->budget) nlopt_force_stop(R->opt);
+    if (tn_interrupted()) {
+        R->rc = tn_error(S->ctx, TN_ERR_INTERRUPTED, "interrupted while refining %s", S->objname[R->j]);
+        nlopt_force_stop(R->opt);
+    }
+    return v;
+}
+
+/* The start of objective j's search: the best successful sample of the iterations before tag
+ * (the first in the store's order among equals); its design in x, its result in r. The
+ * designs stored under tag itself go to R->tagged. */
+static int start_point(refine_run *R, double *x, tn_sim_result *r, int *found) {
+    study *S = R->S;
+    tn_samples all;
+    int rc = tn_store_read(S->st, S->ctx, &all);
+    if (rc) return rc;
+    const int dim = S->sp->dim, k = S->obj[R->j];
+    int best = -1;
+    double bv = HUGE_VAL;
+    for (int i = 0; !rc && i < all.n; i++) {
+        if (all.iteration[i] == R->tag) rc = tagged_add(R, all.x + (size_t)i * all.dim);
+        if (all.iteration[i] >= R->tag || all.status[i] != 0) continue;
+        double v = S->sign[R->j] * all.y[(size_t)i * all.nout + k];
+        if (isfinite(v) && v < bv) {
+            bv = v;
+            best = i;
+        }
+    }
+    *found = best >= 0;
+    if (best >= 0) {
+        memcpy(x, all.x + (size_t)best * all.dim, (size_t)dim * sizeof *x);
+        memset(r, 0, sizeof *r);
+        r->n_outputs = all.nout;
+        for (int o = 0; o < all.nout && o < TN_MAX_OUTPUTS; o++) r->outputs[o] = all.y[(size_t)best * all.nout + o];
+    }
+    tn_samples_free(&all);
+    return rc ? tn_error(S->ctx, rc, "out of memory") : 0;
+}
+
+int tn_study_refine(study *S, int tag0, double *x, tn_sim_result *res, int *have, json_t *report) {
+    const tn_active_opts *ao = S->ao;
+    const int nfree = tn_space_nfree(S->sp);
+    int rc = 0;
+    for (int j = 0; j < S->nobj; j++) have[j] = 0;
+    for (int j = 0; !rc && ao->refine > 0 && j < S->nobj; j++) {
+        refine_run R;
+        memset(&R, 0, sizeof R);
+        R.S = S;
+        R.j = j;
+        R.tag = tag0 + j;
+        R.budget = ao->refine;
+        R.best = HUGE_VAL;
+        R.bx = x + (size_t)j * S->sp->dim;
+        R.br = &res[j];
+        double x0[TN_MAX_DIM];
+        tn_sim_result r0;
+        int found = 0;
+        double t0 = tn_now();
+        if ((rc = start_point(&R, x0, &r0, &found))) break;
+        const char *sense = S->sign[j] < 0 ? "max" : "min";
+        const char *unit = S->O->unit[j] ? S->O->unit[j] : "";
+        if (!found) {
+            fprintf(stderr, "run: refining %s skipped: no successful simulation to start from\n", S->objname[j]);
+            free(R.tagged);
+            continue;
+        }
+        double start = r0.outputs[S->obj[j]];
+        fprintf(stderr, "run: refining %s (%s) on the model with %s: up to %d simulations from %.10g [%s]\n", S->objname[j],
+                sense, algorithm_names[ao->refine_algorithm], ao->refine, start, unit);
+        R.best = S->sign[j] * start;
+        memcpy(R.bx, x0, (size_t)S->sp->dim * sizeof *x0);
+        *R.br = r0;
+        double u[TN_MAX_DIM], lb[TN_MAX_DIM], ub[TN_MAX_DIM];
+        tn_space_to_unit(S->sp, x0, u);
+        for (int i = 0; i < nfree; i++) {
+            lb[i] = 0;
+            ub[i] = 1;
+            u[i] = u[i] < 0 ? 0 : u[i] > 1 ? 1 : u[i];
+        }
+        R.opt = nlopt_create(algorithms[ao->refine_algorithm], (unsigned)nfree);
+        if (!R.opt) {
+            free(R.tagged);
+            rc = tn_error(S->ctx, TN_ERR_NOMEM, "refining %s: NLopt could not create its optimizer", S->objname[j]);
+            break;
+        }
+        nlopt_set_lower_bounds(R.opt, lb);
+        nlopt_set_upper_bounds(R.opt, ub);
+        nlopt_set_min_objective(R.opt, objective, &R);
+        /* the budget counts simulations (force-stopped); this bounds the evaluations the
+         * store answers under another iteration's tag */
+        nlopt_set_maxeval(R.opt, 10 * ao->refine + 10);
+        nlopt_set_xtol_abs1(R.opt, 1e-9);
+        nlopt_set_initial_step1(R.opt, ao->refine_step);
+        double val = 0;
+        nlopt_result nr = nlopt_optimize(R.opt, u, &val);
+        nlopt_destroy(R.opt);
+        free(R.tagged);
+        if (R.rc) {
+            rc = R.rc;
+            break;
+        }
+        if (nr < 0 && nr != NLOPT_FORCED_STOP && !R.reason[0])
+            snprintf(R.reason, sizeof R.reason, "NLopt stopped with code %d", (int)nr);
+        have[j] = 1;
+        double best = S->sign[j] * R.best;
+        fprintf(stderr, "run: refined %s: %.10g [%s] (%+.4g %%) after %d evaluations, %d counted as simulations (%d failed) "
+                "in %.1f s%s%s\n", S->objname[j], best, unit, start != 0 ? 100.0 * (best - start) / fabs(start) : 0.0,
+                R.evals, R.counted, R.failed, tn_now() - t0, R.reason[0] ? "; " : "", R.reason);
+        if (report) {
+            json_t *o = json_object();
+            json_object_set_new(o, "objective", json_string(S->objname[j]));
+            json_object_set_new(o, "iteration", json_integer(R.tag));
+            json_object_set_new(o, "algorithm", json_string(algorithm_names[ao->refine_algorithm]));
+            json_object_set_new(o, "start", json_real(start));
+            json_object_set_new(o, "best", json_real(best));
+            json_object_set_new(o, "evaluations", json_integer(R.evals));
+            json_object_set_new(o, "simulations", json_integer(R.counted));
+            json_object_set_new(o, "failed", json_integer(R.failed));
+            json_array_append_new(report, o);
+        }
+    }
+    return rc;
+}
