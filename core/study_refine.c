@@ -19,6 +19,8 @@
 
 #include <nlopt.h>
 
+#include <tentacle/pareto.h>
+
 #include "study_impl.h"
 
 static const nlopt_algorithm algorithms[] = { NLOPT_LN_BOBYQA, NLOPT_LN_COBYLA, NLOPT_LN_NELDERMEAD, NLOPT_LN_SBPLX };
@@ -37,12 +39,13 @@ static void key_where(const study *S, const char *key, char *where, size_t n) {
 int tn_study_refine_check(const study *S) {
     const tn_active_opts *ao = S->ao;
     char where[512];
-    if (ao->refine <= 0) return 0;
+    if (ao->refine <= 0 && ao->refine_front <= 0) return 0;
+    const char *key = ao->refine > 0 ? "refine" : "refine_front";
     if (S->C->n > 0) {
-        key_where(S, "refine", where, sizeof where);
+        key_where(S, key, where, sizeof where);
         return tn_error(S->ctx, TN_ERR_INVALID,
-                        "%s[active] refine = %d does not take [study] constraints (its search on the model would ignore "
-                        "them; expected refine = 0 in a constrained study)", where, ao->refine);
+                        "%s[active] %s = %d does not take [study] constraints (its search on the model would ignore "
+                        "them; expected %s = 0 in a constrained study)", where, key, ao->refine > 0 ? ao->refine : ao->refine_front, key);
     }
     int nfree = tn_space_nfree(S->sp);
     if (algorithms[ao->refine_algorithm] == NLOPT_LN_BOBYQA && nfree < 2) {
@@ -54,12 +57,17 @@ int tn_study_refine_check(const study *S) {
     return 0;
 }
 
-/* One objective's search. */
+/* One search: of one objective (j >= 0), or of one front point's hypervolume contribution
+ * against the rest of the simulated front (j < 0). */
 typedef struct refine_run {
     study *S;
-    int j;               /* the objective */
+    int j;               /* the objective, or -1: the contribution */
     int tag;             /* its iteration in the store */
     int budget;          /* simulations at most */
+    const double *rest;  /* j < 0: the rest of the front (nrest x m, minimisation values) */
+    int nrest;
+    double range[TN_MAX_OUTPUTS], hv_rest;
+    double *buf;         /* (nrest + 1) x m */
     nlopt_opt opt;
     double *tagged;      /* designs stored under tag (ntagged x dim) */
     int ntagged, captagged;
@@ -92,6 +100,45 @@ static int tagged_add(refine_run *R, const double *x) {
     return 0;
 }
 
+/* The minimised value of a simulated result: the objective's, or minus the hypervolume it
+ * adds to the rest of the front, over the product of the front's ranges; a point that adds
+ * none gets how far (in ranges) it must move to stop being dominated, so that the search sees
+ * a slope everywhere. NaN for a failed simulation. */
+static double value_of(const refine_run *R, const tn_sim_result *r) {
+    const study *S = R->S;
+    const int m = S->nobj;
+    if (r->status != 0) return NAN;
+    if (R->j >= 0) return S->sign[R->j] * r->outputs[S->obj[R->j]];
+    double z[TN_MAX_OUTPUTS], scale = 1;
+    for (int k = 0; k < m; k++) {
+        z[k] = S->sign[k] * r->outputs[S->obj[k]];
+        if (!isfinite(z[k])) return NAN;
+        scale *= R->range[k];
+    }
+    double out = 0;  /* beyond the reference: the distance back to it */
+    for (int k = 0; k < m; k++) {
+        double d = (z[k] - S->O->ref[k]) / R->range[k];
+        if (d > out) out = d;
+    }
+    if (out > 0) return out;
+    memcpy(R->buf, R->rest, (size_t)R->nrest * m * sizeof *R->buf);
+    memcpy(R->buf + (size_t)R->nrest * m, z, (size_t)m * sizeof *z);
+    double add = tn_pareto_hv(R->nrest + 1, m, R->buf, S->O->ref) - R->hv_rest;
+    if (add > 0) return -add / scale;
+    double dom = 0;
+    for (int i = 0; i < R->nrest; i++) {
+        const double *q = R->rest + (size_t)i * m;
+        if (!tn_pareto_dominates(m, q, z) && memcmp(q, z, (size_t)m * sizeof *z)) continue;
+        double d = INFINITY;
+        for (int k = 0; k < m; k++) {
+            double e = (z[k] - q[k]) / R->range[k];
+            if (e < d) d = e;
+        }
+        if (d > dom) dom = d;
+    }
+    return dom;
+}
+
 static double objective(unsigned n, const double *u, double *grad, void *data) {
     (void)n;
     (void)grad;
@@ -111,8 +158,8 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
     }
     R->evals++;
     if (es.simulated > 0 || tagged_has(R, x)) R->counted++;
-    double v = S->sign[R->j] * r.outputs[S->obj[R->j]];
-    if (r.status != 0 || !isfinite(v)) {
+    double v = value_of(R, &r);
+    if (!isfinite(v)) {
         R->failed++;
         snprintf(R->reason, sizeof R->reason, "a simulation failed (%s): the search stopped there",
                  r.status ? r.message : "a non-finite objective");
@@ -126,124 +173,272 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
     }
     if (R->counted >= R->budget) nlopt_force_stop(R->opt);
     if (tn_interrupted()) {
-        R->rc = tn_error(S->ctx, TN_ERR_INTERRUPTED, "interrupted while refining %s", S->objname[R->j]);
+        R->rc = tn_error(S->ctx, TN_ERR_INTERRUPTED, "interrupted while refining on the model");
         nlopt_force_stop(R->opt);
     }
     return v;
 }
 
-/* The start of objective j's search: the best successful sample of the iterations before tag
- * (the first in the store's order among equals); its design in x, its result in r. The
- * designs stored under tag itself go to R->tagged. */
-static int start_point(refine_run *R, double *x, tn_sim_result *r, int *found) {
+/* The successful samples of the iterations before R->tag with finite objectives: their
+ * designs and results (n of them, malloc'd); the designs stored under R->tag itself go to
+ * R->tagged. */
+static int samples_before(refine_run *R, double **x, tn_sim_result **res, int *n) {
     study *S = R->S;
     tn_samples all;
     int rc = tn_store_read(S->st, S->ctx, &all);
     if (rc) return rc;
-    const int dim = S->sp->dim, k = S->obj[R->j];
-    int best = -1;
-    double bv = HUGE_VAL;
+    const int dim = S->sp->dim;
+    *x = malloc((size_t)(all.n + 1) * dim * sizeof **x);
+    *res = calloc((size_t)all.n + 1, sizeof **res);
+    *n = 0;
+    if (!*x || !*res) rc = TN_ERR_NOMEM;
     for (int i = 0; !rc && i < all.n; i++) {
         if (all.iteration[i] == R->tag) rc = tagged_add(R, all.x + (size_t)i * all.dim);
         if (all.iteration[i] >= R->tag || all.status[i] != 0) continue;
-        double v = S->sign[R->j] * all.y[(size_t)i * all.nout + k];
-        if (isfinite(v) && v < bv) {
-            bv = v;
-            best = i;
-        }
-    }
-    *found = best >= 0;
-    if (best >= 0) {
-        memcpy(x, all.x + (size_t)best * all.dim, (size_t)dim * sizeof *x);
-        memset(r, 0, sizeof *r);
+        int ok = 1;
+        for (int k = 0; k < S->nobj; k++) ok &= isfinite(all.y[(size_t)i * all.nout + S->obj[k]]) != 0;
+        if (!ok) continue;
+        memcpy(*x + (size_t)*n * dim, all.x + (size_t)i * all.dim, (size_t)dim * sizeof **x);
+        tn_sim_result *r = &(*res)[*n];
         r->n_outputs = all.nout;
-        for (int o = 0; o < all.nout && o < TN_MAX_OUTPUTS; o++) r->outputs[o] = all.y[(size_t)best * all.nout + o];
+        for (int o = 0; o < all.nout && o < TN_MAX_OUTPUTS; o++) r->outputs[o] = all.y[(size_t)i * all.nout + o];
+        (*n)++;
     }
     tn_samples_free(&all);
     return rc ? tn_error(S->ctx, rc, "out of memory") : 0;
 }
 
-int tn_study_refine(study *S, int tag0, double *x, tn_sim_result *res, int *have, json_t *report) {
+/* Runs the search from x0 (value v0): NLopt from the best so far, restarted with the initial
+ * step while the budget lasts and the last round improved on the best. */
+static int search(refine_run *R, const double *x0, const tn_sim_result *r0) {
+    study *S = R->S;
     const tn_active_opts *ao = S->ao;
     const int nfree = tn_space_nfree(S->sp);
-    int rc = 0;
-    for (int j = 0; j < S->nobj; j++) have[j] = 0;
-    for (int j = 0; !rc && ao->refine > 0 && j < S->nobj; j++) {
-        refine_run R;
-        memset(&R, 0, sizeof R);
-        R.S = S;
-        R.j = j;
-        R.tag = tag0 + j;
-        R.budget = ao->refine;
-        R.best = HUGE_VAL;
-        R.bx = x + (size_t)j * S->sp->dim;
-        R.br = &res[j];
-        double x0[TN_MAX_DIM];
-        tn_sim_result r0;
-        int found = 0;
-        double t0 = tn_now();
-        if ((rc = start_point(&R, x0, &r0, &found))) break;
-        const char *sense = S->sign[j] < 0 ? "max" : "min";
-        const char *unit = S->O->unit[j] ? S->O->unit[j] : "";
-        if (!found) {
-            fprintf(stderr, "run: refining %s skipped: no successful simulation to start from\n", S->objname[j]);
-            free(R.tagged);
-            continue;
-        }
-        double start = r0.outputs[S->obj[j]];
-        fprintf(stderr, "run: refining %s (%s) on the model with %s: up to %d simulations from %.10g [%s]\n", S->objname[j],
-                sense, algorithm_names[ao->refine_algorithm], ao->refine, start, unit);
-        R.best = S->sign[j] * start;
-        memcpy(R.bx, x0, (size_t)S->sp->dim * sizeof *x0);
-        *R.br = r0;
+    R->best = value_of(R, r0);
+    memcpy(R->bx, x0, (size_t)S->sp->dim * sizeof *x0);
+    *R->br = *r0;
+    for (int round = 0; !R->rc && R->counted < R->budget && !R->failed; round++) {
         double u[TN_MAX_DIM], lb[TN_MAX_DIM], ub[TN_MAX_DIM];
-        tn_space_to_unit(S->sp, x0, u);
+        tn_space_to_unit(S->sp, R->bx, u);
         for (int i = 0; i < nfree; i++) {
             lb[i] = 0;
             ub[i] = 1;
             u[i] = u[i] < 0 ? 0 : u[i] > 1 ? 1 : u[i];
         }
-        R.opt = nlopt_create(algorithms[ao->refine_algorithm], (unsigned)nfree);
-        if (!R.opt) {
-            free(R.tagged);
-            rc = tn_error(S->ctx, TN_ERR_NOMEM, "refining %s: NLopt could not create its optimizer", S->objname[j]);
-            break;
-        }
-        nlopt_set_lower_bounds(R.opt, lb);
-        nlopt_set_upper_bounds(R.opt, ub);
-        nlopt_set_min_objective(R.opt, objective, &R);
+        R->opt = nlopt_create(algorithms[ao->refine_algorithm], (unsigned)nfree);
+        if (!R->opt) return tn_error(S->ctx, TN_ERR_NOMEM, "NLopt could not create its optimizer");
+        nlopt_set_lower_bounds(R->opt, lb);
+        nlopt_set_upper_bounds(R->opt, ub);
+        nlopt_set_min_objective(R->opt, objective, R);
         /* the budget counts simulations (force-stopped); this bounds the evaluations the
          * store answers under another iteration's tag */
-        nlopt_set_maxeval(R.opt, 10 * ao->refine + 10);
-        nlopt_set_xtol_abs1(R.opt, 1e-9);
-        nlopt_set_initial_step1(R.opt, ao->refine_step);
-        double val = 0;
-        nlopt_result nr = nlopt_optimize(R.opt, u, &val);
-        nlopt_destroy(R.opt);
-        free(R.tagged);
-        if (R.rc) {
-            rc = R.rc;
+        nlopt_set_maxeval(R->opt, 10 * R->budget + 10);
+        /* a round ends when its steps are a fiftieth of the first: the model's outputs are
+         * not smooth below that (the integrator's tolerance) */
+        nlopt_set_xtol_abs1(R->opt, ao->refine_step / 50);
+        nlopt_set_initial_step1(R->opt, ao->refine_step);
+        double before = R->best, val = 0;
+        nlopt_result nr = nlopt_optimize(R->opt, u, &val);
+        nlopt_destroy(R->opt);
+        R->opt = NULL;
+        if (nr < 0 && nr != NLOPT_FORCED_STOP && !R->reason[0]) {
+            snprintf(R->reason, sizeof R->reason, "NLopt stopped with code %d", (int)nr);
             break;
         }
-        if (nr < 0 && nr != NLOPT_FORCED_STOP && !R.reason[0])
-            snprintf(R.reason, sizeof R.reason, "NLopt stopped with code %d", (int)nr);
-        have[j] = 1;
-        double best = S->sign[j] * R.best;
-        fprintf(stderr, "run: refined %s: %.10g [%s] (%+.4g %%) after %d evaluations, %d counted as simulations (%d failed) "
-                "in %.1f s%s%s\n", S->objname[j], best, unit, start != 0 ? 100.0 * (best - start) / fabs(start) : 0.0,
-                R.evals, R.counted, R.failed, tn_now() - t0, R.reason[0] ? "; " : "", R.reason);
-        if (report) {
-            json_t *o = json_object();
-            json_object_set_new(o, "objective", json_string(S->objname[j]));
-            json_object_set_new(o, "iteration", json_integer(R.tag));
-            json_object_set_new(o, "algorithm", json_string(algorithm_names[ao->refine_algorithm]));
-            json_object_set_new(o, "start", json_real(start));
-            json_object_set_new(o, "best", json_real(best));
-            json_object_set_new(o, "evaluations", json_integer(R.evals));
-            json_object_set_new(o, "simulations", json_integer(R.counted));
-            json_object_set_new(o, "failed", json_integer(R.failed));
-            json_array_append_new(report, o);
+        if (!(R->best < before)) break;  /* converged where it started */
+    }
+    return R->rc;
+}
+
+/* The minimisation values of the n results. */
+static void min_values(const study *S, int n, const tn_sim_result *res, double *z) {
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < S->nobj; k++) z[(size_t)i * S->nobj + k] = S->sign[k] * res[i].outputs[S->obj[k]];
+}
+
+/* The front search's start: among the non-dominated samples (of z, n x m), neither the best
+ * of any objective nor a design that started an earlier search (used, nused x dim), the one
+ * whose exclusive hypervolume contribution is largest; -1 if none. The rest of the front goes
+ * to R (rest, nrest, ranges, hv_rest) and R->buf is sized. */
+static int front_start(refine_run *R, int n, const double *x, const double *z, const double *used, int nused, double *rest) {
+    study *S = R->S;
+    const int m = S->nobj, dim = S->sp->dim;
+    int *nd = malloc((size_t)(n + 1) * sizeof *nd);
+    double *buf = malloc((size_t)(n + 1) * m * sizeof *buf);
+    if (!nd || !buf) {
+        free(nd);
+        free(buf);
+        return -2;
+    }
+    int nn = tn_pareto_nondominated(n, m, z, 1, nd);
+    for (int k = 0; k < m; k++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (int a = 0; a < nn; a++) {
+            double v = z[(size_t)nd[a] * m + k];
+            lo = v < lo ? v : lo;
+            hi = v > hi ? v : hi;
         }
+        R->range[k] = hi > lo ? hi - lo : 1;
+    }
+    for (int a = 0; a < nn; a++) memcpy(buf + (size_t)a * m, z + (size_t)nd[a] * m, (size_t)m * sizeof *buf);
+    double hv_all = tn_pareto_hv(nn, m, buf, S->O->ref);
+    int pick = -1;
+    double bestc = 0;
+    for (int a = 0; a < nn; a++) {
+        const double *za = z + (size_t)nd[a] * m;
+        int extreme = 0;
+        for (int k = 0; k < m; k++) {
+            int isbest = 1;
+            for (int b = 0; b < nn && isbest; b++) isbest = za[k] <= z[(size_t)nd[b] * m + k];
+            extreme |= isbest;
+        }
+        for (int u = 0; !extreme && u < nused; u++) extreme = !memcmp(used + (size_t)u * dim, x + (size_t)nd[a] * dim, (size_t)dim * sizeof *x);
+        if (extreme) continue;
+        int r = 0;
+        for (int b = 0; b < nn; b++)
+            if (b != a) memcpy(buf + (size_t)r++ * m, z + (size_t)nd[b] * m, (size_t)m * sizeof *buf);
+        double c = hv_all - tn_pareto_hv(r, m, buf, S->O->ref);
+        if (c > bestc) {
+            bestc = c;
+            pick = a;
+        }
+    }
+    if (pick >= 0) {
+        R->nrest = 0;
+        for (int b = 0; b < nn; b++)
+            if (b != pick) memcpy(rest + (size_t)R->nrest++ * m, z + (size_t)nd[b] * m, (size_t)m * sizeof *rest);
+        R->rest = rest;
+        R->hv_rest = tn_pareto_hv(R->nrest, m, rest, S->O->ref);
+        pick = nd[pick];
+    }
+    free(nd);
+    free(buf);
+    return pick;
+}
+
+static void report_add(json_t *report, const char *what, int tag, const char *alg, double start, double best, const refine_run *R) {
+    if (!report) return;
+    json_t *o = json_object();
+    json_object_set_new(o, "objective", json_string(what));
+    json_object_set_new(o, "iteration", json_integer(tag));
+    json_object_set_new(o, "algorithm", json_string(alg));
+    json_object_set_new(o, "start", json_real(start));
+    json_object_set_new(o, "best", json_real(best));
+    json_object_set_new(o, "evaluations", json_integer(R->evals));
+    json_object_set_new(o, "simulations", json_integer(R->counted));
+    json_object_set_new(o, "failed", json_integer(R->failed));
+    json_array_append_new(report, o);
+}
+
+/* Objective j's search, stored under tag. */
+static int refine_end(study *S, int j, int tag, double *x, tn_sim_result *res, int *have, json_t *report) {
+    const tn_active_opts *ao = S->ao;
+    refine_run R;
+    memset(&R, 0, sizeof R);
+    R.S = S;
+    R.j = j;
+    R.tag = tag;
+    R.budget = ao->refine;
+    R.bx = x;
+    R.br = res;
+    double *sx = NULL;
+    tn_sim_result *sr = NULL;
+    int n = 0, rc = samples_before(&R, &sx, &sr, &n);
+    int best = -1;
+    for (int i = 0; !rc && i < n; i++) /* the first of equals, in the store's order */
+        if (best < 0 || value_of(&R, &sr[i]) < value_of(&R, &sr[best])) best = i;
+    const char *unit = S->O->unit[j] ? S->O->unit[j] : "";
+    if (!rc && best < 0) fprintf(stderr, "run: refining %s skipped: no successful simulation to start from\n", S->objname[j]);
+    if (!rc && best >= 0) {
+        double t0 = tn_now(), start = sr[best].outputs[S->obj[j]];
+        fprintf(stderr, "run: refining %s (%s) on the model with %s: up to %d simulations from %.10g [%s]\n", S->objname[j],
+                S->sign[j] < 0 ? "max" : "min", algorithm_names[ao->refine_algorithm], ao->refine, start, unit);
+        rc = search(&R, sx + (size_t)best * S->sp->dim, &sr[best]);
+        if (!rc) {
+            *have = 1;
+            double b = S->sign[j] * R.best;
+            fprintf(stderr, "run: refined %s: %.10g [%s] (%+.4g %%) after %d evaluations, %d counted as simulations (%d "
+                    "failed) in %.1f s%s%s\n", S->objname[j], b, unit, start != 0 ? 100.0 * (b - start) / fabs(start) : 0.0,
+                    R.evals, R.counted, R.failed, tn_now() - t0, R.reason[0] ? "; " : "", R.reason);
+            report_add(report, S->objname[j], tag, algorithm_names[ao->refine_algorithm], start, b, &R);
+        }
+    }
+    free(sx);
+    free(sr);
+    free(R.tagged);
+    return rc;
+}
+
+/* Front search s (of refine_front), stored under tag; used (room for refine_front x dim)
+ * gets its start's design. */
+static int refine_front_point(study *S, int s, int tag, double *used, json_t *report) {
+    const tn_active_opts *ao = S->ao;
+    const int m = S->nobj, dim = S->sp->dim;
+    refine_run R;
+    memset(&R, 0, sizeof R);
+    R.S = S;
+    R.j = -1;
+    R.tag = tag;
+    R.budget = ao->refine_front_sims;
+    double bx[TN_MAX_DIM];
+    tn_sim_result br;
+    R.bx = bx;
+    R.br = &br;
+    double *sx = NULL, *z = NULL, *rest = NULL;
+    tn_sim_result *sr = NULL;
+    int n = 0, rc = samples_before(&R, &sx, &sr, &n);
+    if (!rc) {
+        z = malloc(((size_t)n + 1) * m * sizeof *z);
+        rest = malloc(((size_t)n + 1) * m * sizeof *rest);
+        R.buf = malloc(((size_t)n + 2) * m * sizeof *R.buf);
+        if (!z || !rest || !R.buf) rc = tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    }
+    int pick = -1;
+    if (!rc) {
+        min_values(S, n, sr, z);
+        pick = front_start(&R, n, sx, z, used, s, rest);
+        if (pick == -2) rc = tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    }
+    if (!rc && pick < 0)
+        fprintf(stderr, "run: refining the front (search %d of %d) skipped: no front design between its ends left to start "
+                "from\n", s + 1, ao->refine_front);
+    if (!rc && pick >= 0) {
+        memcpy(used + (size_t)s * dim, sx + (size_t)pick * dim, (size_t)dim * sizeof *sx);
+        double scale = ao->hv_scale;
+        for (int k = 0; k < m; k++) scale *= R.range[k];
+        double t0 = tn_now(), start = -value_of(&R, &sr[pick]) * scale;
+        fprintf(stderr, "run: refining the front on the model with %s (search %d of %d): the hypervolume contribution of a "
+                "front design, %.6g [%s], up to %d simulations\n", algorithm_names[ao->refine_algorithm], s + 1, ao->refine_front,
+                start, S->hv_unit, R.budget);
+        rc = search(&R, sx + (size_t)pick * dim, &sr[pick]);
+        if (!rc) {
+            double b = -R.best * scale;
+            fprintf(stderr, "run: refined the front (search %d of %d): its contribution %.6g [%s] after %d evaluations, %d "
+                    "counted as simulations (%d failed) in %.1f s%s%s\n", s + 1, ao->refine_front, b, S->hv_unit, R.evals,
+                    R.counted, R.failed, tn_now() - t0, R.reason[0] ? "; " : "", R.reason);
+            report_add(report, "hypervolume contribution", tag, algorithm_names[ao->refine_algorithm], start, b, &R);
+        }
+    }
+    free(sx);
+    free(sr);
+    free(z);
+    free(rest);
+    free(R.buf);
+    free(R.tagged);
+    return rc;
+}
+
+int tn_study_refine(study *S, int tag0, double *x, tn_sim_result *res, int *have, json_t *report) {
+    const tn_active_opts *ao = S->ao;
+    int rc = 0;
+    for (int j = 0; j < S->nobj; j++) have[j] = 0;
+    for (int j = 0; !rc && ao->refine > 0 && j < S->nobj; j++)
+        rc = refine_end(S, j, tag0 + j, x + (size_t)j * S->sp->dim, &res[j], &have[j], report);
+    if (!rc && ao->refine_front > 0) {
+        double *used = malloc((size_t)ao->refine_front * S->sp->dim * sizeof *used);
+        if (!used) return tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+        for (int s = 0; !rc && s < ao->refine_front; s++) rc = refine_front_point(S, s, tag0 + S->nobj + s, used, report);
+        free(used);
     }
     return rc;
 }

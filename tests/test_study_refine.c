@@ -1,0 +1,343 @@
+/* [active] refine = N on Branin-Currin (no ODE, so a study takes seconds): the search on the
+ * model reaches Branin's known minimum (0.397887357729738) and Currin's (at the corner x = (0,
+ * 1): 3 (1 - exp(-1/2)) = 1.180408020862955) within 1e-4 in at most N simulations each, stored
+ * under their own iterations; refine_front's searches raise front designs' hypervolume
+ * contributions; the same bits on 1 and 2 threads; a study killed (SIGKILL) in the
+ * refine phase and resumed ends with the files of an uninterrupted one; refine = 0 adds nothing;
+ * the combination with [study] constraints is refused with exit status 2 before anything is
+ * written. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <jansson.h>
+#include <sqlite3.h>
+
+#include "testutil.h"
+
+#define BC "--set model.plugin=branin-currin --set waveform.plugin=none --set sampler.plugin=lhs " \
+           "--set sampler.lhs.count=8 --set surrogate.plugin=gp --set optimizer.plugin=nsga2 " \
+           "--set optimizer.nsga2.population=24 --set optimizer.nsga2.generations=20 " \
+           "--set active.strategy=ehvi --set active.batch=4 --set active.max_iterations=100 " \
+           "--set active.patience=100 --set active.verify=2 --set active.polish=false " \
+           "--set active.hv_reference='18 6' --set active.hv_scale=1 --set active.acq_candidates=256 " \
+           "--set active.budget=12 --set study.progress=false"
+
+#define BRANIN_MIN 0.397887357729738
+#define CURRIN_MIN 1.180408020862955
+
+static void run_bc(const char *dir, const char *extra) {
+    char cmd[4096], *err = NULL;
+    snprintf(cmd, sizeof cmd, "%s run " BC " %s -o %s", TN_TEST_BIN, extra, dir);
+    int rc = tt_run(cmd, NULL, &err);
+    ck_assert_msg(rc == 0, "%s: %d: %s", cmd, rc, err);
+    free(err);
+}
+
+/* One integer from a query of dir/samples.db. */
+static long db_long(const char *dir, const char *sql) {
+    char db[2048];
+    snprintf(db, sizeof db, "%s/samples.db", dir);
+    sqlite3 *h;
+    ck_assert_int_eq(sqlite3_open_v2(db, &h, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
+    sqlite3_stmt *q;
+    ck_assert_int_eq(sqlite3_prepare_v2(h, sql, -1, &q, NULL), SQLITE_OK);
+    ck_assert_int_eq(sqlite3_step(q), SQLITE_ROW);
+    long v = sqlite3_column_int64(q, 0);
+    sqlite3_finalize(q);
+    sqlite3_close(h);
+    return v;
+}
+
+static double db_double(const char *dir, const char *sql) {
+    char db[2048];
+    snprintf(db, sizeof db, "%s/samples.db", dir);
+    sqlite3 *h;
+    ck_assert_int_eq(sqlite3_open_v2(db, &h, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
+    sqlite3_stmt *q;
+    ck_assert_int_eq(sqlite3_prepare_v2(h, sql, -1, &q, NULL), SQLITE_OK);
+    ck_assert_int_eq(sqlite3_step(q), SQLITE_ROW);
+    double v = sqlite3_column_double(q, 0);
+    sqlite3_finalize(q);
+    sqlite3_close(h);
+    return v;
+}
+
+/* The sorted dump of the samples' values (the designs' bits, outputs, status, iteration). */
+static char *db_dump(const char *dir) {
+    char cmd[4096], *out = NULL;
+    snprintf(cmd, sizeof cmd, "sqlite3 %s/samples.db \"select iteration, hex(x), hex(f1), hex(f2), status from samples "
+             "order by iteration, hex(x)\"", dir);
+    ck_assert_int_eq(tt_run(cmd, &out, NULL), 0);
+    ck_assert_ptr_nonnull(out);
+    return out;
+}
+
+/* A file of the folder, its lines cut at the first wall-time column (samples.csv, history.csv:
+ * wall_s is before the last column), or whole. */
+static char *file_text(const char *dir, const char *name) {
+    char path[2048];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    char *t = tt_read_file(path);
+    ck_assert_msg(t != NULL, "no %s", path);
+    return t;
+}
+
+/* summary.json without its wall_s. */
+static char *summary_text(const char *dir) {
+    char *s = file_text(dir, "summary.json");
+    char *w = strstr(s, "\"wall_s\"");
+    ck_assert_ptr_nonnull(w);
+    *w = 0;
+    return s;
+}
+
+static void same_results(const char *a, const char *b, const char *what) {
+    const char *names[] = { "pareto.csv", "sweeps.csv" };
+    for (int i = 0; i < 2; i++) {
+        char *x = file_text(a, names[i]), *y = file_text(b, names[i]);
+        ck_assert_msg(strcmp(x, y) == 0, "%s differs %s", names[i], what);
+        free(x);
+        free(y);
+    }
+    char *x = db_dump(a), *y = db_dump(b);
+    ck_assert_msg(strcmp(x, y) == 0, "samples.db differs %s", what);
+    free(x);
+    free(y);
+    x = summary_text(a);
+    y = summary_text(b);
+    ck_assert_msg(strcmp(x, y) == 0, "summary.json differs %s", what);
+    free(x);
+    free(y);
+}
+
+/* summary.json's refined[j]: its best value and its simulations. */
+static void refined(const char *dir, int j, const char *name, double *best, long *sims, long *iteration) {
+    char path[2048];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    json_error_t e;
+    json_t *root = json_load_file(path, 0, &e);
+    ck_assert_msg(root != NULL, "%s: %s", path, e.text);
+    json_t *o = json_array_get(json_object_get(root, "refined"), (size_t)j);
+    ck_assert_ptr_nonnull(o);
+    ck_assert_str_eq(json_string_value(json_object_get(o, "objective")), name);
+    ck_assert_str_eq(json_string_value(json_object_get(o, "algorithm")), "bobyqa");
+    *best = json_real_value(json_object_get(o, "best"));
+    *sims = (long)json_integer_value(json_object_get(o, "simulations"));
+    *iteration = (long)json_integer_value(json_object_get(o, "iteration"));
+    json_decref(root);
+}
+
+START_TEST(reaches_known_minima) {
+    char d[1024], q[256];
+    snprintf(d, sizeof d, "%s", tt_tmpdir("refine_min"));
+    run_bc(d, "--set active.refine=30");
+    /* 8 + 4: the budget; the end's verification is iteration 3, the refinements 4 and 5 */
+    double best;
+    long sims, it;
+    refined(d, 0, "f1", &best, &sims, &it);
+    ck_assert_int_eq(it, 4);
+    ck_assert_msg(fabs(best - BRANIN_MIN) < 1e-4, "Branin refined to %.10g, its minimum is %.10g", best, BRANIN_MIN);
+    ck_assert_int_le(sims, 30);
+    ck_assert_int_le(db_long(d, "select count(*) from samples where iteration = 4"), 30);
+    ck_assert_int_ge(db_long(d, "select count(*) from samples where iteration = 4"), 10);
+    ck_assert_double_eq_tol(db_double(d, "select min(f1) from samples"), best, 1e-9);
+    refined(d, 1, "f2", &best, &sims, &it);
+    ck_assert_int_eq(it, 5);
+    ck_assert_msg(fabs(best - CURRIN_MIN) < 1e-4, "Currin refined to %.10g, its minimum is %.10g", best, CURRIN_MIN);
+    ck_assert_int_le(sims, 30);
+    snprintf(q, sizeof q, "select count(*) from samples where iteration = 5");
+    ck_assert_int_le(db_long(d, q), 30);
+    ck_assert_int_eq(db_long(d, "select count(*) from samples where iteration > 5 or status != 0"), 0);
+    /* summary.json's best designs are the refined ones */
+    char *s = file_text(d, "summary.json");
+    ck_assert_ptr_nonnull(strstr(s, "\"source\": \"refined\""));
+    free(s);
+}
+END_TEST
+
+START_TEST(threads_same_bits) {
+    char a[1024], b[1024];
+    snprintf(a, sizeof a, "%s", tt_tmpdir("refine_threads1"));
+    snprintf(b, sizeof b, "%s", tt_tmpdir("refine_threads2"));
+    run_bc(a, "--set active.refine=15 --set study.threads=1");
+    run_bc(b, "--set active.refine=15 --set study.threads=2");
+    same_results(a, b, "between 1 and 2 threads");
+}
+END_TEST
+
+START_TEST(refine_zero_adds_nothing) {
+    char d[1024];
+    snprintf(d, sizeof d, "%s", tt_tmpdir("refine_zero"));
+    run_bc(d, "--set active.refine=0");
+    /* the budget's 12 and the verification's 2 at most (iteration 3) */
+    ck_assert_int_eq(db_long(d, "select max(iteration) from samples"), 3);
+    char *s = file_text(d, "summary.json");
+    ck_assert_ptr_null(strstr(s, "\"refined\""));
+    free(s);
+}
+END_TEST
+
+/* Killed as it reports the end of the first objective's search (the second's starts), then
+ * resumed: the first search replays from the store, the second goes on; the same files. */
+START_TEST(resume_after_kill_in_refine) {
+    char ref[1024], dir[1024], cmd[4096];
+    const char *opts = "--set active.refine=25 --set active.refine_front=2 --set active.refine_front_sims=8";
+    snprintf(ref, sizeof ref, "%s", tt_tmpdir("refine_ref"));
+    snprintf(dir, sizeof dir, "%s", tt_tmpdir("refine_kill"));
+    run_bc(ref, opts);
+    int fd[2];
+    ck_assert_int_eq(pipe(fd), 0);
+    pid_t pid = fork();
+    if (pid == 0) {
+        dup2(fd[1], 2);
+        close(fd[0]);
+        close(fd[1]);
+        snprintf(cmd, sizeof cmd, "exec %s run " BC " %s -o %s >/dev/null", TN_TEST_BIN, opts, dir);
+        execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+        _exit(127);
+    }
+    close(fd[1]);
+    FILE *f = fdopen(fd[0], "r");
+    char line[4096];
+    int killed = 0;
+    while (fgets(line, sizeof line, f))
+        if (strncmp(line, "run: refined f1:", 16) == 0) {
+            kill(pid, SIGKILL);
+            killed = 1;
+            break;
+        }
+    fclose(f);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ck_assert_msg(killed && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL, "the study was not killed");
+    /* killed in the refine phase: the first search's simulations stored, no summary yet */
+    char path[2048];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    ck_assert_int_ne(access(path, F_OK), 0);
+    long first = db_long(dir, "select count(*) from samples where iteration = 4");
+    ck_assert_int_gt(first, 10);
+    ck_assert_int_lt(db_long(dir, "select count(*) from samples"), db_long(ref, "select count(*) from samples"));
+    char *err = NULL;
+    snprintf(cmd, sizeof cmd, "%s run " BC " %s --resume -o %s", TN_TEST_BIN, opts, dir);
+    ck_assert_int_eq(tt_run(cmd, NULL, &err), 0);
+    /* the first search took its simulations from the store: none new under iteration 4 */
+    ck_assert_int_eq(db_long(dir, "select count(*) from samples where iteration = 4"), first);
+    ck_assert_ptr_nonnull(strstr(err, "run: refined f1:"));
+    free(err);
+    same_results(ref, dir, "after a kill in the refine phase and --resume");
+}
+END_TEST
+
+START_TEST(refuses_constraints) {
+    char d[1024], cmd[4096], *err = NULL;
+    snprintf(d, sizeof d, "%s/never", tt_tmpdir("refine_cons"));
+    snprintf(cmd, sizeof cmd, "%s run --set model.plugin=branin-currin --set waveform.plugin=none "
+             "--set 'study.constraints=f1<=100' --set active.refine=10 -o %s", TN_TEST_BIN, d);
+    ck_assert_int_eq(tt_run(cmd, NULL, &err), 2);
+    ck_assert_ptr_nonnull(err);
+    ck_assert_msg(strstr(err, "--set #4: [active] refine = 10 does not take [study] constraints (its search on the model "
+                              "would ignore them; expected refine = 0 in a constrained study)"), "%s", err);
+    free(err);
+    struct stat st;
+    ck_assert_int_ne(stat(d, &st), 0);  /* nothing written */
+}
+END_TEST
+
+START_TEST(refuses_bobyqa_in_1d) {
+    char d[1024], cmd[4096], *err = NULL;
+    snprintf(d, sizeof d, "%s/never", tt_tmpdir("refine_1d"));
+    snprintf(cmd, sizeof cmd, "%s run " BC " --set design.x1=0.5 --set active.refine=10 -o %s", TN_TEST_BIN, d);
+    ck_assert_int_eq(tt_run(cmd, NULL, &err), 2);
+    ck_assert_ptr_nonnull(err);
+    ck_assert_msg(strstr(err, "[active] refine_algorithm = bobyqa needs at least 2 free design variables, and [design] "
+                              "leaves 1 (expected cobyla, neldermead or sbplx)"), "%s", err);
+    free(err);
+    struct stat st;
+    ck_assert_int_ne(stat(d, &st), 0);
+}
+END_TEST
+
+/* cobyla where one variable is fixed: Branin's minimum along x1 = 0.5428 (its middle minimum's
+ * x1, 15 x1 - 5 = pi) is the global one. */
+START_TEST(cobyla_with_a_fixed_variable) {
+    char d[1024];
+    snprintf(d, sizeof d, "%s", tt_tmpdir("refine_fixed"));
+    run_bc(d, "--set design.x1=0.5427728435726529 --set active.refine=20 --set active.refine_algorithm=cobyla");
+    double best;
+    long sims, it;
+    char path[2048];
+    snprintf(path, sizeof path, "%s/summary.json", d);
+    json_error_t e;
+    json_t *root = json_load_file(path, 0, &e);
+    ck_assert_ptr_nonnull(root);
+    json_t *o = json_array_get(json_object_get(root, "refined"), 0);
+    ck_assert_str_eq(json_string_value(json_object_get(o, "algorithm")), "cobyla");
+    best = json_real_value(json_object_get(o, "best"));
+    sims = (long)json_integer_value(json_object_get(o, "simulations"));
+    it = (long)json_integer_value(json_object_get(o, "iteration"));
+    json_decref(root);
+    ck_assert_int_eq(it, 4);
+    ck_assert_int_le(sims, 20);
+    ck_assert_msg(fabs(best - BRANIN_MIN) < 1e-4, "Branin refined to %.10g on x1 = 0.5428, its minimum is %.10g", best,
+                  BRANIN_MIN);
+    /* every stored design keeps x1 */
+    ck_assert_int_eq(db_long(d, "select count(*) from samples where x1 != 0.5427728435726529"), 0);
+}
+END_TEST
+
+/* refine_front: searches of front designs' hypervolume contributions, each under its own
+ * iteration after the ends', within its simulations, the contribution never worse than the
+ * start's. */
+START_TEST(front_searches) {
+    char d[1024], path[2048];
+    snprintf(d, sizeof d, "%s", tt_tmpdir("refine_front"));
+    run_bc(d, "--set active.refine=10 --set active.refine_front=3 --set active.refine_front_sims=12");
+    snprintf(path, sizeof path, "%s/summary.json", d);
+    json_error_t e;
+    json_t *root = json_load_file(path, 0, &e);
+    ck_assert_ptr_nonnull(root);
+    json_t *a = json_object_get(root, "refined");
+    ck_assert_int_eq((int)json_array_size(a), 5);
+    double gain = 0;
+    for (int s = 0; s < 3; s++) {
+        json_t *o = json_array_get(a, (size_t)(2 + s));
+        ck_assert_str_eq(json_string_value(json_object_get(o, "objective")), "hypervolume contribution");
+        ck_assert_int_eq((int)json_integer_value(json_object_get(o, "iteration")), 6 + s);
+        double start = json_real_value(json_object_get(o, "start")), best = json_real_value(json_object_get(o, "best"));
+        ck_assert_msg(start > 0 && best >= start, "search %d: contribution %g from %g", s, best, start);
+        gain += best - start;
+        ck_assert_int_le(json_integer_value(json_object_get(o, "simulations")), 12);
+        char q[128];
+        snprintf(q, sizeof q, "select count(*) from samples where iteration = %d", 6 + s);
+        ck_assert_int_le(db_long(d, q), 12);
+        ck_assert_int_ge(db_long(d, q), 1);
+    }
+    ck_assert_msg(gain > 0, "no search raised its design's contribution");
+    json_decref(root);
+}
+END_TEST
+
+static Suite *suite(void) {
+    Suite *s = suite_create("study_refine");
+    TCase *t = tcase_create("study_refine");
+    tcase_set_timeout(t, 600);
+    tcase_add_test(t, reaches_known_minima);
+    tcase_add_test(t, threads_same_bits);
+    tcase_add_test(t, refine_zero_adds_nothing);
+    tcase_add_test(t, resume_after_kill_in_refine);
+    tcase_add_test(t, refuses_constraints);
+    tcase_add_test(t, refuses_bobyqa_in_1d);
+    tcase_add_test(t, cobyla_with_a_fixed_variable);
+    tcase_add_test(t, front_searches);
+    suite_add_tcase(s, t);
+    return s;
+}
+
+TT_MAIN(suite)
