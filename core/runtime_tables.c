@@ -58,11 +58,7 @@ const tn_option tn_active_table[] = {
     TN_OPT_ENUM_(tn_active_opts, refine_algorithm, "refine_algorithm", "bobyqa", refine_names,
                  "refine: NLopt's local derivative-free algorithm (bobyqa needs 2 or more free design variables)"),
     TN_OPT_DOUBLE_(tn_active_opts, refine_step, "refine_step", "0.05", 1e-6, 1, NULL,
-                   "refine, refine_front: the search's initial step, a fraction of each free variable's range (a search restarts from its best with this step when it has converged, while its simulations last)"),
-    TN_OPT_INT_(tn_active_opts, refine_front, "refine_front", "0", 0, 100000,
-                "at the end, after refine: searches on the model (refine_algorithm) of one simulated front design's hypervolume contribution each, the design between the front's ends with the largest contribution not searched yet; 0: none"),
-    TN_OPT_INT_(tn_active_opts, refine_front_sims, "refine_front_sims", "10", 1, 1000000,
-                "refine_front: simulations per search (on top of the budget, as verify)"),
+                   "refine: the search's initial step, a fraction of each free variable's range (a search restarts from its best with this step when it has converged, while its simulations last)"),
     TN_OPT_END
 };
 

@@ -87,7 +87,7 @@ int tn_study_finish(study *S) {
     int *vidx = malloc((size_t)nf * sizeof *vidx);
     if (!rc) nv = tn_pareto_spread(nf, m, S->front.f, nv, vidx);
     int npol = S->ao->polish ? m : 0;
-    const int nrmax = S->ao->refine > 0 || S->ao->refine_front > 0 ? m : 0;  /* the refined ends' slots */
+    const int nrmax = S->ao->refine > 0 ? m : 0;  /* the refined ends' slots */
     double *vx = malloc((size_t)(nv + npol + nrmax + 1) * dim * sizeof *vx);
     tn_sim_result *vr = calloc((size_t)(nv + npol + nrmax + 1), sizeof *vr);
     for (int i = 0; !rc && i < nv; i++) memcpy(vx + (size_t)i * dim, S->front.x + (size_t)vidx[i] * dim, (size_t)dim * sizeof(double));
@@ -120,7 +120,7 @@ int tn_study_finish(study *S) {
                 "pareto.csv keeps the feasible ones\n", nfeas, nv, cons, pfeas, polished);
     /* [active] refine: each objective's end searched on the model, after the verification; the
      * best designs join the candidates for summary.json's best. */
-    const int nref = S->ao->refine > 0 || S->ao->refine_front > 0 ? m : 0;
+    const int nref = S->ao->refine > 0 ? m : 0;
     double *rx = nref ? malloc((size_t)nref * dim * sizeof *rx) : NULL;
     tn_sim_result *rr = nref ? calloc((size_t)nref, sizeof *rr) : NULL;
     int rhave[TN_MAX_OUTPUTS] = { 0 }, nrefined = 0;

@@ -77,11 +77,8 @@ int tn_study_refine_check(const study *S);
  * NLopt search of that objective alone on the model, from the best successful sample of the
  * iterations before tag0 + j, stored under iteration tag0 + j. have[j] = 1 when objective j
  * was searched, with its best design in x + j * dim and its result in res[j] (the start's
- * when nothing beat it). Then [active] refine_front = P searches s of refine_front_sims
- * simulations each, stored under tag0 + nobj + s, of the hypervolume contribution of one
- * front design (between the ends, the largest contribution not searched yet) against the
- * rest of the simulated front. report (may be NULL) gets one object per search. Nothing when
- * both are 0. 0, or the store's error, TN_ERR_INTERRUPTED. */
+ * when nothing beat it); report (may be NULL) gets one object per search. Nothing when
+ * refine = 0. 0, or the store's error, TN_ERR_INTERRUPTED. */
 int tn_study_refine(study *S, int tag0, double *x, tn_sim_result *res, int *have, json_t *report);
 
 /* With a warm-starting surrogate (tn_surr_warm_start): keeps iteration k's fitted model in the

@@ -3,7 +3,11 @@
  * that objective alone, over the free design variables' unit cube, started from the best
  * feasible design the store holds for it, every evaluation a simulation through the evaluator
  * (stored as a sample of its own iteration, the end's verification's + 1 + the objective's
- * index). A failed simulation is stored with its reason and stops that objective's search.
+ * index). A failed simulation is stored with its reason and stops that objective's search. A
+ * round of the search ends when its steps have shrunk to a fiftieth of refine_step (below
+ * that the model's outputs are not smooth: the integrator's tolerance); the search then
+ * restarts from its best design with the full step while its simulations last and the last
+ * round improved on it.
  *
  * Reproducible and resumable: the search is sequential and deterministic, the start is chosen
  * among the samples of the iterations before its own, and an evaluation the store already
@@ -18,8 +22,6 @@
 #include <string.h>
 
 #include <nlopt.h>
-
-#include <tentacle/pareto.h>
 
 #include "study_impl.h"
 
@@ -39,13 +41,12 @@ static void key_where(const study *S, const char *key, char *where, size_t n) {
 int tn_study_refine_check(const study *S) {
     const tn_active_opts *ao = S->ao;
     char where[512];
-    if (ao->refine <= 0 && ao->refine_front <= 0) return 0;
-    const char *key = ao->refine > 0 ? "refine" : "refine_front";
+    if (ao->refine <= 0) return 0;
     if (S->C->n > 0) {
-        key_where(S, key, where, sizeof where);
+        key_where(S, "refine", where, sizeof where);
         return tn_error(S->ctx, TN_ERR_INVALID,
-                        "%s[active] %s = %d does not take [study] constraints (its search on the model would ignore "
-                        "them; expected %s = 0 in a constrained study)", where, key, ao->refine > 0 ? ao->refine : ao->refine_front, key);
+                        "%s[active] refine = %d does not take [study] constraints (its search on the model would ignore "
+                        "them; expected refine = 0 in a constrained study)", where, ao->refine);
     }
     int nfree = tn_space_nfree(S->sp);
     if (algorithms[ao->refine_algorithm] == NLOPT_LN_BOBYQA && nfree < 2) {
@@ -57,17 +58,12 @@ int tn_study_refine_check(const study *S) {
     return 0;
 }
 
-/* One search: of one objective (j >= 0), or of one front point's hypervolume contribution
- * against the rest of the simulated front (j < 0). */
+/* One objective's search. */
 typedef struct refine_run {
     study *S;
-    int j;               /* the objective, or -1: the contribution */
+    int j;               /* the objective */
     int tag;             /* its iteration in the store */
     int budget;          /* simulations at most */
-    const double *rest;  /* j < 0: the rest of the front (nrest x m, minimisation values) */
-    int nrest;
-    double range[TN_MAX_OUTPUTS], hv_rest;
-    double *buf;         /* (nrest + 1) x m */
     nlopt_opt opt;
     double *tagged;      /* designs stored under tag (ntagged x dim) */
     int ntagged, captagged;
@@ -100,43 +96,10 @@ static int tagged_add(refine_run *R, const double *x) {
     return 0;
 }
 
-/* The minimised value of a simulated result: the objective's, or minus the hypervolume it
- * adds to the rest of the front, over the product of the front's ranges; a point that adds
- * none gets how far (in ranges) it must move to stop being dominated, so that the search sees
- * a slope everywhere. NaN for a failed simulation. */
+/* The minimised value of a simulated result: sign x the objective; NaN for a failed one. */
 static double value_of(const refine_run *R, const tn_sim_result *r) {
     const study *S = R->S;
-    const int m = S->nobj;
-    if (r->status != 0) return NAN;
-    if (R->j >= 0) return S->sign[R->j] * r->outputs[S->obj[R->j]];
-    double z[TN_MAX_OUTPUTS], scale = 1;
-    for (int k = 0; k < m; k++) {
-        z[k] = S->sign[k] * r->outputs[S->obj[k]];
-        if (!isfinite(z[k])) return NAN;
-        scale *= R->range[k];
-    }
-    double out = 0;  /* beyond the reference: the distance back to it */
-    for (int k = 0; k < m; k++) {
-        double d = (z[k] - S->O->ref[k]) / R->range[k];
-        if (d > out) out = d;
-    }
-    if (out > 0) return out;
-    memcpy(R->buf, R->rest, (size_t)R->nrest * m * sizeof *R->buf);
-    memcpy(R->buf + (size_t)R->nrest * m, z, (size_t)m * sizeof *z);
-    double add = tn_pareto_hv(R->nrest + 1, m, R->buf, S->O->ref) - R->hv_rest;
-    if (add > 0) return -add / scale;
-    double dom = 0;
-    for (int i = 0; i < R->nrest; i++) {
-        const double *q = R->rest + (size_t)i * m;
-        if (!tn_pareto_dominates(m, q, z) && memcmp(q, z, (size_t)m * sizeof *z)) continue;
-        double d = INFINITY;
-        for (int k = 0; k < m; k++) {
-            double e = (z[k] - q[k]) / R->range[k];
-            if (e < d) d = e;
-        }
-        if (d > dom) dom = d;
-    }
-    return dom;
+    return r->status != 0 ? NAN : S->sign[R->j] * r->outputs[S->obj[R->j]];
 }
 
 static double objective(unsigned n, const double *u, double *grad, void *data) {
@@ -250,72 +213,6 @@ static int search(refine_run *R, const double *x0, const tn_sim_result *r0) {
     return R->rc;
 }
 
-/* The minimisation values of the n results. */
-static void min_values(const study *S, int n, const tn_sim_result *res, double *z) {
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k < S->nobj; k++) z[(size_t)i * S->nobj + k] = S->sign[k] * res[i].outputs[S->obj[k]];
-}
-
-/* The front search's start: among the non-dominated samples (of z, n x m), neither the best
- * of any objective nor a design that started an earlier search (used, nused x dim), the one
- * whose exclusive hypervolume contribution is largest; -1 if none. The rest of the front goes
- * to R (rest, nrest, ranges, hv_rest) and R->buf is sized. */
-static int front_start(refine_run *R, int n, const double *x, const double *z, const double *used, int nused, double *rest) {
-    study *S = R->S;
-    const int m = S->nobj, dim = S->sp->dim;
-    int *nd = malloc((size_t)(n + 1) * sizeof *nd);
-    double *buf = malloc((size_t)(n + 1) * m * sizeof *buf);
-    if (!nd || !buf) {
-        free(nd);
-        free(buf);
-        return -2;
-    }
-    int nn = tn_pareto_nondominated(n, m, z, 1, nd);
-    for (int k = 0; k < m; k++) {
-        double lo = INFINITY, hi = -INFINITY;
-        for (int a = 0; a < nn; a++) {
-            double v = z[(size_t)nd[a] * m + k];
-            lo = v < lo ? v : lo;
-            hi = v > hi ? v : hi;
-        }
-        R->range[k] = hi > lo ? hi - lo : 1;
-    }
-    for (int a = 0; a < nn; a++) memcpy(buf + (size_t)a * m, z + (size_t)nd[a] * m, (size_t)m * sizeof *buf);
-    double hv_all = tn_pareto_hv(nn, m, buf, S->O->ref);
-    int pick = -1;
-    double bestc = 0;
-    for (int a = 0; a < nn; a++) {
-        const double *za = z + (size_t)nd[a] * m;
-        int extreme = 0;
-        for (int k = 0; k < m; k++) {
-            int isbest = 1;
-            for (int b = 0; b < nn && isbest; b++) isbest = za[k] <= z[(size_t)nd[b] * m + k];
-            extreme |= isbest;
-        }
-        for (int u = 0; !extreme && u < nused; u++) extreme = !memcmp(used + (size_t)u * dim, x + (size_t)nd[a] * dim, (size_t)dim * sizeof *x);
-        if (extreme) continue;
-        int r = 0;
-        for (int b = 0; b < nn; b++)
-            if (b != a) memcpy(buf + (size_t)r++ * m, z + (size_t)nd[b] * m, (size_t)m * sizeof *buf);
-        double c = hv_all - tn_pareto_hv(r, m, buf, S->O->ref);
-        if (c > bestc) {
-            bestc = c;
-            pick = a;
-        }
-    }
-    if (pick >= 0) {
-        R->nrest = 0;
-        for (int b = 0; b < nn; b++)
-            if (b != pick) memcpy(rest + (size_t)R->nrest++ * m, z + (size_t)nd[b] * m, (size_t)m * sizeof *rest);
-        R->rest = rest;
-        R->hv_rest = tn_pareto_hv(R->nrest, m, rest, S->O->ref);
-        pick = nd[pick];
-    }
-    free(nd);
-    free(buf);
-    return pick;
-}
-
 static void report_add(json_t *report, const char *what, int tag, const char *alg, double start, double best, const refine_run *R) {
     if (!report) return;
     json_t *o = json_object();
@@ -369,76 +266,11 @@ static int refine_end(study *S, int j, int tag, double *x, tn_sim_result *res, i
     return rc;
 }
 
-/* Front search s (of refine_front), stored under tag; used (room for refine_front x dim)
- * gets its start's design. */
-static int refine_front_point(study *S, int s, int tag, double *used, json_t *report) {
-    const tn_active_opts *ao = S->ao;
-    const int m = S->nobj, dim = S->sp->dim;
-    refine_run R;
-    memset(&R, 0, sizeof R);
-    R.S = S;
-    R.j = -1;
-    R.tag = tag;
-    R.budget = ao->refine_front_sims;
-    double bx[TN_MAX_DIM];
-    tn_sim_result br;
-    R.bx = bx;
-    R.br = &br;
-    double *sx = NULL, *z = NULL, *rest = NULL;
-    tn_sim_result *sr = NULL;
-    int n = 0, rc = samples_before(&R, &sx, &sr, &n);
-    if (!rc) {
-        z = malloc(((size_t)n + 1) * m * sizeof *z);
-        rest = malloc(((size_t)n + 1) * m * sizeof *rest);
-        R.buf = malloc(((size_t)n + 2) * m * sizeof *R.buf);
-        if (!z || !rest || !R.buf) rc = tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
-    }
-    int pick = -1;
-    if (!rc) {
-        min_values(S, n, sr, z);
-        pick = front_start(&R, n, sx, z, used, s, rest);
-        if (pick == -2) rc = tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
-    }
-    if (!rc && pick < 0)
-        fprintf(stderr, "run: refining the front (search %d of %d) skipped: no front design between its ends left to start "
-                "from\n", s + 1, ao->refine_front);
-    if (!rc && pick >= 0) {
-        memcpy(used + (size_t)s * dim, sx + (size_t)pick * dim, (size_t)dim * sizeof *sx);
-        double scale = ao->hv_scale;
-        for (int k = 0; k < m; k++) scale *= R.range[k];
-        double t0 = tn_now(), start = -value_of(&R, &sr[pick]) * scale;
-        fprintf(stderr, "run: refining the front on the model with %s (search %d of %d): the hypervolume contribution of a "
-                "front design, %.6g [%s], up to %d simulations\n", algorithm_names[ao->refine_algorithm], s + 1, ao->refine_front,
-                start, S->hv_unit, R.budget);
-        rc = search(&R, sx + (size_t)pick * dim, &sr[pick]);
-        if (!rc) {
-            double b = -R.best * scale;
-            fprintf(stderr, "run: refined the front (search %d of %d): its contribution %.6g [%s] after %d evaluations, %d "
-                    "counted as simulations (%d failed) in %.1f s%s%s\n", s + 1, ao->refine_front, b, S->hv_unit, R.evals,
-                    R.counted, R.failed, tn_now() - t0, R.reason[0] ? "; " : "", R.reason);
-            report_add(report, "hypervolume contribution", tag, algorithm_names[ao->refine_algorithm], start, b, &R);
-        }
-    }
-    free(sx);
-    free(sr);
-    free(z);
-    free(rest);
-    free(R.buf);
-    free(R.tagged);
-    return rc;
-}
-
 int tn_study_refine(study *S, int tag0, double *x, tn_sim_result *res, int *have, json_t *report) {
     const tn_active_opts *ao = S->ao;
     int rc = 0;
     for (int j = 0; j < S->nobj; j++) have[j] = 0;
     for (int j = 0; !rc && ao->refine > 0 && j < S->nobj; j++)
         rc = refine_end(S, j, tag0 + j, x + (size_t)j * S->sp->dim, &res[j], &have[j], report);
-    if (!rc && ao->refine_front > 0) {
-        double *used = malloc((size_t)ao->refine_front * S->sp->dim * sizeof *used);
-        if (!used) return tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
-        for (int s = 0; !rc && s < ao->refine_front; s++) rc = refine_front_point(S, s, tag0 + S->nobj + s, used, report);
-        free(used);
-    }
     return rc;
 }

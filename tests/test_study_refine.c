@@ -1,8 +1,7 @@
 /* [active] refine = N on Branin-Currin (no ODE, so a study takes seconds): the search on the
  * model reaches Branin's known minimum (0.397887357729738) and Currin's (at the corner x = (0,
  * 1): 3 (1 - exp(-1/2)) = 1.180408020862955) within 1e-4 in at most N simulations each, stored
- * under their own iterations; refine_front's searches raise front designs' hypervolume
- * contributions; the same bits on 1 and 2 threads; a study killed (SIGKILL) in the
+ * under their own iterations; the same bits on 1 and 2 threads; a study killed (SIGKILL) in the
  * refine phase and resumed ends with the files of an uninterrupted one; refine = 0 adds nothing;
  * the combination with [study] constraints is refused with exit status 2 before anything is
  * written. */
@@ -188,7 +187,7 @@ END_TEST
  * resumed: the first search replays from the store, the second goes on; the same files. */
 START_TEST(resume_after_kill_in_refine) {
     char ref[1024], dir[1024], cmd[4096];
-    const char *opts = "--set active.refine=25 --set active.refine_front=2 --set active.refine_front_sims=8";
+    const char *opts = "--set active.refine=25";
     snprintf(ref, sizeof ref, "%s", tt_tmpdir("refine_ref"));
     snprintf(dir, sizeof dir, "%s", tt_tmpdir("refine_kill"));
     run_bc(ref, opts);
@@ -292,38 +291,6 @@ START_TEST(cobyla_with_a_fixed_variable) {
 }
 END_TEST
 
-/* refine_front: searches of front designs' hypervolume contributions, each under its own
- * iteration after the ends', within its simulations, the contribution never worse than the
- * start's. */
-START_TEST(front_searches) {
-    char d[1024], path[2048];
-    snprintf(d, sizeof d, "%s", tt_tmpdir("refine_front"));
-    run_bc(d, "--set active.refine=10 --set active.refine_front=3 --set active.refine_front_sims=12");
-    snprintf(path, sizeof path, "%s/summary.json", d);
-    json_error_t e;
-    json_t *root = json_load_file(path, 0, &e);
-    ck_assert_ptr_nonnull(root);
-    json_t *a = json_object_get(root, "refined");
-    ck_assert_int_eq((int)json_array_size(a), 5);
-    double gain = 0;
-    for (int s = 0; s < 3; s++) {
-        json_t *o = json_array_get(a, (size_t)(2 + s));
-        ck_assert_str_eq(json_string_value(json_object_get(o, "objective")), "hypervolume contribution");
-        ck_assert_int_eq((int)json_integer_value(json_object_get(o, "iteration")), 6 + s);
-        double start = json_real_value(json_object_get(o, "start")), best = json_real_value(json_object_get(o, "best"));
-        ck_assert_msg(start > 0 && best >= start, "search %d: contribution %g from %g", s, best, start);
-        gain += best - start;
-        ck_assert_int_le(json_integer_value(json_object_get(o, "simulations")), 12);
-        char q[128];
-        snprintf(q, sizeof q, "select count(*) from samples where iteration = %d", 6 + s);
-        ck_assert_int_le(db_long(d, q), 12);
-        ck_assert_int_ge(db_long(d, q), 1);
-    }
-    ck_assert_msg(gain > 0, "no search raised its design's contribution");
-    json_decref(root);
-}
-END_TEST
-
 static Suite *suite(void) {
     Suite *s = suite_create("study_refine");
     TCase *t = tcase_create("study_refine");
@@ -335,7 +302,6 @@ static Suite *suite(void) {
     tcase_add_test(t, refuses_constraints);
     tcase_add_test(t, refuses_bobyqa_in_1d);
     tcase_add_test(t, cobyla_with_a_fixed_variable);
-    tcase_add_test(t, front_searches);
     suite_add_tcase(s, t);
     return s;
 }

@@ -116,7 +116,10 @@ static void markdown(const tn_runtime *rt) {
            "more objectives, or ParEGO's scalarised expected improvement), and refuse a surrogate without variances "
            "(mlp) before anything is written. `budget = N` stops the loop once N designs (the design of experiments "
            "included, failed ones too) are in the store, the last batch cut to fit; the end then simulates up to `verify` "
-           "front designs and the polished ends on top, and `--resume` continues to the same N.\n\n");
+           "front designs and the polished ends on top, and `--resume` continues to the same N. `refine = N` then "
+           "searches each objective's end on the model itself (NLopt, `refine_algorithm`), up to N simulations per "
+           "objective on top of the budget, from the best simulated design for it. Each search's simulations are stored under an iteration of "
+           "their own, and `--resume` replays a killed search from the store.\n\n");
     md_table(tn_runtime_core_table("active"));
     printf("## [plot]\n\nRead by `tentacle plot` (and `run`) from the folder's study.ini.\n\n");
     md_table(tn_runtime_core_table("plot"));

@@ -63,8 +63,6 @@ typedef struct tn_active_opts {
     int refine;           /* the end's simulations per objective refining the front's ends; 0: none */
     int refine_algorithm; /* 0 bobyqa, 1 cobyla, 2 neldermead, 3 sbplx (NLopt's local derivative-free) */
     double refine_step;   /* the search's initial step, a fraction of each free variable's range */
-    int refine_front;     /* searches of front designs' hypervolume contributions after the ends */
-    int refine_front_sims; /* simulations per such search */
 } tn_active_opts;
 
 typedef struct tn_runtime_args {
