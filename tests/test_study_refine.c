@@ -2,7 +2,8 @@
  * model reaches Branin's known minimum (0.397887357729738) and Currin's (at the corner x = (0,
  * 1): 3 (1 - exp(-1/2)) = 1.180408020862955) within 1e-4 in at most N simulations each, stored
  * under their own iterations; the same bits on 1 and 2 threads; a study killed (SIGKILL) in the
- * refine phase and resumed ends with the files of an uninterrupted one; refine = 0 adds nothing;
+ * refine phase and resumed ends with the files of an uninterrupted one; a failed simulation is
+ * stored with its reason and stops its search; refine = 0 adds nothing;
  * the combination with [study] constraints is refused with exit status 2 before anything is
  * written. */
 #define _POSIX_C_SOURCE 200809L
@@ -291,6 +292,33 @@ START_TEST(cobyla_with_a_fixed_variable) {
 }
 END_TEST
 
+/* A failed simulation in a search is stored with its reason under the search's iteration, and
+ * stops that search: the fault fixture's thrust_mN = l fails above l = 0.35, so the thrust
+ * search from the best design (l = 0.35) fails at its first step up. */
+START_TEST(failed_simulation_stops_the_search) {
+    char d[1024], cmd[4096], *err = NULL;
+    snprintf(d, sizeof d, "%s", tt_tmpdir("refine_fail"));
+    snprintf(cmd, sizeof cmd,
+             "%s run --plugin-path " TN_TEST_FIXTURE_DIR "/faults --set model.plugin=fx-faulty --set model.mode=fatal "
+             "--set sampler.levels=3 --set study.progress=false --set active.batch=6 --set active.max_iterations=2 "
+             "--set active.verify=4 --set surrogate.hidden=8 --set surrogate.max_epochs=50 --set optimizer.population=16 "
+             "--set optimizer.generations=10 --set active.refine=10 -o %s", TN_TEST_BIN, d);
+    ck_assert_int_eq(tt_run(cmd, NULL, &err), 0);
+    ck_assert_ptr_nonnull(err);
+    const char *line = strstr(err, "run: refined thrust_mN: 0.35 [mN] (+0 %) after ");
+    ck_assert_msg(line && strstr(line, " counted as simulations (1 failed) in ") &&
+                  strstr(line, "; a simulation failed (cvode-bdf failed with CV_RHSFUNC_FAIL"), "%s", err);
+    free(err);
+    /* iteration 4: the thrust search's simulations, the last failed with its reason: it
+     * stopped there */
+    ck_assert_int_le(db_long(d, "select count(*) from samples where iteration = 4"), 2);
+    ck_assert_int_eq(db_long(d, "select max(id) from samples where iteration = 4"),
+                     db_long(d, "select id from samples where iteration = 4 and status != 0"));
+    ck_assert_int_eq(db_long(d, "select count(*) from samples where iteration = 4 and status != 0 and length(message) > 0 "
+                                "and l > 0.35"), 1);
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("study_refine");
     TCase *t = tcase_create("study_refine");
@@ -302,6 +330,7 @@ static Suite *suite(void) {
     tcase_add_test(t, refuses_constraints);
     tcase_add_test(t, refuses_bobyqa_in_1d);
     tcase_add_test(t, cobyla_with_a_fixed_variable);
+    tcase_add_test(t, failed_simulation_stops_the_search);
     suite_add_tcase(s, t);
     return s;
 }
