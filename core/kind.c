@@ -1,5 +1,8 @@
-/* The plugin kinds: names, the frozen 2.0 sizes of their ops tables and their required ops. */
+/* The plugin kinds: names, the frozen 2.0 sizes of their ops tables and their required ops,
+ * and the names a plugin may give its design variables and outputs. */
+#include <math.h>
 #include <stddef.h>
+#include <strings.h>
 #include <string.h>
 
 #include <tentacle/integrator.h>
@@ -85,6 +88,69 @@ static const char *missing_op(int kind, const void *table) {
     }
 }
 
+/* The columns the core writes beside the plugins' names, in samples.db, samples.csv and
+ * sweeps.csv (store.c, report_csv.c): a design variable or output may not take one. */
+static const char *const core_columns[] = { "id", "iteration", "config_hash", "x", "status", "message",
+                                            "steps", "rhs_evals", "jac_evals", "wall_s", "model",
+                                            "waveform", "integrator", "created", "violation",
+                                            "optimum", "variable", "value", NULL };
+
+const char *tn_name_fault(const char *name) {
+    size_t n = strlen(name);
+    if (n == 0) return "is empty";
+    if (n > TN_NAME_MAX) return "is longer than " TN_NAME_MAX_TEXT " bytes";
+    if (name[0] == '-' || (name[0] >= '0' && name[0] <= '9')) return "starts with a digit or '-'";
+    for (const unsigned char *c = (const unsigned char *)name; *c; c++)
+        if (!(*c >= 0x80 || (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
+              *c == '_' || *c == '-'))
+            return "has a character other than a letter, a digit, '_' or '-'";
+    for (int i = 0; core_columns[i]; i++)
+        if (strcasecmp(name, core_columns[i]) == 0) return "is one of the core's own columns (in any case)";
+    return NULL;
+}
+
+/* Design variables and outputs: names tn_name_fault accepts, none twice (any case: SQLite's
+ * column names ignore it), units without control characters, finite bounds lo <= hi. */
+static int check_names(tn_context *ctx, const tn_plugin_desc *d, const char *kname) {
+    const char *names[64];
+    int n = 0;
+    for (const tn_design_var *v = d->design; v && v->name; v++) {
+        const char *why = tn_name_fault(v->name);
+        if (why)
+            return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' has a design variable named '%s', which %s",
+                            kname, d->name, v->name, why);
+        if (v->unit && strpbrk(v->unit, "\n\r\t"))
+            return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' has a control character in the unit of design variable '%s'",
+                            kname, d->name, v->name);
+        if (!isfinite(v->lo) || !isfinite(v->hi) || v->lo > v->hi)
+            return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' has the default bounds [%g, %g] for design variable '%s' (expected finite, lo <= hi)",
+                            kname, d->name, v->lo, v->hi, v->name);
+        if (n < 64) names[n++] = v->name;
+    }
+    int ndesign = n;
+    if (d->kind == TN_KIND_MODEL) {
+        const tn_model_ops *o = d->ops;
+        for (int i = 0; i < o->n_outputs; i++) {
+            const tn_output_desc *out = &o->outputs[i];
+            const char *why = tn_name_fault(out->name);
+            if (why)
+                return tn_error(ctx, TN_ERR_PLUGIN, "model plugin '%s' has an output named '%s', which %s",
+                                d->name, out->name, why);
+            if (out->unit && strpbrk(out->unit, "\n\r\t"))
+                return tn_error(ctx, TN_ERR_PLUGIN, "model plugin '%s' has a control character in the unit of output '%s'",
+                                d->name, out->name);
+            if (n < 64) names[n++] = out->name;
+        }
+    }
+    for (int i = 1; i < n; i++)
+        for (int j = 0; j < i; j++)
+            if (strcasecmp(names[i], names[j]) == 0)
+                return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' names %s '%s' and %s '%s' alike (names must differ in more than case)",
+                                kname, d->name, j < ndesign ? "design variable" : "output", names[j],
+                                i < ndesign ? "design variable" : "output", names[i]);
+    return 0;
+}
+
 int tn_kind_check_ops(tn_context *ctx, const tn_plugin_desc *d) {
     const char *kname = tn_kind_name((int)d->kind);
     if (!kname)
@@ -112,5 +178,5 @@ int tn_kind_check_ops(tn_context *ctx, const tn_plugin_desc *d) {
                             d->name, o->series ? "series" : "series_columns",
                             o->series ? "series_columns" : "series");
     }
-    return 0;
+    return check_names(ctx, d, kname);
 }

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include <tentacle/optimizer.h>
 #include <tentacle/host/runtime.h>
@@ -241,9 +242,17 @@ static int build_space(tn_runtime *rt, tn_context *ctx) {
         for (const tn_design_var *v = d->design; v && v->name; v++) {
             if (s->dim == TN_MAX_DIM)
                 return tn_error(ctx, TN_ERR_PLUGIN, "more than %d design variables", TN_MAX_DIM);
-            if (tn_space_index(s, v->name) >= 0)
-                return tn_error(ctx, TN_ERR_PLUGIN, "design variable '%s' is declared twice (by the model and by the waveform '%s')",
-                                v->name, d->name);
+            for (int j = 0; j < s->dim; j++)
+                if (strcasecmp(s->name[j], v->name) == 0)
+                    return tn_error(ctx, TN_ERR_PLUGIN, "design variable '%s' is declared twice (by the model and by the waveform '%s')",
+                                    v->name, d->name);
+            if (o == 1) {
+                const tn_model_ops *mo = rt->kinds[TN_KIND_MODEL].desc->ops;
+                for (int j = 0; j < mo->n_outputs; j++)
+                    if (strcasecmp(mo->outputs[j].name, v->name) == 0)
+                        return tn_error(ctx, TN_ERR_PLUGIN, "design variable '%s' of the waveform '%s' and output '%s' of the model '%s' are named alike (names must differ in more than case)",
+                                        v->name, d->name, mo->outputs[j].name, rt->kinds[TN_KIND_MODEL].desc->name);
+            }
             int i = s->dim++;
             s->name[i] = v->name;
             s->unit[i] = v->unit ? v->unit : "";

@@ -225,6 +225,9 @@ const tn_output_desc *tn_sim_outputs(const tn_sim *s, int *n) {
 
 static int fail(tn_sim *s, tn_sim_result *res, int status) {
     res->status = status;
+    if (!*tn_errmsg(s->ctx)) /* a plugin that failed without tn_error */
+        tn_error(s->ctx, status, "model %s: the simulation failed with status %d (%s) and no message",
+                 s->model->desc->name, status, tn_status_message(status));
     snprintf(res->message, sizeof res->message, "%s", tn_errmsg(s->ctx));
     for (int i = 0; i < res->n_outputs; i++) res->outputs[i] = NAN;
     return status;
@@ -270,6 +273,7 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
     tn_error_clear(s->ctx);
     int r = s->wops->setup(s->wave->state, s->ctx, design + s->nmodel);
     if (r) {
+        if (!*tn_errmsg(s->ctx)) tn_error(s->ctx, r < 0 ? r : TN_ERR_INVALID, "setup returned %d without a message", r);
         tn_error_prefix(s->ctx, "waveform %s", s->wave->desc->name);
         return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
     }
@@ -280,6 +284,8 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
     sh.jac_mu = sh.jac_ml = -1;
     sh.mean_from = NAN;
     r = s->mops->setup(s->model->state, s->ctx, design, wref, &sh);
+    if (r && !*tn_errmsg(s->ctx))
+        tn_error(s->ctx, r < 0 ? r : TN_ERR_INVALID, "model %s: setup returned %d without a message", s->model->desc->name, r);
     if (r) return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
     s->t0 = sh.t0;
     s->t1 = sh.t1;
@@ -357,6 +363,9 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
     }
     r = s->mops->finish(s->model->state, s->ctx, res->outputs);
     res->wall_s = tn_now() - t_start;
+    if (r > 0 || (r < 0 && !*tn_errmsg(s->ctx)))
+        tn_error(s->ctx, r < 0 ? r : TN_ERR, "model %s: finish returned %d %s", s->model->desc->name, r,
+                 r > 0 ? "(positive: finish returns 0 or a negative status)" : "without a message");
     if (r) return fail(s, res, r < 0 ? r : TN_ERR);
     for (int i = 0; i < res->n_outputs; i++) {
         if (!isfinite(res->outputs[i])) {
@@ -432,6 +441,7 @@ void tn_sim_span(const tn_sim *s, double *t0, double *t1, double *mean_from) {
 int tn_sim_waveform(tn_sim *s, const double *design, int n, const double *t, double *out) {
     int r = s->wops->setup(s->wave->state, s->ctx, design + s->nmodel);
     if (r) {
+        if (!*tn_errmsg(s->ctx)) tn_error(s->ctx, r < 0 ? r : TN_ERR_INVALID, "setup returned %d without a message", r);
         tn_error_prefix(s->ctx, "waveform %s", s->wave->desc->name);
         return r < 0 ? r : TN_ERR_INVALID;
     }

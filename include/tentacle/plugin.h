@@ -141,9 +141,23 @@ TN_API int tn_kind_from_name(const char *name);
  * TN_*_OPS_MIN_SIZE), or 0 for an unknown kind. */
 TN_API size_t tn_kind_ops_min_size(int kind);
 
+/** The longest name of a design variable or output, in bytes. */
+#define TN_NAME_MAX 63
+#define TN_NAME_MAX_TEXT "63"
+
+/** Why name cannot name a design variable or an output (they become [design] keys, words of
+ * [study] objectives and constraints, store and CSV columns), or NULL if it can: 1 to
+ * TN_NAME_MAX bytes of ASCII letters, digits, '_', '-' and UTF-8 (bytes >= 0x80), not starting
+ * with a digit or '-', and none of the core's own columns in any case (id, iteration, x,
+ * status, message, steps, rhs_evals, jac_evals, wall_s, violation, ...). */
+TN_API const char *tn_name_fault(const char *name);
+
 /** Checks a descriptor's ops table against its kind's contract: the size covers the 2.0
- * layout and no required op is NULL. 0, or TN_ERR_PLUGIN with a message naming the op
- * ("has no required op 'rhs'"); the caller adds the file. */
+ * layout and no required op is NULL; a model has 1..TN_MAX_OUTPUTS named outputs; the names of
+ * its design variables and outputs pass tn_name_fault and differ in more than case, their units
+ * hold no control character and the default bounds are finite with lo <= hi. 0, or
+ * TN_ERR_PLUGIN with a message naming the op or the name ("has no required op 'rhs'"); the
+ * caller adds the file. */
 TN_API int tn_kind_check_ops(tn_context *ctx, const tn_plugin_desc *desc);
 
 #ifdef __cplusplus

@@ -1,0 +1,30 @@
+# Adversarial plugins, studies and inputs (harden.sh): the third-party models of
+# tests/fixtures/odd/ run through every command a user would, and configurations, --set flags,
+# output folders and stores nobody had tried; each case checks the exit status, the message
+# and that a refusal writes nothing.
+set(TN_ODD_FIXTURE_DIR ${TN_FIXTURE_DIR}/odd)
+file(MAKE_DIRECTORY ${TN_ODD_FIXTURE_DIR})
+add_library(fixture_fx_odd MODULE ${PROJECT_SOURCE_DIR}/tests/fixtures/odd/fx_odd.c)
+set_target_properties(fixture_fx_odd PROPERTIES PREFIX "" OUTPUT_NAME fx_odd
+  LIBRARY_OUTPUT_DIRECTORY ${TN_ODD_FIXTURE_DIR})
+target_link_libraries(fixture_fx_odd PRIVATE tentacle m)
+set(TN_HARDEN_FIXTURES fixture_fx_odd)
+# One model per file with a name at fault (a refusal skips the whole file).
+file(MAKE_DIRECTORY ${TN_ODD_FIXTURE_DIR}/names)
+foreach(v RANGE 1 9)
+  add_library(fixture_fx_oddname_${v} MODULE ${PROJECT_SOURCE_DIR}/tests/fixtures/odd/fx_oddname.c)
+  set_target_properties(fixture_fx_oddname_${v} PROPERTIES PREFIX "" OUTPUT_NAME fx_oddname_${v}
+    LIBRARY_OUTPUT_DIRECTORY ${TN_ODD_FIXTURE_DIR}/names)
+  target_compile_definitions(fixture_fx_oddname_${v} PRIVATE FX_VARIANT=${v})
+  target_link_libraries(fixture_fx_oddname_${v} PRIVATE tentacle)
+  list(APPEND TN_HARDEN_FIXTURES fixture_fx_oddname_${v})
+endforeach()
+add_custom_target(harden_fixtures ALL DEPENDS ${TN_HARDEN_FIXTURES})
+find_program(TN_HARDEN_SH sh)
+find_program(TN_HARDEN_SQLITE3 sqlite3)
+if(TN_HARDEN_SH)
+  add_test(NAME harden_plugins
+    COMMAND ${TN_HARDEN_SH} ${CMAKE_CURRENT_SOURCE_DIR}/plugins.sh ${CMAKE_BINARY_DIR}/bin/tentacle
+            ${TN_ODD_FIXTURE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-plugins ${PROJECT_SOURCE_DIR})
+  set_tests_properties(harden_plugins PROPERTIES TIMEOUT 600)
+endif()

@@ -1,0 +1,113 @@
+#!/bin/sh
+# Third-party models nobody had tried (tests/fixtures/odd/), through the commands a user runs:
+# names the loader refuses (each message exact, exit 1 from check-plugin, 2 from a study that
+# selects it, no folder written), a model output named like a waveform's design variable in
+# another case (exit 2, nothing written), studies on 1 output, 8 outputs, unusual names and units
+# and 10 design variables (run, report, fit, plot exit 0, the header of samples.csv exact), and
+# a finish that returns codes without a message (each failure stored with a message naming the
+# model and the code).
+#   plugins.sh TENTACLE ODD_FIXTURE_DIR WORK SOURCE_DIR
+set -u
+BIN=$1 ODD=$2 WORK=$3 SRC=$4
+fail() { echo "harden_plugins: FAIL: $*" >&2; exit 1; }
+rm -rf "$WORK"
+mkdir -p "$WORK"
+cd "$WORK" || exit 1
+cat > base.ini <<'INI'
+[study]
+seed = 3
+progress = false
+threads = 2
+
+[waveform]
+plugin = none
+
+[sampler]
+plugin = factorial
+levels = 3
+
+[surrogate]
+plugin = mlp
+hidden = 8
+max_epochs = 60
+
+[optimizer]
+plugin = nsga2
+population = 24
+generations = 12
+
+[active]
+batch = 5
+max_iterations = 2
+verify = 6
+sweep_points = 5
+INI
+
+# 1. Names the loader refuses: check-plugin says why (exit 1); a study selecting it exits 2.
+expect_refused() { # VARIANT REASON
+    so=$ODD/names/fx_oddname_$1.so
+    out=$("$BIN" check-plugin "$so" 2>&1)
+    rc=$?
+    [ $rc -eq 1 ] || fail "check-plugin $so exited $rc, expected 1"
+    [ "$out" = "FAIL $so: refused: model plugin 'fx-oddname-$1' $2" ] || fail "check-plugin $so printed: $out"
+    err=$("$BIN" run --plugin-path "$ODD/names" -c base.ini --set model.plugin=fx-oddname-$1 -o "refused$1" 2>&1 >/dev/null)
+    rc=$?
+    [ $rc -eq 2 ] || fail "run on fx_oddname_$1 exited $rc, expected 2: $err"
+    case "$err" in *"$so: refused: model plugin 'fx-oddname-$1' $2"*) ;; *) fail "run on fx_oddname_$1 said: $err" ;; esac
+    [ ! -e "refused$1" ] || fail "run on fx_oddname_$1 wrote refused$1"
+}
+expect_refused 1 "has an output named 'mean thrust', which has a character other than a letter, a digit, '_' or '-'"
+expect_refused 2 "has an output named 'a,b\"c', which has a character other than a letter, a digit, '_' or '-'"
+expect_refused 3 "has an output named 'long_name_long_name_long_name_long_name_long_name_long_name_long', which is longer than 63 bytes"
+expect_refused 4 "has an output named 'status', which is one of the core's own columns (in any case)"
+expect_refused 5 "has a design variable named 'x', which is one of the core's own columns (in any case)"
+expect_refused 6 "has a design variable named 'Iteration', which is one of the core's own columns (in any case)"
+expect_refused 7 "names design variable 'p' and output 'P' alike (names must differ in more than case)"
+expect_refused 8 "has the default bounds [1, 0.5] for design variable 'p' (expected finite, lo <= hi)"
+
+# 2. An output named like the waveform's design variable but for case (SQLite's columns ignore it).
+err=$("$BIN" run --plugin-path "$ODD/names" -c base.ini --set model.plugin=fx-oddname-9 --set waveform.plugin=sawtooth -o clash 2>&1 >/dev/null)
+rc=$?
+[ $rc -eq 2 ] || fail "run fx-oddname-9 with sawtooth exited $rc, expected 2: $err"
+[ "$(echo "$err" | tail -1)" = "tentacle: design variable 'A' of the waveform 'sawtooth' and output 'a' of the model 'fx-oddname-9' are named alike (names must differ in more than case)" ] ||
+    fail "run fx-oddname-9 with sawtooth said: $err"
+[ ! -e clash ] || fail "run fx-oddname-9 with sawtooth wrote its folder"
+"$BIN" run --plugin-path "$ODD/names" -c base.ini --set model.plugin=fx-oddname-9 -o noclash >noclash.log 2>&1 ||
+    fail "run fx-oddname-9 without a waveform failed: $(cat noclash.log)"
+
+# 3. Studies on the models that load: every command a user runs on the folder exits 0.
+study() { # MODEL SAMPLES_CSV_HEADER
+    "$BIN" run --plugin-path "$ODD" -c base.ini --set model.plugin=$1 -o "$1" >"$1.log" 2>&1 || fail "run $1: $(tail -3 "$1.log")"
+    h=$(head -1 "$1/samples.csv")
+    [ "$h" = "$2" ] || fail "$1: samples.csv header $h, expected $2"
+    "$BIN" report "$1" >"$1.report" 2>&1 || fail "report $1: $(cat "$1.report")"
+    grep -q "^final hypervolume: " "$1.report" || fail "report $1 has no final hypervolume"
+    rm -rf "$1/figures"
+    "$BIN" plot --plugin-path "$ODD" "$1" >"$1.plot" 2>&1 || fail "plot $1: $(cat "$1.plot")"
+    [ -s "$1/figures/fig5.svg" ] || fail "plot $1 drew no fig5.svg"
+}
+study fx-one "id,p,y1,status,message,steps,rhs_evals,wall_s,iteration"
+study fx-eight "id,p,q,o1,o2,o3,o4,o5,o6,o7,o8,status,message,steps,rhs_evals,wall_s,iteration"
+study fx-names "id,p,q,mean_thrust,μ_Ω,a-b,long_name_long_name_long_name_long_name_long_name_long_name_lon,nounit,status,message,steps,rhs_evals,wall_s,iteration"
+grep -q "^  μ_Ω \[µW\] " fx-names.report || fail "report fx-names: no row for μ_Ω [µW]"
+"$BIN" fit fx-names --plugin-path "$ODD" >fit.log 2>&1 || fail "fit fx-names: $(cat fit.log)"
+# ten variables, two levels each (1024 designs), one iteration
+"$BIN" doe --plugin-path "$ODD" -c base.ini --set model.plugin=fx-ten --set sampler.levels=2 -o ten >ten.log 2>&1 ||
+    fail "doe fx-ten: $(tail -3 ten.log)"
+n=$(($(wc -l < ten/samples.csv) - 1))
+[ $n -eq 1024 ] || fail "doe fx-ten stored $n designs, expected 1024"
+
+# 4. finish returning a positive code or a negative one without a message: each failure is
+#    stored with a message naming the model and the code.
+"$BIN" doe --plugin-path "$ODD" -c base.ini --set model.plugin=fx-codes --set sampler.levels=5 -o codes >codes.log 2>&1 ||
+    fail "doe fx-codes: $(cat codes.log)"
+got=$(grep -c ',unsupported,model fx-codes: finish returned -7 without a message,' codes/samples.csv)
+[ "$got" -eq 10 ] || fail "fx-codes: $got designs with -7 and its message, expected 10: $(cat codes/samples.csv)"
+got=$(grep -c ',error,model fx-codes: finish returned 1 (positive: finish returns 0 or a negative status),' codes/samples.csv)
+[ "$got" -eq 10 ] || fail "fx-codes: $got designs with the positive code and its message, expected 10"
+[ "$(grep -Ec ',(unsupported|error),,' codes/samples.csv)" -eq 0 ] || fail "fx-codes: a failure without a message in samples.csv"
+out=$("$BIN" simulate --plugin-path "$ODD" --set model.plugin=fx-codes --set waveform.plugin=none p=0.1 q=0.5 2>&1)
+rc=$?
+[ $rc -eq 1 ] || fail "simulate fx-codes exited $rc, expected 1"
+case "$out" in *"the simulation failed (unsupported): model fx-codes: finish returned -7 without a message"*) ;; *) fail "simulate fx-codes said: $out" ;; esac
+echo "harden_plugins: ok"
