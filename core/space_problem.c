@@ -1,5 +1,6 @@
 /* The optimizer's problem over the free design variables (tn_space_expand / tn_space_reduce
  * around the full problem's evaluation). */
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -52,9 +53,32 @@ const tn_problem *tn_free_problem_init(tn_free_problem *fp, const tn_space *s, c
     return &fp->p;
 }
 
+/* What a plugin's minimize returned against the problem q it was given: at least one point, of
+ * q's dimension and objectives, every coordinate finite and inside q's box. */
+static int check_result(const tn_problem *q, const tn_space *s, tn_context *ctx, const tn_opt_result *r) {
+    if (r->n < 1 || !r->x || !r->f)
+        return tn_error(ctx, TN_ERR_SOLVER, "the optimizer returned no point (n = %d)", r->n);
+    if (r->dim != q->dim || r->nobj != q->nobj)
+        return tn_error(ctx, TN_ERR_SOLVER, "the optimizer returned points of %d variables and %d objectives, expected %d and %d",
+                        r->dim, r->nobj, q->dim, q->nobj);
+    for (int i = 0; i < r->n; i++)
+        for (int j = 0; j < q->dim; j++) {
+            double v = r->x[(size_t)i * (size_t)q->dim + (size_t)j];
+            if (!(v >= q->lo[j] && v <= q->hi[j])) {
+                int k = -1; /* the j-th free variable */
+                for (int f = -1; f < j && k + 1 < s->dim;) f += !tn_space_fixed(s, ++k);
+                return tn_error(ctx, TN_ERR_SOLVER, "the optimizer returned point %d with %s = %g, outside its bounds [%g, %g]",
+                                i, k >= 0 && k < s->dim ? s->name[k] : "?", v, q->lo[j], q->hi[j]);
+            }
+        }
+    return 0;
+}
+
 int tn_free_problem_result(const tn_free_problem *fp, tn_context *ctx, tn_opt_result *r) {
     const tn_space *s = fp->space;
-    if (!fp->full || tn_space_nfree(s) == s->dim || r->dim == s->dim) return 0;
+    if (!fp->full) return 0;
+    int rc = check_result(tn_space_nfree(s) == s->dim ? fp->full : &fp->p, s, ctx, r);
+    if (rc || tn_space_nfree(s) == s->dim) return rc;
     double *x = malloc(((size_t)r->n + 1) * s->dim * sizeof *x);
     if (!x) return tn_error(ctx, TN_ERR_NOMEM, "out of memory");
     for (int i = 0; i < r->n; i++) tn_space_expand(s, r->x + (size_t)i * r->dim, x + (size_t)i * s->dim);

@@ -17,8 +17,11 @@ typedef struct tn_free_problem {
  * when no variable is fixed, otherwise fp->p, over the free ones. fp must outlive its use. */
 const tn_problem *tn_free_problem_init(tn_free_problem *fp, const tn_space *s, const tn_problem *full);
 
-/** Turns a result of the free problem into one over every variable (r->x grows to r->n x dim);
- * nothing when no variable is fixed. 0 or TN_ERR_NOMEM. */
+/** Checks an optimizer's result of the problem tn_free_problem_init handed it (at least one
+ * point, its dimension and objectives, every coordinate finite and inside the box: else
+ * TN_ERR_SOLVER naming the point and value), then turns it into one over every variable (r->x
+ * grows to r->n x dim; nothing more when no variable is fixed). 0, TN_ERR_SOLVER or
+ * TN_ERR_NOMEM. */
 int tn_free_problem_result(const tn_free_problem *fp, tn_context *ctx, tn_opt_result *r);
 
 #endif

@@ -284,6 +284,8 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
     free(ys);
     if (rc) {
         clear_outputs(s);
+        if (!*tn_errmsg(ctx))
+            tn_error(ctx, rc < 0 ? rc : TN_ERR_SOLVER, "returned %d (%s) without a message", rc, tn_status_message(rc));
         return tn_error_prefix(ctx, "surrogate %s: fit", tn_surr_plugin_name(s));
     }
     if (report)
@@ -324,7 +326,7 @@ int tn_surr_predict(const tn_surr *s, tn_context *ctx, int n, const double *x, d
     double inv[TN_MAX_DIM];
     for (int d = 0; d < dim; d++)
         inv[d] = tn_space_fixed(&s->space, d) ? 0.0 : 1.0 / (s->space.hi[d] - s->space.lo[d]);
-    int rc = 0;
+    int rc = 0, nonfinite = 0;
     for (int start = 0; start < n && !rc; start += cap) {
         const int B = n - start < cap ? n - start : cap;
         for (int i = 0; i < B; i++)
@@ -348,6 +350,13 @@ int tn_surr_predict(const tn_surr *s, tn_context *ctx, int n, const double *x, d
                 bm[k] = s->ymean[o] + s->ysd[o] * bm[k];
                 if (bv)
                     bv[k] *= s->ysd[o] * s->ysd[o];
+                if (!isfinite(bm[k]) || (bv && isnan(bv[k]))) { /* a plugin's garbage, never the optimizer's input */
+                    rc = tn_error(ctx, TN_ERR_SOLVER, "surrogate %s predicted %s %g for output %d of %d (not a finite figure)",
+                                  tn_surr_plugin_name(s), isfinite(bm[k]) ? "the variance" : "the mean",
+                                  isfinite(bm[k]) ? bv[k] : bm[k], o + 1, nout);
+                    nonfinite = 1;
+                    break;
+                }
                 if (gf) /* zero for a fixed variable */
                     tn_space_expand(&s->space, gf + k * nfree, bg + k * dim);
                 if (bg)
@@ -358,6 +367,10 @@ int tn_surr_predict(const tn_surr *s, tn_context *ctx, int n, const double *x, d
     }
     free(gf);
     free(u);
+    if (nonfinite)
+        return rc; /* named above */
+    if (rc && rc != TN_ERR_UNSUPPORTED && !*tn_errmsg(ctx))
+        tn_error(ctx, rc < 0 ? rc : TN_ERR_SOLVER, "returned %d (%s) without a message", rc, tn_status_message(rc));
     if (rc)
         return rc == TN_ERR_UNSUPPORTED
                    ? tn_error(ctx, rc, "surrogate %s gives no %s", tn_surr_plugin_name(s),

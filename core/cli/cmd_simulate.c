@@ -255,6 +255,13 @@ int tn_cmd_simulate(int argc, char **argv) {
     }
     const char *ts = tn_cli_flag(&cli, "--timeseries");
     tn_sim_result res;
+    if (ts && !tn_sim_series_columns(sim, NULL)) { /* refused before the file is created */
+        fprintf(stderr, "tentacle: simulate: --timeseries %s: the model '%s' has no time series (its plugin has no series op)\n",
+                ts, tn_runtime_plugin(cli.rt, TN_KIND_MODEL)->name);
+        tn_sim_free(sim);
+        tn_cli_close(&cli);
+        return 2;
+    }
     if (ts) {
         FILE *f = fopen(ts, "w");
         if (!f) {

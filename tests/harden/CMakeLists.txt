@@ -4,11 +4,14 @@
 # and that a refusal writes nothing.
 set(TN_ODD_FIXTURE_DIR ${TN_FIXTURE_DIR}/odd)
 file(MAKE_DIRECTORY ${TN_ODD_FIXTURE_DIR})
-add_library(fixture_fx_odd MODULE ${PROJECT_SOURCE_DIR}/tests/fixtures/odd/fx_odd.c)
-set_target_properties(fixture_fx_odd PROPERTIES PREFIX "" OUTPUT_NAME fx_odd
-  LIBRARY_OUTPUT_DIRECTORY ${TN_ODD_FIXTURE_DIR})
-target_link_libraries(fixture_fx_odd PRIVATE tentacle m)
-set(TN_HARDEN_FIXTURES fixture_fx_odd)
+set(TN_HARDEN_FIXTURES "")
+foreach(n fx_odd fx_oddkinds)
+  add_library(fixture_${n} MODULE ${PROJECT_SOURCE_DIR}/tests/fixtures/odd/${n}.c)
+  set_target_properties(fixture_${n} PROPERTIES PREFIX "" OUTPUT_NAME ${n}
+    LIBRARY_OUTPUT_DIRECTORY ${TN_ODD_FIXTURE_DIR})
+  target_link_libraries(fixture_${n} PRIVATE tentacle m)
+  list(APPEND TN_HARDEN_FIXTURES fixture_${n})
+endforeach()
 # One model per file with a name at fault (a refusal skips the whole file).
 file(MAKE_DIRECTORY ${TN_ODD_FIXTURE_DIR}/names)
 foreach(v RANGE 1 9)

@@ -110,4 +110,40 @@ out=$("$BIN" simulate --plugin-path "$ODD" --set model.plugin=fx-codes --set wav
 rc=$?
 [ $rc -eq 1 ] || fail "simulate fx-codes exited $rc, expected 1"
 case "$out" in *"the simulation failed (unsupported): model fx-codes: finish returned -7 without a message"*) ;; *) fail "simulate fx-codes said: $out" ;; esac
+# 5. --timeseries of a model without a series op: exit 2 before the file is created.
+err=$("$BIN" simulate --plugin-path "$ODD" --set model.plugin=fx-eight --set waveform.plugin=none p=0.5 q=0.5 --timeseries ts.csv 2>&1)
+rc=$?
+[ $rc -eq 2 ] || fail "simulate --timeseries on fx-eight exited $rc, expected 2"
+[ "$err" = "tentacle: simulate: --timeseries ts.csv: the model 'fx-eight' has no time series (its plugin has no series op)" ] ||
+    fail "simulate --timeseries on fx-eight said: $err"
+[ ! -e ts.csv ] || fail "simulate --timeseries on fx-eight created ts.csv"
+# 6. A careless optimizer and surrogate (fx_oddkinds.so, every optional op NULL): a point outside
+#    the box, NaN, no point or another dimension, NaN predictions, a fit failing without a
+#    message: each stops the study with exit 1 and a message naming the fault, before anything
+#    is simulated from it.
+sed -e 's/^hidden = 8$//' -e 's/^max_epochs = 60$//' -e 's/^population = 24$//' -e 's/^generations = 12$//' base.ini > plain.ini
+badrun() { # NAME EXPECTED_LAST_LINE SETTINGS...
+    name=$1 want=$2
+    shift 2
+    "$BIN" run --plugin-path "$ODD" -c plain.ini --set model.plugin=fx-eight "$@" -o "$name" >/dev/null 2>"$name.err"
+    rc=$?
+    [ $rc -eq 1 ] || fail "$name: run exited $rc, expected 1: $(cat "$name.err")"
+    [ "$(tail -1 "$name.err")" = "$want" ] || fail "$name: run said: $(tail -1 "$name.err")"
+    n=$(($(wc -l < "$name/samples.csv") - 1))
+    [ $n -eq $DOE ] || fail "$name: $n designs in samples.csv, expected the $DOE of the design of experiments"
+}
+DOE=9
+O="--set optimizer.plugin=fx-badopt --set optimizer.fx-badopt.mode"
+badrun opt-outside "tentacle: iteration 1: optimising on the surrogate: the optimizer returned point 0 with p = 2, outside its bounds [0, 1]" $O=outside
+badrun opt-nan "tentacle: iteration 1: optimising on the surrogate: the optimizer returned point 0 with p = nan, outside its bounds [0, 1]" $O=nan
+badrun opt-empty "tentacle: iteration 1: optimising on the surrogate: the optimizer returned no point (n = 0)" $O=empty
+badrun opt-dim "tentacle: iteration 1: optimising on the surrogate: the optimizer returned points of 3 variables and 3 objectives, expected 2 and 3" $O=wrongdim
+DOE=3
+badrun opt-fixed "tentacle: iteration 1: optimising on the surrogate: the optimizer returned point 0 with q = 2, outside its bounds [0, 1]" $O=outside --set design.p=0.5
+DOE=9
+S="--set surrogate.plugin=fx-badsurr --set surrogate.fx-badsurr.mode"
+badrun surr-nan "tentacle: iteration 1: optimising on the surrogate: nsga2: evaluating generation 0: surrogate fx-badsurr predicted the mean nan for output 1 of 3 (not a finite figure)" $S=nan
+badrun surr-fit "tentacle: iteration 1: fitting the surrogate: surrogate fx-badsurr: fit: returned -6 (an integrator, optimizer or fit failed) without a message" $S=fitfail
+"$BIN" run --plugin-path "$ODD" -c plain.ini --set model.plugin=fx-eight $O=good $S=good -o good-kinds >good-kinds.log 2>&1 ||
+    fail "fx-badopt and fx-badsurr in their good modes: $(tail -3 good-kinds.log)"
 echo "harden_plugins: ok"
