@@ -68,6 +68,7 @@ struct tn_sim {
     FILE *csv;
     tn_sim_trace_fn trace;
     void *trace_user;
+    int nseen, nexpect;       /* output times observed so far in this solve, and how many */
     double t0, t1, mean_from; /* of the last setup */
     double row[64];
     int ncols;
@@ -117,8 +118,21 @@ static void note_quadratures(tn_sim *s, int k, const double *y) {
     }
 }
 
+/* An integrator's observer call k: the next output time, in order (a plugin's k indexes the
+ * model's and the schedule's arrays); TN_ERR_SOLVER otherwise. */
+static int next_output(tn_sim *s, int k) {
+    if (k == s->nseen && k < s->nexpect) {
+        s->nseen++;
+        return 0;
+    }
+    s->stop = TN_ERR_SOLVER;
+    s->bad_i = k;
+    return TN_ERR_SOLVER;
+}
+
 static int sim_observe(void *user, int k, double t, const double *y) {
     tn_sim *s = user;
+    if (next_output(s, k)) return TN_ERR_SOLVER;
     note_quadratures(s, k, y);
     return s->mops->observe(s->model->state, k, t, y);
 }
@@ -147,6 +161,7 @@ static const tn_model_ops *shape_ops(const tn_sim *s) {
 static int series_observe(void *user, int k, double t, const double *y) {
     tn_sim *s = user;
     int r = 0;
+    if (next_output(s, k)) return TN_ERR_SOLVER;
     if (s->tm_obs[k] >= 0) r = s->mops->observe(s->model->state, s->tm_obs[k], t, y);
     if (!r && s->tm_row[k]) r = write_row(s, t, y);
     return r;
@@ -333,9 +348,13 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         r = bad ? series_write_error(s) : write_row(s, sh.t0, s->y);
         int m = r ? r : build_schedule(s, &sh, npoints);
         if (m < 0) return fail(s, res, m);
+        s->nseen = 0;
+        s->nexpect = m;
         r = s->iops->solve(s->integ->state, s->ctx, &ode, sh.t0, s->y, m, s->tm, series_observe, s,
                            &st);
     } else {
+        s->nseen = 0;
+        s->nexpect = sh.nobs;
         r = s->iops->solve(s->integ->state, s->ctx, &ode, sh.t0, s->y, sh.nobs, sh.tobs, sim_observe,
                            s, &st);
     }
@@ -354,12 +373,24 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
             r = tn_error(s->ctx, TN_ERR_NONFINITE,
                          "model %s: the right-hand side gave a NaN or infinite value (state component %d) at t = %g s",
                          s->model->desc->name, s->bad_i, s->bad_t);
+        } else if (s->stop == TN_ERR_SOLVER) {
+            r = tn_error(s->ctx, TN_ERR_SOLVER, "integrator %s: observed output time %d where %d was due (of %d)",
+                         s->integ->desc->name, s->bad_i, s->nseen, s->nexpect);
         } else if (r > 0) {
             r = tn_error(s->ctx, TN_ERR_SOLVER, "the observer stopped the integration at t = %g s",
                          st.t_reached);
+        } else if (!*tn_errmsg(s->ctx)) {
+            r = tn_error(s->ctx, r, "integrator %s: solve returned %d (%s) without a message",
+                         s->integ->desc->name, r, tn_status_message(r));
         }
         res->wall_s = tn_now() - t_start;
         return fail(s, res, r);
+    }
+    if (s->nseen != s->nexpect) {
+        tn_error(s->ctx, TN_ERR_SOLVER, "integrator %s: returned 0 after observing %d of %d output times",
+                 s->integ->desc->name, s->nseen, s->nexpect);
+        res->wall_s = tn_now() - t_start;
+        return fail(s, res, TN_ERR_SOLVER);
     }
     r = s->mops->finish(s->model->state, s->ctx, res->outputs);
     res->wall_s = tn_now() - t_start;

@@ -146,4 +146,21 @@ badrun surr-nan "tentacle: iteration 1: optimising on the surrogate: nsga2: eval
 badrun surr-fit "tentacle: iteration 1: fitting the surrogate: surrogate fx-badsurr: fit: returned -6 (an integrator, optimizer or fit failed) without a message" $S=fitfail
 "$BIN" run --plugin-path "$ODD" -c plain.ini --set model.plugin=fx-eight $O=good $S=good -o good-kinds >good-kinds.log 2>&1 ||
     fail "fx-badopt and fx-badsurr in their good modes: $(tail -3 good-kinds.log)"
+# 7. An integrator that breaks its contract: returns 0 without observing, observes an output
+#    time twice or past the end (the model's arrays are indexed by it), fails without a
+#    message: each simulation fails (exit 1) with a message naming the integrator.
+I="--set integrator.plugin=fx-badinteg --set integrator.fx-badinteg.mode"
+badsim() { # MODE EXPECTED
+    out=$("$BIN" simulate --plugin-path "$ODD" --set model.plugin=fx-eight --set waveform.plugin=none $I=$1 p=0.5 q=0.5 2>&1)
+    rc=$?
+    [ $rc -eq 1 ] || fail "simulate with fx-badinteg mode $1 exited $rc, expected 1: $out"
+    [ "$out" = "tentacle: simulate: the simulation failed (solver): integrator fx-badinteg: $2" ] ||
+        fail "simulate with fx-badinteg mode $1 said: $out"
+}
+badsim skip "returned 0 after observing 0 of 1 output times"
+badsim twice "observed output time 0 where 1 was due (of 1)"
+badsim past "observed output time 1 where 0 was due (of 1)"
+badsim nomsg "solve returned -6 (an integrator, optimizer or fit failed) without a message"
+"$BIN" simulate --plugin-path "$ODD" --set model.plugin=fx-eight --set waveform.plugin=none $I=good p=0.5 q=0.5 >/dev/null 2>&1 ||
+    fail "simulate with fx-badinteg in its good mode failed"
 echo "harden_plugins: ok"
