@@ -305,11 +305,19 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
     s->t0 = sh.t0;
     s->t1 = sh.t1;
     s->mean_from = sh.mean_from >= sh.t0 && sh.mean_from < sh.t1 ? sh.mean_from : sh.t0;
-    if (sh.neq < 1 || sh.nobs < 1 || !sh.tobs || !(sh.t1 > sh.t0) || sh.nquad < 0 || sh.nquad > sh.neq) {
+    if (sh.neq < 1 || sh.nobs < 1 || !sh.tobs || !(sh.t1 > sh.t0) || !isfinite(sh.t0) || !isfinite(sh.t1) ||
+        sh.nquad < 0 || sh.nquad > sh.neq) {
         tn_error(s->ctx, TN_ERR_PLUGIN, "model %s: setup gave neq = %d, nobs = %d, span [%g, %g], nquad = %d",
                  s->model->desc->name, sh.neq, sh.nobs, sh.t0, sh.t1, sh.nquad);
         return fail(s, res, TN_ERR_PLUGIN);
     }
+    /* the observation times: strictly increasing within (t0, t1] (model.h) */
+    for (int i = 0; i < sh.nobs; i++)
+        if (!(sh.tobs[i] > (i ? sh.tobs[i - 1] : sh.t0) && sh.tobs[i] <= sh.t1)) {
+            tn_error(s->ctx, TN_ERR_PLUGIN, "model %s: setup gave observation time %d = %g, expected above %g and at most t1 = %g",
+                     s->model->desc->name, i, sh.tobs[i], i ? sh.tobs[i - 1] : sh.t0, sh.t1);
+            return fail(s, res, TN_ERR_PLUGIN);
+        }
     if (sh.neq > s->ycap) {
         double *y = realloc(s->y, (size_t)sh.neq * sizeof *y);
         if (!y) {

@@ -163,4 +163,14 @@ badsim past "observed output time 1 where 0 was due (of 1)"
 badsim nomsg "solve returned -6 (an integrator, optimizer or fit failed) without a message"
 "$BIN" simulate --plugin-path "$ODD" --set model.plugin=fx-eight --set waveform.plugin=none $I=good p=0.5 q=0.5 >/dev/null 2>&1 ||
     fail "simulate with fx-badinteg in its good mode failed"
+# 8. A model's setup with observation times out of order or past t1, or an infinite span.
+badshape() { # MODE EXPECTED
+    out=$("$BIN" simulate --plugin-path "$ODD" --set model.plugin=fx-badshape --set waveform.plugin=none --set model.fx-badshape.mode=$1 p=0.5 q=0.5 2>&1)
+    rc=$?
+    [ $rc -eq 1 ] || fail "simulate fx-badshape mode $1 exited $rc, expected 1: $out"
+    [ "$out" = "tentacle: simulate: the simulation failed (plugin): model fx-badshape: $2" ] || fail "simulate fx-badshape mode $1 said: $out"
+}
+badshape unsorted "setup gave observation time 1 = 0.5, expected above 1 and at most t1 = 1"
+badshape beyond "setup gave observation time 1 = 2, expected above 0.5 and at most t1 = 1"
+badshape infinite "setup gave neq = 1, nobs = 2, span [0, inf], nquad = 0"
 echo "harden_plugins: ok"
