@@ -263,6 +263,15 @@ static int fit_and_optimise(study *S, int k, hist_row *h) {
     if (!isfinite(h->hv))
         return tn_error(S->ctx, TN_ERR_SOLVER, "iteration %d: the hypervolume is %g [%s], not a finite figure (active.hv_scale = %g)",
                         k, h->hv, S->hv_unit, S->ao->hv_scale);
+    if (nfeas && h->hv == 0 && S->niter == 0) { /* the stopping rule would watch a constant 0 */
+        char pt[512];
+        size_t len = 0;
+        pt[0] = 0;
+        for (int j = 0; j < S->nobj && len < sizeof pt; j++)
+            len += (size_t)snprintf(pt + len, sizeof pt - len, "%s%s = %g", j ? ", " : "", S->O->name[j], S->O->sign[j] * ref[j] + 0.0);
+        fprintf(stderr, "run: iteration %d: the hypervolume is 0: no front design is better than the reference point (%s) in "
+                "every objective, so the stopping rule sees no progress; set [active] hv_reference\n", k, pt);
+    }
     h->delta = S->niter ? fabs(h->hv - S->hist[S->niter - 1].hv) : NAN;
     h->train_loss = rep.final_train_loss;
     h->val_loss = rep.final_val_loss;

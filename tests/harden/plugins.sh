@@ -89,6 +89,9 @@ study() { # MODEL SAMPLES_CSV_HEADER
 study fx-one "id,p,y1,status,message,steps,rhs_evals,wall_s,iteration"
 study fx-eight "id,p,q,o1,o2,o3,o4,o5,o6,o7,o8,status,message,steps,rhs_evals,wall_s,iteration"
 study fx-names "id,p,q,mean_thrust,μ_Ω,a-b,long_name_long_name_long_name_long_name_long_name_long_name_lon,nounit,status,message,steps,rhs_evals,wall_s,iteration"
+grep -qx "run: iteration 1: the hypervolume is 0: no front design is better than the reference point (o1 = 0, o2 = 0, o3 = 0) in every objective, so the stopping rule sees no progress; set \[active\] hv_reference" fx-eight.log ||
+    fail "run fx-eight (o3 minimised, all above the reference 0) did not warn of its hypervolume of 0: $(cat fx-eight.log)"
+grep -q "hypervolume is 0" fx-one.log && fail "run fx-one warned of a hypervolume of 0"
 grep -q "^  μ_Ω \[µW\] " fx-names.report || fail "report fx-names: no row for μ_Ω [µW]"
 "$BIN" fit fx-names --plugin-path "$ODD" >fit.log 2>&1 || fail "fit fx-names: $(cat fit.log)"
 # ten variables, two levels each (1024 designs), one iteration
