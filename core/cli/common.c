@@ -77,6 +77,10 @@ int tn_cli_parse(tn_cli *cli, int argc, char **argv, const char *usage, const ch
             cli->paths[cli->npaths++] = val;
         } else if (strcmp(a, "-o") == 0 || (strncmp(a, "--output", 8) == 0 && (a[8] == 0 || a[8] == '='))) {
             NEEDS_VALUE(a[1] == 'o' ? "-o" : "--output");
+            if (cli->output) {
+                fprintf(stderr, "tentacle: -o '%s': an output folder is already given (-o '%s'); give one\n", val, cli->output);
+                return 2;
+            }
             cli->output = val;
         } else if (strcmp(a, "--json") == 0) {
             cli->json = 1;

@@ -1,7 +1,6 @@
-# Adversarial plugins, studies and inputs (harden.sh): the third-party models of
-# tests/fixtures/odd/ run through every command a user would, and configurations, --set flags,
-# output folders and stores nobody had tried; each case checks the exit status, the message
-# and that a refusal writes nothing.
+# Adversarial plugins and inputs: the third-party plugins of tests/fixtures/odd/ through the
+# commands a user runs (plugins.sh), and command lines nobody had tried (inputs.sh); each case
+# checks the exit status, the message and that a refusal writes nothing.
 set(TN_ODD_FIXTURE_DIR ${TN_FIXTURE_DIR}/odd)
 file(MAKE_DIRECTORY ${TN_ODD_FIXTURE_DIR})
 set(TN_HARDEN_FIXTURES "")
@@ -24,10 +23,14 @@ foreach(v RANGE 1 9)
 endforeach()
 add_custom_target(harden_fixtures ALL DEPENDS ${TN_HARDEN_FIXTURES})
 find_program(TN_HARDEN_SH sh)
-find_program(TN_HARDEN_SQLITE3 sqlite3)
 if(TN_HARDEN_SH)
   add_test(NAME harden_plugins
     COMMAND ${TN_HARDEN_SH} ${CMAKE_CURRENT_SOURCE_DIR}/plugins.sh ${CMAKE_BINARY_DIR}/bin/tentacle
             ${TN_ODD_FIXTURE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work-plugins ${PROJECT_SOURCE_DIR})
   set_tests_properties(harden_plugins PROPERTIES TIMEOUT 600)
+endif()
+if(TN_HARDEN_SH)
+  add_test(NAME harden_inputs
+    COMMAND ${TN_HARDEN_SH} ${CMAKE_CURRENT_SOURCE_DIR}/inputs.sh ${CMAKE_BINARY_DIR}/bin/tentacle
+            ${CMAKE_CURRENT_BINARY_DIR}/work-inputs)
 endif()
