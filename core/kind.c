@@ -95,15 +95,23 @@ static const char *const core_columns[] = { "id", "iteration", "config_hash", "x
                                             "waveform", "integrator", "created", "violation",
                                             "optimum", "variable", "value", NULL };
 
-const char *tn_name_fault(const char *name) {
+/* The rules a plugin's own name shares with its variables' and outputs' (a digit may start it). */
+static const char *word_fault(const char *name) {
     size_t n = strlen(name);
     if (n == 0) return "is empty";
     if (n > TN_NAME_MAX) return "is longer than " TN_NAME_MAX_TEXT " bytes";
-    if (name[0] == '-' || (name[0] >= '0' && name[0] <= '9')) return "starts with a digit or '-'";
+    if (name[0] == '-') return "starts with '-'";
     for (const unsigned char *c = (const unsigned char *)name; *c; c++)
         if (!(*c >= 0x80 || (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') ||
               *c == '_' || *c == '-'))
             return "has a character other than a letter, a digit, '_' or '-'";
+    return NULL;
+}
+
+const char *tn_name_fault(const char *name) {
+    const char *why = word_fault(name);
+    if (why) return why;
+    if (name[0] >= '0' && name[0] <= '9') return "starts with a digit";
     for (int i = 0; core_columns[i]; i++)
         if (strcasecmp(name, core_columns[i]) == 0) return "is one of the core's own columns (in any case)";
     return NULL;
@@ -156,6 +164,9 @@ int tn_kind_check_ops(tn_context *ctx, const tn_plugin_desc *d) {
     if (!kname)
         return tn_error(ctx, TN_ERR_PLUGIN, "unknown plugin kind %u (known: model, waveform, integrator, sampler, surrogate, optimizer)",
                         d->kind);
+    const char *why = d->name ? word_fault(d->name) : "is missing";
+    if (why) /* it is written as `plugin = NAME` and in [KIND.NAME] sections */
+        return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s': its name %s", kname, d->name ? d->name : "", why);
     if (!d->ops) return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' has no ops table", kname, d->name);
     size_t ops_size = *(const size_t *)d->ops, need = tn_kind_ops_min_size((int)d->kind);
     if (ops_size < need)

@@ -65,6 +65,10 @@ expect_refused 6 "has a design variable named 'Iteration', which is one of the c
 expect_refused 7 "names design variable 'p' and output 'P' alike (names must differ in more than case)"
 expect_refused 8 "has the default bounds [1, 0.5] for design variable 'p' (expected finite, lo <= hi)"
 
+out=$("$BIN" check-plugin "$ODD/names/fx_oddname_10.so" 2>&1)
+[ "$out" = "FAIL $ODD/names/fx_oddname_10.so: refused: model plugin 'fx.odd name': its name has a character other than a letter, a digit, '_' or '-'" ] ||
+    fail "check-plugin fx_oddname_10.so printed: $out"
+
 # 2. An output named like the waveform's design variable but for case (SQLite's columns ignore it).
 err=$("$BIN" run --plugin-path "$ODD/names" -c base.ini --set model.plugin=fx-oddname-9 --set waveform.plugin=sawtooth -o clash 2>&1 >/dev/null)
 rc=$?
