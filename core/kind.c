@@ -167,6 +167,10 @@ int tn_kind_check_ops(tn_context *ctx, const tn_plugin_desc *d) {
     const char *why = d->name ? word_fault(d->name) : "is missing";
     if (why) /* it is written as `plugin = NAME` and in [KIND.NAME] sections */
         return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s': its name %s", kname, d->name ? d->name : "", why);
+    for (const tn_option *o = d->options; o && o->name; o++) { /* keys of [KIND] and [KIND.NAME] */
+        why = strcmp(o->name, "plugin") == 0 ? "is the key that selects the plugin" : word_fault(o->name);
+        if (why) return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' has an option named '%s', which %s", kname, d->name, o->name, why);
+    }
     if (!d->ops) return tn_error(ctx, TN_ERR_PLUGIN, "%s plugin '%s' has no ops table", kname, d->name);
     size_t ops_size = *(const size_t *)d->ops, need = tn_kind_ops_min_size((int)d->kind);
     if (ops_size < need)

@@ -154,7 +154,8 @@ TN_API const char *tn_name_fault(const char *name);
 
 /** Checks a descriptor's ops table against its kind's contract: the size covers the 2.0
  * layout and no required op is NULL; the plugin's name is 1 to TN_NAME_MAX bytes of letters,
- * digits, '_', '-' and UTF-8, not starting with '-'; a model has 1..TN_MAX_OUTPUTS named outputs; the names of
+ * digits, '_', '-' and UTF-8, not starting with '-', and so is each option's (none 'plugin'); a
+ * model has 1..TN_MAX_OUTPUTS named outputs; the names of
  * its design variables and outputs pass tn_name_fault and differ in more than case, their units
  * hold no control character and the default bounds are finite with lo <= hi. 0, or
  * TN_ERR_PLUGIN with a message naming the op or the name ("has no required op 'rhs'"); the

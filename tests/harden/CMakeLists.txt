@@ -13,7 +13,7 @@ foreach(n fx_odd fx_oddkinds)
 endforeach()
 # One model per file with a name at fault (a refusal skips the whole file).
 file(MAKE_DIRECTORY ${TN_ODD_FIXTURE_DIR}/names)
-foreach(v RANGE 1 10)
+foreach(v RANGE 1 12)
   add_library(fixture_fx_oddname_${v} MODULE ${PROJECT_SOURCE_DIR}/tests/fixtures/odd/fx_oddname.c)
   set_target_properties(fixture_fx_oddname_${v} PROPERTIES PREFIX "" OUTPUT_NAME fx_oddname_${v}
     LIBRARY_OUTPUT_DIRECTORY ${TN_ODD_FIXTURE_DIR}/names)

@@ -64,6 +64,8 @@ expect_refused 5 "has a design variable named 'x', which is one of the core's ow
 expect_refused 6 "has a design variable named 'Iteration', which is one of the core's own columns (in any case)"
 expect_refused 7 "names design variable 'p' and output 'P' alike (names must differ in more than case)"
 expect_refused 8 "has the default bounds [1, 0.5] for design variable 'p' (expected finite, lo <= hi)"
+expect_refused 11 "has an option named 'plugin', which is the key that selects the plugin"
+expect_refused 12 "has an option named 'a.b', which has a character other than a letter, a digit, '_' or '-'"
 
 out=$("$BIN" check-plugin "$ODD/names/fx_oddname_10.so" 2>&1)
 [ "$out" = "FAIL $ODD/names/fx_oddname_10.so: refused: model plugin 'fx.odd name': its name has a character other than a letter, a digit, '_' or '-'" ] ||
