@@ -14,7 +14,7 @@ const tn_option tn_study_table[] = {
                    "wall-time limit of one simulation; 0: none"),
     TN_OPT_BOOL_(tn_study_opts, progress, "progress", "true", "show progress on stderr"),
     TN_OPT_STRING_(tn_study_opts, objectives, "objectives", "",
-                   "the objectives: model outputs as OUTPUT:max or OUTPUT:min, separated by spaces (empty: the model's own objective flags; see `tentacle plugins MODEL`)"),
+                   "the objectives: model outputs as OUTPUT:max or OUTPUT:min, separated by spaces (not given: the model's own objective flags, see `tentacle plugins MODEL`; an empty value is refused)"),
     TN_OPT_STRING_(tn_study_opts, constraints, "constraints", "",
                    "constraints on model outputs as OUTPUT<=VALUE or OUTPUT>=VALUE (the output's unit), separated by spaces; a design breaking one is stored as simulated and infeasible, and the fronts keep feasible designs only (empty: none)"),
     TN_OPT_END
