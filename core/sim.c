@@ -68,6 +68,7 @@ struct tn_sim {
     FILE *csv;
     tn_sim_trace_fn trace;
     void *trace_user;
+    int nseen, nexpect;       /* output times observed so far in this solve, and how many */
     double t0, t1, mean_from; /* of the last setup */
     double row[64];
     int ncols;
@@ -117,8 +118,21 @@ static void note_quadratures(tn_sim *s, int k, const double *y) {
     }
 }
 
+/* An integrator's observer call k: the next output time, in order (a plugin's k indexes the
+ * model's and the schedule's arrays); TN_ERR_SOLVER otherwise. */
+static int next_output(tn_sim *s, int k) {
+    if (k == s->nseen && k < s->nexpect) {
+        s->nseen++;
+        return 0;
+    }
+    s->stop = TN_ERR_SOLVER;
+    s->bad_i = k;
+    return TN_ERR_SOLVER;
+}
+
 static int sim_observe(void *user, int k, double t, const double *y) {
     tn_sim *s = user;
+    if (next_output(s, k)) return TN_ERR_SOLVER;
     note_quadratures(s, k, y);
     return s->mops->observe(s->model->state, k, t, y);
 }
@@ -147,6 +161,7 @@ static const tn_model_ops *shape_ops(const tn_sim *s) {
 static int series_observe(void *user, int k, double t, const double *y) {
     tn_sim *s = user;
     int r = 0;
+    if (next_output(s, k)) return TN_ERR_SOLVER;
     if (s->tm_obs[k] >= 0) r = s->mops->observe(s->model->state, s->tm_obs[k], t, y);
     if (!r && s->tm_row[k]) r = write_row(s, t, y);
     return r;
@@ -225,6 +240,9 @@ const tn_output_desc *tn_sim_outputs(const tn_sim *s, int *n) {
 
 static int fail(tn_sim *s, tn_sim_result *res, int status) {
     res->status = status;
+    if (!*tn_errmsg(s->ctx)) /* a plugin that failed without tn_error */
+        tn_error(s->ctx, status, "model %s: the simulation failed with status %d (%s) and no message",
+                 s->model->desc->name, status, tn_status_message(status));
     snprintf(res->message, sizeof res->message, "%s", tn_errmsg(s->ctx));
     for (int i = 0; i < res->n_outputs; i++) res->outputs[i] = NAN;
     return status;
@@ -270,6 +288,7 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
     tn_error_clear(s->ctx);
     int r = s->wops->setup(s->wave->state, s->ctx, design + s->nmodel);
     if (r) {
+        if (!*tn_errmsg(s->ctx)) tn_error(s->ctx, r < 0 ? r : TN_ERR_INVALID, "setup returned %d without a message", r);
         tn_error_prefix(s->ctx, "waveform %s", s->wave->desc->name);
         return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
     }
@@ -280,15 +299,25 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
     sh.jac_mu = sh.jac_ml = -1;
     sh.mean_from = NAN;
     r = s->mops->setup(s->model->state, s->ctx, design, wref, &sh);
+    if (r && !*tn_errmsg(s->ctx))
+        tn_error(s->ctx, r < 0 ? r : TN_ERR_INVALID, "model %s: setup returned %d without a message", s->model->desc->name, r);
     if (r) return fail(s, res, r < 0 ? r : TN_ERR_INVALID);
     s->t0 = sh.t0;
     s->t1 = sh.t1;
     s->mean_from = sh.mean_from >= sh.t0 && sh.mean_from < sh.t1 ? sh.mean_from : sh.t0;
-    if (sh.neq < 1 || sh.nobs < 1 || !sh.tobs || !(sh.t1 > sh.t0) || sh.nquad < 0 || sh.nquad > sh.neq) {
+    if (sh.neq < 1 || sh.nobs < 1 || !sh.tobs || !(sh.t1 > sh.t0) || !isfinite(sh.t0) || !isfinite(sh.t1) ||
+        sh.nquad < 0 || sh.nquad > sh.neq) {
         tn_error(s->ctx, TN_ERR_PLUGIN, "model %s: setup gave neq = %d, nobs = %d, span [%g, %g], nquad = %d",
                  s->model->desc->name, sh.neq, sh.nobs, sh.t0, sh.t1, sh.nquad);
         return fail(s, res, TN_ERR_PLUGIN);
     }
+    /* the observation times: strictly increasing within (t0, t1] (model.h) */
+    for (int i = 0; i < sh.nobs; i++)
+        if (!(sh.tobs[i] > (i ? sh.tobs[i - 1] : sh.t0) && sh.tobs[i] <= sh.t1)) {
+            tn_error(s->ctx, TN_ERR_PLUGIN, "model %s: setup gave observation time %d = %g, expected above %g and at most t1 = %g",
+                     s->model->desc->name, i, sh.tobs[i], i ? sh.tobs[i - 1] : sh.t0, sh.t1);
+            return fail(s, res, TN_ERR_PLUGIN);
+        }
     if (sh.neq > s->ycap) {
         double *y = realloc(s->y, (size_t)sh.neq * sizeof *y);
         if (!y) {
@@ -327,9 +356,13 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
         r = bad ? series_write_error(s) : write_row(s, sh.t0, s->y);
         int m = r ? r : build_schedule(s, &sh, npoints);
         if (m < 0) return fail(s, res, m);
+        s->nseen = 0;
+        s->nexpect = m;
         r = s->iops->solve(s->integ->state, s->ctx, &ode, sh.t0, s->y, m, s->tm, series_observe, s,
                            &st);
     } else {
+        s->nseen = 0;
+        s->nexpect = sh.nobs;
         r = s->iops->solve(s->integ->state, s->ctx, &ode, sh.t0, s->y, sh.nobs, sh.tobs, sim_observe,
                            s, &st);
     }
@@ -348,15 +381,30 @@ static int run(tn_sim *s, const double *design, int npoints, FILE *csv, tn_sim_r
             r = tn_error(s->ctx, TN_ERR_NONFINITE,
                          "model %s: the right-hand side gave a NaN or infinite value (state component %d) at t = %g s",
                          s->model->desc->name, s->bad_i, s->bad_t);
+        } else if (s->stop == TN_ERR_SOLVER) {
+            r = tn_error(s->ctx, TN_ERR_SOLVER, "integrator %s: observed output time %d where %d was due (of %d)",
+                         s->integ->desc->name, s->bad_i, s->nseen, s->nexpect);
         } else if (r > 0) {
             r = tn_error(s->ctx, TN_ERR_SOLVER, "the observer stopped the integration at t = %g s",
                          st.t_reached);
+        } else if (!*tn_errmsg(s->ctx)) {
+            r = tn_error(s->ctx, r, "integrator %s: solve returned %d (%s) without a message",
+                         s->integ->desc->name, r, tn_status_message(r));
         }
         res->wall_s = tn_now() - t_start;
         return fail(s, res, r);
     }
+    if (s->nseen != s->nexpect) {
+        tn_error(s->ctx, TN_ERR_SOLVER, "integrator %s: returned 0 after observing %d of %d output times",
+                 s->integ->desc->name, s->nseen, s->nexpect);
+        res->wall_s = tn_now() - t_start;
+        return fail(s, res, TN_ERR_SOLVER);
+    }
     r = s->mops->finish(s->model->state, s->ctx, res->outputs);
     res->wall_s = tn_now() - t_start;
+    if (r > 0 || (r < 0 && !*tn_errmsg(s->ctx)))
+        tn_error(s->ctx, r < 0 ? r : TN_ERR, "model %s: finish returned %d %s", s->model->desc->name, r,
+                 r > 0 ? "(positive: finish returns 0 or a negative status)" : "without a message");
     if (r) return fail(s, res, r < 0 ? r : TN_ERR);
     for (int i = 0; i < res->n_outputs; i++) {
         if (!isfinite(res->outputs[i])) {
@@ -432,6 +480,7 @@ void tn_sim_span(const tn_sim *s, double *t0, double *t1, double *mean_from) {
 int tn_sim_waveform(tn_sim *s, const double *design, int n, const double *t, double *out) {
     int r = s->wops->setup(s->wave->state, s->ctx, design + s->nmodel);
     if (r) {
+        if (!*tn_errmsg(s->ctx)) tn_error(s->ctx, r < 0 ? r : TN_ERR_INVALID, "setup returned %d without a message", r);
         tn_error_prefix(s->ctx, "waveform %s", s->wave->desc->name);
         return r < 0 ? r : TN_ERR_INVALID;
     }
