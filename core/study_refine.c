@@ -4,8 +4,9 @@
  * feasible design the store holds for it, every evaluation a simulation through the evaluator
  * (stored as a sample of its own iteration, the end's verification's + 1 + the objective's
  * index). A failed simulation is stored with its reason and stops that objective's search. A
- * round of the search ends when its steps have shrunk to a fiftieth of refine_step (below
- * that the model's outputs are not smooth: the integrator's tolerance); the search then
+ * round of the search ends when its steps have shrunk to a fiftieth of refine_step (a model's
+ * outputs may be stepped, as the tentacle's are in its composition, where finer steps only
+ * see flat ground); the search then
  * restarts from its best design with the full step while its simulations last and the last
  * round improved on it.
  *
@@ -196,8 +197,8 @@ static int search(refine_run *R, const double *x0, const tn_sim_result *r0) {
         /* the budget counts simulations (force-stopped); this bounds the evaluations the
          * store answers under another iteration's tag */
         nlopt_set_maxeval(R->opt, 10 * R->budget + 10);
-        /* a round ends when its steps are a fiftieth of the first: the model's outputs are
-         * not smooth below that (the integrator's tolerance) */
+        /* a round ends when its steps are a fiftieth of the first: finer steps see only the
+         * flat treads of a stepped output */
         nlopt_set_xtol_abs1(R->opt, ao->refine_step / 50);
         nlopt_set_initial_step1(R->opt, ao->refine_step);
         double before = R->best, val = 0;
