@@ -192,31 +192,8 @@ START_TEST(resume_after_kill_in_refine) {
     snprintf(ref, sizeof ref, "%s", tt_tmpdir("refine_ref"));
     snprintf(dir, sizeof dir, "%s", tt_tmpdir("refine_kill"));
     run_bc(ref, opts);
-    int fd[2];
-    ck_assert_int_eq(pipe(fd), 0);
-    pid_t pid = fork();
-    if (pid == 0) {
-        dup2(fd[1], 2);
-        close(fd[0]);
-        close(fd[1]);
-        snprintf(cmd, sizeof cmd, "exec %s run " BC " %s -o %s >/dev/null", TN_TEST_BIN, opts, dir);
-        execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
-        _exit(127);
-    }
-    close(fd[1]);
-    FILE *f = fdopen(fd[0], "r");
-    char line[4096];
-    int killed = 0;
-    while (fgets(line, sizeof line, f))
-        if (strncmp(line, "run: refined f1:", 16) == 0) {
-            kill(pid, SIGKILL);
-            killed = 1;
-            break;
-        }
-    fclose(f);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    ck_assert_msg(killed && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL, "the study was not killed");
+    snprintf(cmd, sizeof cmd, "%s run " BC " %s -o %s", TN_TEST_BIN, opts, dir);
+    ck_assert_msg(tt_run_kill_at(cmd, "run: refined f1:"), "the study was not killed");
     /* killed in the refine phase: the first search's simulations stored, no summary yet */
     char path[2048];
     snprintf(path, sizeof path, "%s/summary.json", dir);

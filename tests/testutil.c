@@ -1,6 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
 
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -96,4 +97,47 @@ const tn_plugin_desc *tt_plugin(tn_registry *reg, tn_context *ctx, const char *f
     const tn_plugin_desc *d = tn_registry_find(reg, kind, name);
     ck_assert_msg(d != NULL, "%s: no %s", path, name);
     return d;
+}
+
+int tt_run_kill_at(const char *cmd, const char *prefix)
+{
+    int fd[2];
+    if (pipe(fd) != 0)
+        return 0;
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(fd[0]);
+        close(fd[1]);
+        return 0;
+    }
+    if (pid == 0) {
+        dup2(fd[1], 2);
+        close(fd[0]);
+        close(fd[1]);
+        size_t n = strlen(cmd) + 32;
+        char *line = malloc(n);
+        if (!line)
+            _exit(127);
+        snprintf(line, n, "exec %s >/dev/null", cmd);
+        execl("/bin/sh", "sh", "-c", line, (char *)NULL);
+        _exit(127);
+    }
+    close(fd[1]);
+    FILE *f = fdopen(fd[0], "r");
+    char line[4096];
+    int killed = 0;
+    size_t pl = strlen(prefix);
+    while (f && fgets(line, sizeof line, f))
+        if (strncmp(line, prefix, pl) == 0) {
+            kill(pid, SIGKILL);
+            killed = 1;
+            break;
+        }
+    if (f)
+        fclose(f);
+    else
+        close(fd[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return killed && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
 }

@@ -13,6 +13,11 @@
  * exit status (or -1). */
 int tt_run(const char *cmd, char **out, char **err);
 
+/** Runs a shell command with its stderr read line by line, and kills it (SIGKILL) at the first
+ * line that starts with prefix, on the line itself (no timing); stdout is discarded. Returns 1
+ * if it was killed so, 0 if it ended first (or could not be started). */
+int tt_run_kill_at(const char *cmd, const char *prefix);
+
 /** A fresh empty folder under the build's tests/tmp, named after tag; returns a static path
  * valid until the next call. */
 const char *tt_tmpdir(const char *tag);
