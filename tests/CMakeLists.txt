@@ -47,7 +47,7 @@ endforeach()
 
 add_library(tn_testutil STATIC ${CMAKE_CURRENT_SOURCE_DIR}/testutil.c)
 target_include_directories(tn_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tn_testutil PUBLIC tentacle_host tentacle tn_gsl PkgConfig::CHECK)
+target_link_libraries(tn_testutil PUBLIC tentacle_host tentacle tn_gsl PkgConfig::CHECK PkgConfig::SQLITE)
 target_compile_definitions(tn_testutil PUBLIC
   TN_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   TN_TEST_FIXTURE_DIR="${TN_FIXTURE_DIR}"

@@ -32,21 +32,6 @@ static void run_bc(const char *dir, const char *extra) {
     free(err);
 }
 
-/* One integer from a query of dir/samples.db. */
-static long db_long(const char *dir, const char *sql) {
-    char db[2048];
-    snprintf(db, sizeof db, "%s/samples.db", dir);
-    sqlite3 *h;
-    ck_assert_int_eq(sqlite3_open_v2(db, &h, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
-    sqlite3_stmt *q;
-    ck_assert_int_eq(sqlite3_prepare_v2(h, sql, -1, &q, NULL), SQLITE_OK);
-    ck_assert_int_eq(sqlite3_step(q), SQLITE_ROW);
-    long v = sqlite3_column_int64(q, 0);
-    sqlite3_finalize(q);
-    sqlite3_close(h);
-    return v;
-}
-
 /* The sorted dump of the samples' values (the designs' bits, outputs, status, iteration). */
 static char *db_dump(const char *dir) {
     char cmd[4096], *out = NULL;
@@ -111,7 +96,7 @@ START_TEST(threads_same_bits) {
     run_bc(b, "--set active.budget=24 --set study.threads=2");
     same_results(a, b, "between 1 and 2 threads");
     /* the batches are the acquisition's: 4 designs in each of iterations 1 to 4 */
-    ck_assert_int_eq(db_long(a, "select count(*) from samples where iteration between 1 and 4"), 16);
+    ck_assert_int_eq(tt_db_long(a, "select count(*) from samples where iteration between 1 and 4"), 16);
 }
 END_TEST
 
@@ -120,11 +105,11 @@ START_TEST(budget_exact) {
     snprintf(d, sizeof d, "%s", tt_tmpdir("acq_budget"));
     /* 8 + 4 + 4 + 4 + 3 = 23: the fourth batch is cut to 3 */
     run_bc(d, "--set active.budget=23");
-    ck_assert_int_eq(db_long(d, "select count(*) from samples where iteration < (select max(iteration) from samples)"), 23);
-    ck_assert_int_eq(db_long(d, "select count(*) from samples where iteration = 4"), 3);
-    ck_assert_int_eq(db_long(d, "select count(*) from samples where iteration = 5"), 0);
+    ck_assert_int_eq(tt_db_long(d, "select count(*) from samples where iteration < (select max(iteration) from samples)"), 23);
+    ck_assert_int_eq(tt_db_long(d, "select count(*) from samples where iteration = 4"), 3);
+    ck_assert_int_eq(tt_db_long(d, "select count(*) from samples where iteration = 5"), 0);
     /* the end: 2 verified front designs (iteration 6), fewer if the store held them */
-    ck_assert_int_le(db_long(d, "select count(*) from samples where iteration = 6"), 2);
+    ck_assert_int_le(tt_db_long(d, "select count(*) from samples where iteration = 6"), 2);
     char path[2048];
     snprintf(path, sizeof path, "%s/summary.json", d);
     char *s = tt_read_file(path);
@@ -149,7 +134,7 @@ static void kill_and_resume(const char *extra, char *ref, size_t refsize) {
     char path[2048];
     snprintf(path, sizeof path, "%s/summary.json", dir);
     ck_assert_int_ne(access(path, F_OK), 0);
-    ck_assert_int_lt(db_long(dir, "select count(*) from samples"), 40);
+    ck_assert_int_lt(tt_db_long(dir, "select count(*) from samples"), 40);
     snprintf(cmd, sizeof cmd, "%s --resume", opts);
     run_bc(dir, cmd);
     same_results(ref, dir, "after a kill and --resume");

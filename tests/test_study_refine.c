@@ -40,35 +40,6 @@ static void run_bc(const char *dir, const char *extra) {
     free(err);
 }
 
-/* One integer from a query of dir/samples.db. */
-static long db_long(const char *dir, const char *sql) {
-    char db[2048];
-    snprintf(db, sizeof db, "%s/samples.db", dir);
-    sqlite3 *h;
-    ck_assert_int_eq(sqlite3_open_v2(db, &h, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
-    sqlite3_stmt *q;
-    ck_assert_int_eq(sqlite3_prepare_v2(h, sql, -1, &q, NULL), SQLITE_OK);
-    ck_assert_int_eq(sqlite3_step(q), SQLITE_ROW);
-    long v = sqlite3_column_int64(q, 0);
-    sqlite3_finalize(q);
-    sqlite3_close(h);
-    return v;
-}
-
-static double db_double(const char *dir, const char *sql) {
-    char db[2048];
-    snprintf(db, sizeof db, "%s/samples.db", dir);
-    sqlite3 *h;
-    ck_assert_int_eq(sqlite3_open_v2(db, &h, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
-    sqlite3_stmt *q;
-    ck_assert_int_eq(sqlite3_prepare_v2(h, sql, -1, &q, NULL), SQLITE_OK);
-    ck_assert_int_eq(sqlite3_step(q), SQLITE_ROW);
-    double v = sqlite3_column_double(q, 0);
-    sqlite3_finalize(q);
-    sqlite3_close(h);
-    return v;
-}
-
 /* The sorted dump of the samples' values (the designs' bits, outputs, status, iteration). */
 static char *db_dump(const char *dir) {
     char cmd[4096], *out = NULL;
@@ -145,16 +116,16 @@ START_TEST(reaches_known_minima) {
     ck_assert_int_eq(it, 4);
     ck_assert_msg(fabs(best - BRANIN_MIN) < 1e-4, "Branin refined to %.10g, its minimum is %.10g", best, BRANIN_MIN);
     ck_assert_int_le(sims, 30);
-    ck_assert_int_le(db_long(d, "select count(*) from samples where iteration = 4"), 30);
-    ck_assert_int_ge(db_long(d, "select count(*) from samples where iteration = 4"), 10);
-    ck_assert_double_eq_tol(db_double(d, "select min(f1) from samples"), best, 1e-9);
+    ck_assert_int_le(tt_db_long(d, "select count(*) from samples where iteration = 4"), 30);
+    ck_assert_int_ge(tt_db_long(d, "select count(*) from samples where iteration = 4"), 10);
+    ck_assert_double_eq_tol(tt_db_double(d, "select min(f1) from samples"), best, 1e-9);
     refined(d, 1, "f2", &best, &sims, &it);
     ck_assert_int_eq(it, 5);
     ck_assert_msg(fabs(best - CURRIN_MIN) < 1e-4, "Currin refined to %.10g, its minimum is %.10g", best, CURRIN_MIN);
     ck_assert_int_le(sims, 30);
     snprintf(q, sizeof q, "select count(*) from samples where iteration = 5");
-    ck_assert_int_le(db_long(d, q), 30);
-    ck_assert_int_eq(db_long(d, "select count(*) from samples where iteration > 5 or status != 0"), 0);
+    ck_assert_int_le(tt_db_long(d, q), 30);
+    ck_assert_int_eq(tt_db_long(d, "select count(*) from samples where iteration > 5 or status != 0"), 0);
     /* summary.json's best designs are the refined ones */
     char *s = file_text(d, "summary.json");
     ck_assert_ptr_nonnull(strstr(s, "\"source\": \"refined\""));
@@ -177,7 +148,7 @@ START_TEST(refine_zero_adds_nothing) {
     snprintf(d, sizeof d, "%s", tt_tmpdir("refine_zero"));
     run_bc(d, "--set active.refine=0");
     /* the budget's 12 and the verification's 2 at most (iteration 3) */
-    ck_assert_int_eq(db_long(d, "select max(iteration) from samples"), 3);
+    ck_assert_int_eq(tt_db_long(d, "select max(iteration) from samples"), 3);
     char *s = file_text(d, "summary.json");
     ck_assert_ptr_null(strstr(s, "\"refined\""));
     free(s);
@@ -198,14 +169,14 @@ START_TEST(resume_after_kill_in_refine) {
     char path[2048];
     snprintf(path, sizeof path, "%s/summary.json", dir);
     ck_assert_int_ne(access(path, F_OK), 0);
-    long first = db_long(dir, "select count(*) from samples where iteration = 4");
+    long first = tt_db_long(dir, "select count(*) from samples where iteration = 4");
     ck_assert_int_gt(first, 10);
-    ck_assert_int_lt(db_long(dir, "select count(*) from samples"), db_long(ref, "select count(*) from samples"));
+    ck_assert_int_lt(tt_db_long(dir, "select count(*) from samples"), tt_db_long(ref, "select count(*) from samples"));
     char *err = NULL;
     snprintf(cmd, sizeof cmd, "%s run " BC " %s --resume -o %s", TN_TEST_BIN, opts, dir);
     ck_assert_int_eq(tt_run(cmd, NULL, &err), 0);
     /* the first search took its simulations from the store: none new under iteration 4 */
-    ck_assert_int_eq(db_long(dir, "select count(*) from samples where iteration = 4"), first);
+    ck_assert_int_eq(tt_db_long(dir, "select count(*) from samples where iteration = 4"), first);
     ck_assert_ptr_nonnull(strstr(err, "run: refined f1:"));
     free(err);
     same_results(ref, dir, "after a kill in the refine phase and --resume");
@@ -265,7 +236,7 @@ START_TEST(cobyla_with_a_fixed_variable) {
     ck_assert_msg(fabs(best - BRANIN_MIN) < 1e-4, "Branin refined to %.10g on x1 = 0.5428, its minimum is %.10g", best,
                   BRANIN_MIN);
     /* every stored design keeps x1 */
-    ck_assert_int_eq(db_long(d, "select count(*) from samples where x1 != 0.5427728435726529"), 0);
+    ck_assert_int_eq(tt_db_long(d, "select count(*) from samples where x1 != 0.5427728435726529"), 0);
 }
 END_TEST
 
@@ -288,10 +259,10 @@ START_TEST(failed_simulation_stops_the_search) {
     free(err);
     /* iteration 4: the thrust search's simulations, the last failed with its reason: it
      * stopped there */
-    ck_assert_int_le(db_long(d, "select count(*) from samples where iteration = 4"), 2);
-    ck_assert_int_eq(db_long(d, "select max(id) from samples where iteration = 4"),
-                     db_long(d, "select id from samples where iteration = 4 and status != 0"));
-    ck_assert_int_eq(db_long(d, "select count(*) from samples where iteration = 4 and status != 0 and length(message) > 0 "
+    ck_assert_int_le(tt_db_long(d, "select count(*) from samples where iteration = 4"), 2);
+    ck_assert_int_eq(tt_db_long(d, "select max(id) from samples where iteration = 4"),
+                     tt_db_long(d, "select id from samples where iteration = 4 and status != 0"));
+    ck_assert_int_eq(tt_db_long(d, "select count(*) from samples where iteration = 4 and status != 0 and length(message) > 0 "
                                 "and l > 0.35"), 1);
 }
 END_TEST

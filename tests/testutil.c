@@ -1,6 +1,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "testutil.h"
 
+#include <sqlite3.h>
+
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -140,4 +142,36 @@ int tt_run_kill_at(const char *cmd, const char *prefix)
     int status = 0;
     waitpid(pid, &status, 0);
     return killed && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
+
+/* The query's first row, or an assertion. */
+static sqlite3_stmt *db_row(const char *dir, const char *sql, sqlite3 **h)
+{
+    char db[2048];
+    snprintf(db, sizeof db, "%s/samples.db", dir);
+    ck_assert_int_eq(sqlite3_open_v2(db, h, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
+    sqlite3_stmt *q;
+    ck_assert_msg(sqlite3_prepare_v2(*h, sql, -1, &q, NULL) == SQLITE_OK, "%s: %s", sql, sqlite3_errmsg(*h));
+    ck_assert_msg(sqlite3_step(q) == SQLITE_ROW, "%s: no row", sql);
+    return q;
+}
+
+long tt_db_long(const char *dir, const char *sql)
+{
+    sqlite3 *h;
+    sqlite3_stmt *q = db_row(dir, sql, &h);
+    long v = (long)sqlite3_column_int64(q, 0);
+    sqlite3_finalize(q);
+    sqlite3_close(h);
+    return v;
+}
+
+double tt_db_double(const char *dir, const char *sql)
+{
+    sqlite3 *h;
+    sqlite3_stmt *q = db_row(dir, sql, &h);
+    double v = sqlite3_column_double(q, 0);
+    sqlite3_finalize(q);
+    sqlite3_close(h);
+    return v;
 }

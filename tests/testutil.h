@@ -18,6 +18,11 @@ int tt_run(const char *cmd, char **out, char **err);
  * if it was killed so, 0 if it ended first (or could not be started). */
 int tt_run_kill_at(const char *cmd, const char *prefix);
 
+/** The first column of the first row of a query of dir/samples.db (opened read-only), as an
+ * integer or a double; asserts that the query gives a row. */
+long tt_db_long(const char *dir, const char *sql);
+double tt_db_double(const char *dir, const char *sql);
+
 /** A fresh empty folder under the build's tests/tmp, named after tag; returns a static path
  * valid until the next call. */
 const char *tt_tmpdir(const char *tag);
