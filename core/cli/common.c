@@ -139,7 +139,12 @@ int tn_cli_open(tn_cli *cli) {
     }
     tn_runtime_args a = { cli->config_file, cli->sets, cli->nsets, cli->paths, cli->npaths };
     int rc = tn_runtime_open_lazy(cli->ctx, &a, cli->peek_kinds, &cli->rt);
-    if (rc) return tn_cli_fail(cli, rc);
+    if (rc) {
+        /* the callers return at once: nothing of the failed open is theirs to close */
+        rc = tn_cli_fail(cli, rc);
+        tn_cli_close(cli);
+        return rc;
+    }
     tn_context_set_seed(cli->ctx, (uint64_t)tn_runtime_study(cli->rt)->seed);
     return 0;
 }

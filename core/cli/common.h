@@ -41,8 +41,8 @@ const char *tn_cli_flag(const tn_cli *cli, const char *flag);
  * else 0. */
 int tn_cli_no_config(const tn_cli *cli, const char *cmd, const char *why, const char *usage);
 
-/** Creates the context and opens the runtime; prints the error and returns 2 (or 1 for a
- * failure that is not the user's input) on failure. */
+/** Creates the context and opens the runtime; on failure prints the error, frees both (as
+ * tn_cli_close) and returns 2 (or 1 for a failure that is not the user's input). */
 int tn_cli_open(tn_cli *cli);
 
 /** Under mpirun, right after tn_cli_open (open_rc its result): every rank agrees that the
