@@ -67,10 +67,17 @@ foreach(lib sundials_cvode sundials_arkode sundials_nvecserial sundials_sunmatri
   string(TOUPPER ${lib} LIBVAR)
   find_library(${LIBVAR}_LIB ${lib} REQUIRED)
 endforeach()
+# SUNDIALS' vectors, matrices and solvers, then CVODE or ARKODE on top: each of the two plugin
+# files links only its integrator's library (the sanitizer builds link without --as-needed, so
+# a library listed is a library loaded)
 add_library(tn_sundials INTERFACE)
-target_link_libraries(tn_sundials INTERFACE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_ARKODE_LIB}
+target_link_libraries(tn_sundials INTERFACE
   ${SUNDIALS_NVECSERIAL_LIB} ${SUNDIALS_SUNMATRIXDENSE_LIB} ${SUNDIALS_SUNMATRIXBAND_LIB}
   ${SUNDIALS_SUNLINSOLDENSE_LIB} ${SUNDIALS_SUNLINSOLBAND_LIB} ${SUNDIALS_SUNNONLINSOLNEWTON_LIB} m)
+add_library(tn_sundials_cvode INTERFACE)
+target_link_libraries(tn_sundials_cvode INTERFACE ${SUNDIALS_CVODE_LIB} tn_sundials)
+add_library(tn_sundials_arkode INTERFACE)
+target_link_libraries(tn_sundials_arkode INTERFACE ${SUNDIALS_ARKODE_LIB} tn_sundials)
 
 set(TN_HAVE_MPI OFF)
 if(NOT TN_MPI STREQUAL "OFF")

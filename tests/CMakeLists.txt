@@ -94,7 +94,7 @@ endforeach()
 
 # The CVODE plugin's band solver, compiled into its test (the plugin keeps it internal).
 target_sources(test_band PRIVATE ${PROJECT_SOURCE_DIR}/plugins/integrator/sundials/cvode_band.c)
-target_link_libraries(test_band PRIVATE tn_sundials)
+target_link_libraries(test_band PRIVATE tn_sundials_cvode)
 
 # The integrator tests run the GSL and SUNDIALS plugins.
 foreach(t test_bench_integrators test_gsl_integrators)
