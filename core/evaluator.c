@@ -24,6 +24,11 @@ struct tn_evaluator {
     tn_sim *sim[TN_BACKEND_MAX_THREADS];
     const tn_output_desc *outputs;
     int nout;
+    /* tn_evaluate's work for up to cap designs: results, duplicates, the queue's arrays */
+    long cap;
+    tn_sim_result *own;
+    int *dup_of;
+    void *qwork;
 };
 
 int tn_evaluator_new(const tn_runtime *rt, tn_context *ctx, tn_evaluator **out) {
@@ -54,11 +59,42 @@ int tn_evaluator_new(const tn_runtime *rt, tn_context *ctx, tn_evaluator **out) 
 
 void tn_evaluator_free(tn_evaluator *ev) {
     if (!ev) return;
+    free(ev->own);
+    free(ev->dup_of);
+    free(ev->qwork);
     for (int i = 0; i < ev->nthreads; i++) {
         tn_sim_free(ev->sim[i]);
         tn_context_free(ev->ctx[i]);
     }
     free(ev);
+}
+
+size_t tn_evaluate_bytes(long n) {
+    if (n < 1) n = 1;
+    return (size_t)n * (sizeof(tn_sim_result) + sizeof(int)) + tn_jobqueue_bytes((int)n);
+}
+
+int tn_evaluator_reserve(tn_evaluator *ev, tn_context *ctx, long n) {
+    if (n < 1) n = 1;
+    if (n <= ev->cap) return 0;
+    tn_sim_result *own = malloc((size_t)n * sizeof *own);
+    int *dup_of = malloc((size_t)n * sizeof *dup_of);
+    void *qwork = malloc(tn_jobqueue_bytes((int)n));
+    if (!own || !dup_of || !qwork) {
+        free(own);
+        free(dup_of);
+        free(qwork);
+        return tn_error(ctx, TN_ERR_NOMEM, "out of memory for simulating %ld designs (%.3g GB)", n,
+                        (double)tn_evaluate_bytes(n) / 1e9);
+    }
+    free(ev->own);
+    free(ev->dup_of);
+    free(ev->qwork);
+    ev->own = own;
+    ev->dup_of = dup_of;
+    ev->qwork = qwork;
+    ev->cap = n;
+    return 0;
 }
 
 int tn_evaluator_threads(const tn_evaluator *ev) { return ev->nthreads; }
@@ -81,15 +117,12 @@ int tn_evaluate(tn_evaluator *ev, tn_context *ctx, tn_store *st, int n, const do
                 tn_sim_result *res, const char *label, tn_eval_stats *stats) {
     double t0 = tn_now();
     int dim = tn_runtime_space(ev->rt)->dim;
-    tn_sim_result *own = res ? NULL : calloc((size_t)(n ? n : 1), sizeof *own);
-    if (!res) res = own;
-    int *dup_of = malloc((size_t)(n ? n : 1) * sizeof *dup_of);
+    int rc = tn_evaluator_reserve(ev, ctx, n);
+    if (rc) return rc;
+    if (!res) res = ev->own;
+    int *dup_of = ev->dup_of;
     tn_jobqueue q;
-    if (!res || !dup_of || tn_jobqueue_init(&q, n, dim, x, res, st, ctx, iteration)) {
-        free(own);
-        free(dup_of);
-        return tn_error(ctx, TN_ERR_NOMEM, "out of memory for %d designs", n);
-    }
+    tn_jobqueue_init(&q, n, dim, x, res, st, ctx, iteration, ev->qwork);
     /* What to simulate: not what the store has, and each design once. */
     for (int i = 0; i < n; i++) {
         dup_of[i] = -1;
@@ -116,7 +149,6 @@ int tn_evaluate(tn_evaluator *ev, tn_context *ctx, tn_store *st, int n, const do
             q.cached++;
         }
     tn_progress_finish(q.progress, q.done + q.cached, q.failed);
-    int rc = 0;
     if (q.store_rc) rc = tn_error_prefix(ctx, "storing results");
     if (!rc && tn_interrupted()) rc = tn_error(ctx, TN_ERR_INTERRUPTED, "interrupted: %ld of %d designs finished and stored", q.done + q.cached, n);
     if (stats) {
@@ -127,7 +159,5 @@ int tn_evaluate(tn_evaluator *ev, tn_context *ctx, tn_store *st, int n, const do
         stats->wall_s = tn_now() - t0;
     }
     tn_jobqueue_free(&q);
-    free(own);
-    free(dup_of);
     return rc;
 }

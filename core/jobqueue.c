@@ -6,18 +6,19 @@
 
 #include "jobqueue.h"
 
-int tn_jobqueue_init(tn_jobqueue *q, int n, int dim, const double *x, tn_sim_result *res, tn_store *st,
-                     tn_context *store_ctx, int iteration) {
+size_t tn_jobqueue_bytes(int n) {
+    return (size_t)(n > 0 ? n : 1) * (2 * sizeof(int) + 1);
+}
+
+void tn_jobqueue_init(tn_jobqueue *q, int n, int dim, const double *x, tn_sim_result *res, tn_store *st,
+                      tn_context *store_ctx, int iteration, void *work) {
     memset(q, 0, sizeof *q);
     pthread_mutex_init(&q->lock, NULL);
     size_t m = (size_t)(n > 0 ? n : 1);
-    q->todo = malloc(m * sizeof *q->todo);
-    q->pos = malloc(m * sizeof *q->pos);
-    q->ready = calloc(m, 1);
-    if (!q->todo || !q->pos || !q->ready) {
-        tn_jobqueue_free(q);
-        return TN_ERR_NOMEM;
-    }
+    q->todo = work;
+    q->pos = q->todo + m;
+    q->ready = (unsigned char *)(q->pos + m);
+    memset(q->ready, 0, m);
     q->x = x;
     q->n = n;
     q->dim = dim;
@@ -25,7 +26,6 @@ int tn_jobqueue_init(tn_jobqueue *q, int n, int dim, const double *x, tn_sim_res
     q->st = st;
     q->store_ctx = store_ctx;
     q->iteration = iteration;
-    return 0;
 }
 
 void tn_jobqueue_push(tn_jobqueue *q, int i) {
@@ -82,9 +82,6 @@ void tn_jobqueue_flush(tn_jobqueue *q) {
 
 void tn_jobqueue_free(tn_jobqueue *q) {
     pthread_mutex_destroy(&q->lock);
-    free(q->todo);
-    free(q->pos);
-    free(q->ready);
     q->todo = q->pos = NULL;
     q->ready = NULL;
 }

@@ -30,10 +30,14 @@ typedef struct tn_jobqueue {
     tn_progress *progress;   /* may be NULL */
 } tn_jobqueue;
 
+/* The bytes of the work area a queue of n designs takes (its todo, pos and ready arrays). */
+size_t tn_jobqueue_bytes(int n);
+
 /* An empty queue for n designs x (n x dim) whose results go to res (n entries), stored in st
- * (may be NULL) with the iteration tag. Returns 0, or TN_ERR_NOMEM with nothing to free. */
-int tn_jobqueue_init(tn_jobqueue *q, int n, int dim, const double *x, tn_sim_result *res, tn_store *st,
-                     tn_context *store_ctx, int iteration);
+ * (may be NULL) with the iteration tag; its arrays are in work (tn_jobqueue_bytes(n) bytes,
+ * int-aligned, the caller's: the queue allocates nothing). */
+void tn_jobqueue_init(tn_jobqueue *q, int n, int dim, const double *x, tn_sim_result *res, tn_store *st,
+                      tn_context *store_ctx, int iteration, void *work);
 
 /* Appends index i (0 <= i < n) to the jobs; before any tn_jobqueue_next. */
 void tn_jobqueue_push(tn_jobqueue *q, int i);
@@ -57,7 +61,7 @@ void tn_jobqueue_put(tn_jobqueue *q, int i, const tn_sim_result *r);
  * that did not finish (after an interrupt). */
 void tn_jobqueue_flush(tn_jobqueue *q);
 
-/* Frees what a successful init allocated (not x, res, st or progress). */
+/* Releases the queue's lock (not x, res, st, progress or the work area). */
 void tn_jobqueue_free(tn_jobqueue *q);
 
 #endif

@@ -459,13 +459,15 @@ int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int res
     }
     if (!rc && S.ao->strategy != TN_ACQ_PERTURB) rc = check_variances(&S);
     if (!rc) rc = tn_study_refine_check(&S);
+    /* The design of experiments and the memory to simulate it before the folder is touched. */
+    double *x = NULL;
+    int n = 0;
+    if (!rc) rc = tn_doe_points(rt, ctx, &x, &n);
+    if (!rc) rc = tn_evaluator_reserve(S.ev, ctx, n);
     if (!rc) rc = tn_outdir_open(rt, ctx, dir, resume, 1, S.outs, S.nout, &S.st);
     if (!rc) tn_store_set_constraints(S.st, S.C);
     if (!rc) rc = tn_surr_new(rt, ctx, NULL, &S.surr);
-    double *x = NULL;
-    int n = 0;
     tn_eval_stats es = { 0, 0, 0, 0, 0 };
-    if (!rc) rc = tn_doe_points(rt, ctx, &x, &n);
     if (!rc) rc = tn_evaluate(S.ev, ctx, S.st, n, x, 0, NULL, "doe", &es);
     free(x);
     if (!rc)

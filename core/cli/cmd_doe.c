@@ -32,8 +32,10 @@ int tn_cmd_doe(int argc, char **argv) {
     rc = tn_evaluator_new(cli.rt, cli.ctx, &ev);
     int nout = 0;
     const tn_output_desc *outs = rc ? NULL : tn_evaluator_outputs(ev, &nout);
-    /* The points first: a sampler refused leaves the folder as it was. */
+    /* The points and the memory to simulate them first: a sampler refused or too large leaves
+     * the folder as it was. */
     if (!rc) rc = tn_doe_points(cli.rt, cli.ctx, &x, &n);
+    if (!rc) rc = tn_evaluator_reserve(ev, cli.ctx, n);
     if (!rc && tn_interrupted()) rc = tn_error(cli.ctx, TN_ERR_INTERRUPTED, "interrupted");
     if (!rc) rc = tn_outdir_open(cli.rt, cli.ctx, dir, cli.resume, 0, outs, nout, &st);
     if (!rc) tn_store_set_constraints(st, tn_runtime_constraints(cli.rt));

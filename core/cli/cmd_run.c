@@ -28,12 +28,8 @@ int tn_cmd_run(int argc, char **argv) {
     }
     const char *dir = cli.output ? cli.output : tn_runtime_study(cli.rt)->output;
     double t0 = tn_now();
-    /* The sampler's size is checked before the folder is touched. */
-    double *x = NULL;
-    int n = 0;
-    rc = tn_doe_points(cli.rt, cli.ctx, &x, &n);
-    free(x);
-    if (!rc && tn_interrupted()) rc = tn_error(cli.ctx, TN_ERR_INTERRUPTED, "interrupted");
+    /* tn_study_run checks the sampler's size and memory before the folder is touched. */
+    if (tn_interrupted()) rc = tn_error(cli.ctx, TN_ERR_INTERRUPTED, "interrupted");
     if (!rc) rc = tn_study_run(cli.rt, cli.ctx, dir, cli.resume);
     if (rc == TN_ERR_INTERRUPTED) {
         fprintf(stderr, "tentacle: run: %s; run the same command with --resume to continue\n", tn_errmsg(cli.ctx));

@@ -21,4 +21,21 @@ refused "tentacle: -o 'b': an output folder is already given (-o 'a'); give one"
 refused "tentacle: -o 'b': an output folder is already given (-o 'a'); give one" run -o a --output=b
 refused "tentacle: -c 'y.ini': a configuration file is already given (-c 'x.ini'); give one, and change its keys with --set" run -c x.ini -c y.ini -o a
 refused "tentacle: -o needs a value" run -o
+# A design too large for the machine's memory is refused (status 2) naming the setting, before
+# the folder is made; one whose memory a limit refuses fails (status 1) with nothing written.
+for cmd in doe run; do
+    err=$("$BIN" $cmd --set sampler.factorial.levels=100 2>&1 >/dev/null)
+    rc=$?
+    [ $rc -eq 2 ] || fail "$cmd levels=100 exited $rc, expected 2: $err"
+    case $err in
+    "tentacle: --set #1: [sampler.factorial] levels = 100: 100000000 points in 4 dimensions need 66.9 GB to simulate, more than the "*" GB of this machine's memory (expected fewer points)") ;;
+    *) fail "$cmd levels=100 said: $err" ;;
+    esac
+    [ -z "$(ls -A)" ] || fail "$cmd levels=100 wrote: $(ls -A)"
+    err=$(ulimit -v 600000 && "$BIN" $cmd --set sampler.factorial.levels=40 2>&1 >/dev/null)
+    rc=$?
+    [ $rc -eq 1 ] || fail "$cmd levels=40 under ulimit -v exited $rc, expected 1: $err"
+    [ "$err" = "tentacle: out of memory for simulating 2560000 designs (1.63 GB)" ] || fail "$cmd levels=40 said: $err"
+    [ -z "$(ls -A)" ] || fail "$cmd levels=40 under ulimit -v wrote: $(ls -A)"
+done
 echo "harden_inputs: ok"

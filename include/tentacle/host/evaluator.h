@@ -33,6 +33,14 @@ TN_API int tn_evaluator_threads(const tn_evaluator *ev);
 /** The model's outputs (as tn_sim_outputs). */
 TN_API const tn_output_desc *tn_evaluator_outputs(const tn_evaluator *ev, int *n);
 
+/** The bytes tn_evaluate needs for a batch of n designs besides the designs themselves. */
+TN_API size_t tn_evaluate_bytes(long n);
+
+/** Allocates now the work of tn_evaluate for batches of up to n designs (kept until the
+ * evaluator is freed), so that a caller can fail before it writes anything. Returns 0 or
+ * TN_ERR_NOMEM. */
+TN_API int tn_evaluator_reserve(tn_evaluator *ev, tn_context *ctx, long n);
+
 /** Simulates n designs (n x dim) tagged with an iteration; res (n entries) may be NULL. A
  * design already in the store (or twice in the batch) is simulated once. Shows progress under
  * label when [study] progress is on. Returns 0, TN_ERR_INTERRUPTED after Ctrl-C (what finished
