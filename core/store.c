@@ -27,6 +27,7 @@ struct tn_store {
     char plugins[3][128];
     sqlite3_stmt *lookup, *insert;
     int lock;       /* the output folder's lock (a descriptor), or -1 */
+    int wal;        /* opened for writing in WAL mode: closed back in rollback mode */
     const tn_constraints *con; /* samples.csv's violation column; NULL: none */
 };
 
@@ -138,6 +139,11 @@ void tn_store_close(tn_store *st) {
     if (!st) return;
     sqlite3_finalize(st->lookup);
     sqlite3_finalize(st->insert);
+    /* A writer leaves the store in rollback mode (its WAL merged and removed): a read-only
+     * connection to a WAL store would add samples.db-wal and -shm to a finished study's
+     * folder. A killed writer leaves the WAL, which the next writer merges. Refused (another
+     * connection still open), the store stays in WAL mode, as good a store. */
+    if (st->wal) sqlite3_exec(st->db, "PRAGMA journal_mode=DELETE", NULL, NULL, NULL);
     sqlite3_close(st->db);
     if (st->lock >= 0) close(st->lock);
     for (int i = 0; i < st->dim; i++) free(st->names[i]);
@@ -302,6 +308,7 @@ int tn_store_open(tn_context *ctx, const char *dir, tn_store_mode mode, const tn
         sqlite3_finalize(st->insert);
         st->lookup = st->insert = NULL;
         if ((rc = exec(ctx, st, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;"))) goto fail;
+        st->wal = 1;
         if (sqlite3_db_readonly(st->db, "main") == 1) {
             rc = tn_error(ctx, TN_ERR_STORE, "%s cannot be written (read-only); nothing was simulated", st->path);
             goto fail;

@@ -38,4 +38,14 @@ for cmd in doe run; do
     [ "$err" = "tentacle: out of memory for simulating 2560000 designs (1.63 GB)" ] || fail "$cmd levels=40 said: $err"
     [ -z "$(ls -A)" ] || fail "$cmd levels=40 under ulimit -v wrote: $(ls -A)"
 done
+# A read-only user of a finished study's store (fit) adds no samples.db-wal or -shm to its
+# folder and leaves samples.db's bytes as they were: only its model file is new.
+"$BIN" doe --set sampler.factorial.levels=2 -o d -q >/dev/null 2>&1 || fail "doe levels=2 failed"
+before=$(ls -A d | tr '\n' ' ')
+[ "$before" = ".lock samples.csv samples.db study.ini " ] || fail "doe left: $before"
+sum=$(cksum < d/samples.db)
+"$BIN" fit d >/dev/null 2>&1 || fail "fit d failed"
+after=$(ls -A d | tr '\n' ' ')
+[ "$after" = ".lock samples.csv samples.db study.ini surrogate.mlp.model " ] || fail "fit left: $after"
+[ "$(cksum < d/samples.db)" = "$sum" ] || fail "fit changed samples.db"
 echo "harden_inputs: ok"
