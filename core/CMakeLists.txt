@@ -21,6 +21,7 @@ set(TN_RUNTIME_SOURCES
   rng.c
   status.c
   surr_io.c
+  text_width.c
   variation.c)
 set(TN_HOST_SOURCES
   acq_batch.c

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include <tentacle/options.h>
+#include "text_width.h"
 
 const tn_option *tn_option_find(const tn_option *table, const char *name) {
     for (const tn_option *o = table; o && o->name; o++)
@@ -298,7 +299,9 @@ void tn_options_print_help(FILE *out, const tn_option *table) {
     for (const tn_option *o = table; o->name; o++) {
         char e[512];
         tn_option_expected(o, e, sizeof e);
-        fprintf(out, "  %-16s %-7s default %s%s%s\n", o->name, type_name(o->type),
+        fputs("  ", out);
+        tn_text_pad(out, o->name, -16);
+        fprintf(out, " %-7s default %s%s%s\n", type_name(o->type),
                 o->def && *o->def ? o->def : "(empty)", o->unit ? " " : "", o->unit ? o->unit : "");
         fprintf(out, "  %-16s         %s; %s\n", "", o->help ? o->help : "", e);
     }

@@ -14,6 +14,7 @@
 #include <tentacle/host/report.h>
 
 #include <tentacle/host/objectives.h>
+#include "text_width.h"
 
 #define REP_MAXV 32    /* design variables */
 #define REP_MAXO 16    /* outputs */
@@ -315,7 +316,7 @@ static void table_print(FILE *f, const rep_table *t, int markdown) {
     for (int c = 0; c < t->ncols; c++) {
         w[c] = 3;
         for (int r = 0; r < t->nrows; r++) {
-            int l = (int)strlen(t->cell[r][c]);
+            int l = tn_text_width(t->cell[r][c]);
             if (l > w[c]) w[c] = l;
         }
     }
@@ -324,8 +325,10 @@ static void table_print(FILE *f, const rep_table *t, int markdown) {
         for (int c = 0; c < t->ncols; c++) {
             const char *s = t->cell[r][c];
             if (markdown) fprintf(f, " %s |", s);
-            else if (t->left[c]) fprintf(f, "%s%-*s", c ? "  " : "  ", w[c], s);
-            else fprintf(f, "  %*s", w[c], s);
+            else {
+                fputs("  ", f);
+                tn_text_pad(f, s, t->left[c] ? -w[c] : w[c]);
+            }
         }
         fputs("\n", f);
         if (markdown && r == 0) {

@@ -18,6 +18,7 @@
 #include "commands.h"
 #include "common.h"
 #include "fit_folds.h"
+#include "text_width.h"
 
 static const char *const fit_usage =
     "tentacle fit DIR [-c FILE] [--set S.K=V]... [--folds K] [--targets A,B] [--bench] [--json]\n"
@@ -299,7 +300,9 @@ static void print_text(const char *name, const fit_data *d, const fit_metrics *m
             snprintf(r2, sizeof r2, "%10.5f", m->r2[o]);
         else
             snprintf(r2, sizeof r2, "%10s", "-");
-        printf("  %-16s %s %12.5g %12.5g\n", d->names[o], r2, m->rmse[o], m->maxerr[o]);
+        fputs("  ", stdout);
+        tn_text_pad(stdout, d->names[o], -16);
+        printf(" %s %12.5g %12.5g\n", r2, m->rmse[o], m->maxerr[o]);
     }
     for (int o = 0; o < d->nout; o++) {
         double c;

@@ -8,12 +8,16 @@
 
 #include "commands.h"
 #include "common.h"
+#include "text_width.h"
 
 static void print_design(FILE *out, const tn_plugin_desc *d) {
     if (!d->design || !d->design->name) return;
     fprintf(out, "design variables:\n");
-    for (const tn_design_var *v = d->design; v->name; v++)
-        fprintf(out, "  %-16s [%g, %g] %s  %s\n", v->name, v->lo, v->hi, v->unit ? v->unit : "", v->help ? v->help : "");
+    for (const tn_design_var *v = d->design; v->name; v++) {
+        fputs("  ", out);
+        tn_text_pad(out, v->name, -16);
+        fprintf(out, " [%g, %g] %s  %s\n", v->lo, v->hi, v->unit ? v->unit : "", v->help ? v->help : "");
+    }
 }
 
 static const char *objective_word(int objective) {
@@ -31,9 +35,13 @@ static void print_outputs(FILE *out, const tn_plugin_desc *d) {
     const tn_model_ops *m = model_outputs(d);
     if (!m) return;
     fprintf(out, "outputs (default objectives):\n");
-    for (int i = 0; i < m->n_outputs; i++)
-        fprintf(out, "  %-16s %-8s %s\n", m->outputs[i].name, m->outputs[i].unit && *m->outputs[i].unit ? m->outputs[i].unit : "-",
-                objective_word(m->outputs[i].objective));
+    for (int i = 0; i < m->n_outputs; i++) {
+        fputs("  ", out);
+        tn_text_pad(out, m->outputs[i].name, -16);
+        fputs(" ", out);
+        tn_text_pad(out, m->outputs[i].unit && *m->outputs[i].unit ? m->outputs[i].unit : "-", -8);
+        fprintf(out, " %s\n", objective_word(m->outputs[i].objective));
+    }
 }
 
 static void print_one(const tn_plugin_desc *d, const char *file) {
@@ -177,9 +185,14 @@ int tn_cmd_plugins(int argc, char **argv) {
             for (int i = 0; i < tn_registry_count(reg); i++) {
                 const char *file;
                 const tn_plugin_desc *d = tn_registry_at(reg, i, &file);
-                if ((int)d->kind == k)
-                    printf("%-10s %-16s %-8s %-44s %s\n", tn_kind_name(k), d->name, d->version ? d->version : "",
-                           d->summary ? d->summary : "", file);
+                if ((int)d->kind != k) continue;
+                const char *cells[4] = { tn_kind_name(k), d->name, d->version ? d->version : "", d->summary };
+                const int widths[4] = { -10, -16, -8, -44 };
+                for (int c = 0; c < 4; c++) {
+                    tn_text_pad(stdout, cells[c], widths[c]);
+                    fputs(" ", stdout);
+                }
+                printf("%s\n", file);
             }
         if (tn_registry_refused_count(reg)) {
             printf("\nREFUSED (not loaded)\n");

@@ -18,6 +18,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "text_width.h"
 
 static const char *const usage =
     "tentacle simulate [-c FILE] [--set S.K=V]... l=0.4 c=0.4 f=0.5 A=60 [--json] "
@@ -165,8 +166,10 @@ static void print_json(const tn_cli *cli, const tn_space *sp, const double *x, c
 static void print_plain(const tn_cli *cli, const tn_sim *sim, const tn_sim_result *res) {
     int no;
     const tn_output_desc *outs = tn_sim_outputs(sim, &no);
-    for (int i = 0; i < no; i++)
-        printf("%-14s %14.6g %s\n", outs[i].name, res->outputs[i], outs[i].unit);
+    for (int i = 0; i < no; i++) {
+        tn_text_pad(stdout, outs[i].name, -14);
+        printf(" %14.6g %s\n", res->outputs[i], outs[i].unit && *outs[i].unit ? outs[i].unit : "-");
+    }
     printf("%-14s %14ld\n", "steps", res->steps);
     printf("%-14s %14ld\n", "rhs_evals", res->rhs_evals);
     printf("%-14s %14ld\n", "jac_evals", res->jac_evals);

@@ -98,8 +98,19 @@ study fx-names "id,p,q,mean_thrust,μ_Ω,a-b,long_name_long_name_long_name_long_
 grep -qx "run: iteration 1: the hypervolume is 0: no front design is better than the reference point (o1 = 0, o2 = 0, o3 = 0) in every objective, so the stopping rule sees no progress; set \[active\] hv_reference" fx-eight.log ||
     fail "run fx-eight (o3 minimised, all above the reference 0) did not warn of its hypervolume of 0: $(cat fx-eight.log)"
 grep -q "hypervolume is 0" fx-one.log && fail "run fx-one warned of a hypervolume of 0"
-grep -q "^  μ_Ω \[µW\] " fx-names.report || fail "report fx-names: no row for μ_Ω [µW]"
+# Tables pad by display width, not bytes: μ_Ω (3 columns, 5 bytes) and µW (2, 3) line up.
+grep -qxF "  μ_Ω          0.000  1.000                         0.1      1.20            0.3                                                                 1.40     0.5" fx-names.report ||
+    fail "report fx-names: Table 3's row of μ_Ω is not aligned: $(grep "^  μ_Ω " fx-names.report)"
+grep -qxF "  μ_Ω [µW]                                                             0.2036  1.20  0.6837" fx-names.report ||
+    fail "report fx-names: Table 4's row of μ_Ω [µW] is not aligned: $(grep "^  μ_Ω " fx-names.report)"
 "$BIN" fit fx-names --plugin-path "$ODD" >fit.log 2>&1 || fail "fit fx-names: $(cat fit.log)"
+grep -qxF "  μ_Ω                -0.39450      0.59044       0.6057" fit.log || fail "fit fx-names: the row of μ_Ω is not aligned: $(cat fit.log)"
+"$BIN" plugins --plugin-path "$ODD" fx-names >names.txt 2>&1 || fail "plugins fx-names: $(cat names.txt)"
+grep -qxF "  μ_Ω              µW       maximised" names.txt || fail "plugins fx-names: the output μ_Ω is not aligned: $(cat names.txt)"
+out=$("$BIN" simulate --plugin-path "$ODD" --set model.plugin=fx-names --set waveform.plugin=none p=0.5 q=0.5 2>&1) ||
+    fail "simulate fx-names: $out"
+echo "$out" | grep -qxF "μ_Ω                       0.6 µW" || fail "simulate fx-names: the output μ_Ω is not aligned: $out"
+echo "$out" | grep -qxF "nounit                   0.75 -" || fail "simulate fx-names: the output without a unit: $out"
 # ten variables, two levels each (1024 designs), one iteration
 "$BIN" doe --plugin-path "$ODD" -c base.ini --set model.plugin=fx-ten --set sampler.levels=2 -o ten >ten.log 2>&1 ||
     fail "doe fx-ten: $(tail -3 ten.log)"
