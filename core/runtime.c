@@ -469,19 +469,39 @@ static const tn_config_entry *init_error_entry(const tn_runtime *rt, int kind, c
     return NULL;
 }
 
+/* Prefixes an init error of plugin d that names none of its configured options with where its
+ * option values came from: the places that configured it ("x.ini:4, --set #2: [model.NAME]"),
+ * or its defaults ("[model] NAME at its defaults"), not where the plugin was chosen (which
+ * check-plugin itself does). */
+static void init_error_origin(const tn_runtime *rt, tn_context *ctx, int kind, const tn_plugin_desc *d,
+                              int selected, const char *const *kv) {
+    const char *kname = tn_kind_name(kind);
+    if (kv && kv[0]) {
+        tn_error_prefix(ctx, "[%s] %s", kname, d->name);
+        return;
+    }
+    char where[1024] = "", w[600];
+    size_t len = 0;
+    for (int i = 0; i < tn_config_count(rt->cfg) && len + 1 < sizeof where; i++) {
+        const tn_config_entry *e = tn_config_at(rt->cfg, i);
+        if (!entry_configures(e, kind, d, selected)) continue;
+        int k = snprintf(where + len, sizeof where - len, "%s%s", len ? ", " : "", tn_config_where(e, w, sizeof w));
+        if (k < 0) break;
+        len += (size_t)k;
+    }
+    if (len) tn_error_prefix(ctx, "%s: [%s.%s]", where, kname, d->name);
+    else tn_error_prefix(ctx, "[%s] %s at its defaults", kname, d->name);
+}
+
 static int make_instance(const tn_runtime *rt, tn_context *ctx, int kind, const tn_plugin_desc *d,
                          int selected, const char *const *kv, tn_instance **out) {
     tn_instance *in;
     int rc = configured_state(rt, ctx, kind, d, selected, kv, &in);
     if (rc) return rc;
     if ((rc = tn_instance_init(ctx, in))) {
-        const char *kname = tn_kind_name(kind);
-        const tn_config_entry *pe = rt->kinds[kind].plugin_entry;
         const tn_config_entry *ke = init_error_entry(rt, kind, d, selected, kv, tn_errmsg(ctx));
-        char w[600];
         if (ke) entry_error(ctx, ke, rc);
-        else if (pe) tn_error_prefix(ctx, "%s: [%s]", tn_config_where(pe, w, sizeof w), kname);
-        else tn_error_prefix(ctx, "[%s]", kname);
+        else init_error_origin(rt, ctx, kind, d, selected, kv);
         tn_instance_free(in);
         return rc;
     }

@@ -71,6 +71,14 @@ out=$("$BIN" check-plugin "$ODD/names/fx_oddname_10.so" 2>&1)
 [ "$out" = "FAIL $ODD/names/fx_oddname_10.so: refused: model plugin 'fx.odd name': its name has a character other than a letter, a digit, '_' or '-'" ] ||
     fail "check-plugin fx_oddname_10.so printed: $out"
 
+# An init that fails naming no option: the message says the plugin ran at its defaults, not a
+# --set the user did not give (check-plugin's own choice of the model was named "--set #1").
+err=$("$BIN" check-plugin --plugin-path "$ODD" fx-initfail 2>&1 >/dev/null)
+rc=$?
+[ $rc -eq 1 ] || fail "check-plugin fx-initfail exited $rc, expected 1: $err"
+[ "$err" = "tentacle: [model] fx-initfail at its defaults: model plugin 'fx-initfail' failed to initialise: invalid argument, option, configuration or design" ] ||
+    fail "check-plugin fx-initfail said: $err"
+
 # 2. An output named like the waveform's design variable but for case (SQLite's columns ignore it).
 err=$("$BIN" run --plugin-path "$ODD/names" -c base.ini --set model.plugin=fx-oddname-9 --set waveform.plugin=sawtooth -o clash 2>&1 >/dev/null)
 rc=$?
