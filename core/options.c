@@ -111,6 +111,9 @@ const char *tn_parse_double(const char *text, double *out) {
     if (end == s) return "not a number";
     while (isspace((unsigned char)*end)) end++;
     if (*end) return "not a number";
+    /* Decimal only: strtod's hexadecimal floats (0x1p-1, 0x10) are not this engine's numbers. */
+    const char *d = s + (*s == '+' || *s == '-');
+    if (d[0] == '0' && (d[1] == 'x' || d[1] == 'X')) return "not a decimal number";
     if (isnan(v)) return "not finite";
     /* strtod sets ERANGE for subnormal results too: only 0 and infinity are out of range. */
     if (errno == ERANGE && isinf(v)) return "too large for a double (above about 1.8e308)";
@@ -132,10 +135,10 @@ const char *tn_value_excerpt(const char *value, char *buf, size_t size) {
     return buf;
 }
 
-/* Refuses a number: out of a double's range with its reason (naming the list element text,
- * or the value itself when text is NULL), else as expected_error. */
+/* Refuses a number: out of a double's range or hexadecimal, with its reason (naming the list
+ * element text, or the value itself when text is NULL), else as expected_error. */
 static int number_error(tn_context *ctx, const tn_option *o, const char *text, const char *why) {
-    if (strncmp(why, "too ", 4) != 0) return expected_error(ctx, o);
+    if (strncmp(why, "too ", 4) != 0 && strcmp(why, "not a decimal number") != 0) return expected_error(ctx, o);
     char e[512], t[128] = "the value";
     tn_option_expected(o, e, sizeof e);
     if (text) {

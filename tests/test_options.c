@@ -106,6 +106,20 @@ START_TEST(double_range) {
 }
 END_TEST
 
+/* Numbers are decimal: strtod's hexadecimal floats are refused, with the same reason as in
+ * `simulate NAME=VALUE`, which reads them with tn_parse_double too. */
+START_TEST(hex_refused) {
+    double v = 42;
+    ck_assert_str_eq(tn_parse_double("0x1p-1", &v), "not a decimal number");
+    ck_assert_str_eq(tn_parse_double(" -0X10 ", &v), "not a decimal number");
+    ck_assert(v == 42);
+    ck_assert_ptr_null(tn_parse_double("+0.5e1", &v));
+    ck_assert(v == 5);
+    refused("learning_rate", "0x1p-1", "learning_rate = 0x1p-1: the value is not a decimal number: expected a finite number in [0, 1]");
+    refused("hidden", "64 0x10", "hidden = 64 0x10: 0x10 is not a decimal number: expected a list of 1 to 4 numbers, each finite in [1, 4096]");
+}
+END_TEST
+
 /* Values longer than TN_EXCERPT_CHARS are cut in messages, with their length, never mid-character. */
 START_TEST(long_values_cut) {
     char big[5001], want[200], buf[128];
@@ -186,6 +200,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, parses_each_type);
     tcase_add_test(tc, refusals);
     tcase_add_test(tc, double_range);
+    tcase_add_test(tc, hex_refused);
     tcase_add_test(tc, long_values_cut);
     tcase_add_test(tc, shortest_digits);
     tcase_add_test(tc, unknown_key_names_closest);

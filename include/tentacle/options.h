@@ -95,9 +95,11 @@ TN_API int tn_option_format(const tn_option *opt, const void *state, char *buf, 
  * shortest round-trip text: 0.1 stays "0.1", the double below it is "0.09999999999999999"). */
 TN_API int tn_format_double(char *buf, size_t size, double v);
 
-/** Reads text (blanks around it allowed) as a finite double into *out. Subnormal numbers such
- * as 1e-310 are finite and accepted. Returns NULL, or why the text is refused, worded to follow
- * "is": "not a number", "not finite" (nan, inf), "too large for a double (above about
+/** Reads text (blanks around it allowed) as a finite decimal double into *out: the one number
+ * rule of the option engine and of `simulate NAME=VALUE`. Subnormal numbers such as 1e-310 are
+ * finite and accepted; hexadecimal (0x10, 0x1p-1), which strtod reads, is not. Returns NULL, or
+ * why the text is refused, worded to follow "is": "not a number", "not a decimal number"
+ * (hexadecimal), "not finite" (nan, inf), "too large for a double (above about
  * 1.8e308)", "too small for a double (below about 4.9e-324, it would read as 0)". */
 TN_API const char *tn_parse_double(const char *text, double *out);
 
