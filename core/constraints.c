@@ -19,11 +19,12 @@ static int parse_one(tn_context *ctx, const tn_output_desc *outs, int nout, cons
         return tn_error(ctx, TN_ERR_INVALID, "'%s': expected OUTPUT<=VALUE or OUTPUT>=VALUE", tok);
     size_t nl = (size_t)(op - tok);
     const char *vs = op + 2;
-    char *end = NULL;
-    double v = strtod(vs, &end);
-    if (!*vs || end == vs || *end)
+    double v = 0;
+    const char *why = tn_parse_double(vs, &v); /* the option engine's number rule: decimal, finite */
+    if (why && !strcmp(why, "not a number"))
         return tn_error(ctx, TN_ERR_INVALID, "'%s': the bound '%s' is not a number (expected OUTPUT%.2sVALUE)", tok, vs, op);
-    if (!isfinite(v)) return tn_error(ctx, TN_ERR_INVALID, "'%s': the bound %s is not finite", tok, vs);
+    if (why && !strcmp(why, "not finite")) return tn_error(ctx, TN_ERR_INVALID, "'%s': the bound %s is not finite", tok, vs);
+    if (why) return tn_error(ctx, TN_ERR_INVALID, "'%s': the bound %s is %s", tok, vs, why);
     int i = 0;
     while (i < nout && !(strlen(outs[i].name) == nl && strncmp(outs[i].name, tok, nl) == 0)) i++;
     if (i == nout) {

@@ -293,6 +293,7 @@ START_TEST(constraint_values) {
         { "<=1", "'<=1': expected OUTPUT<=VALUE or OUTPUT>=VALUE" },
         { "power_mW<=", "'power_mW<=': the bound '' is not a number" },
         { "power_mW>=nan", "'power_mW>=nan': the bound nan is not finite" },
+        { "power_mW<=0x1p-1", "'power_mW<=0x1p-1': the bound 0x1p-1 is not a decimal number" },
         { "power_mW<=1 power_mW<=2", "'power_mW<=2': output 'power_mW' is bounded with <= twice" },
     };
     for (size_t i = 0; i < sizeof refusals / sizeof refusals[0]; i++) {

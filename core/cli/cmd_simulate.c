@@ -40,9 +40,8 @@ static int read_anim(const tn_cli *cli, tn_context *ctx, tn_anim_opts *a) {
         a->frames = (int)n;
     }
     if ((v = tn_cli_flag(cli, "--fps")) != NULL) {
-        errno = 0;
-        a->fps = strtod(v, &end);
-        if (!*v || *end || errno || !(a->fps > 0 && a->fps <= 100)) {
+        a->fps = NAN;
+        if (tn_parse_double(v, &a->fps) || !(a->fps > 0 && a->fps <= 100)) {
             fprintf(stderr, "tentacle: simulate: --fps '%s' is not a number in (0, 100]\n", v);
             return 2;
         }
@@ -59,12 +58,11 @@ static int read_anim(const tn_cli *cli, tn_context *ctx, tn_anim_opts *a) {
     }
     if ((v = tn_cli_flag(cli, "--span")) != NULL) {
         const char *colon = strchr(v, ':');
-        errno = 0;
-        a->from = colon ? strtod(v, &end) : NAN;
-        int ok = colon && end == colon && colon > v;
+        char from[128];
+        int ok = colon && colon > v && (size_t)(colon - v) < sizeof from;
         if (ok) {
-            a->to = strtod(colon + 1, &end);
-            ok = colon[1] && !*end && !errno && isfinite(a->from) && isfinite(a->to) && a->from < a->to;
+            snprintf(from, sizeof from, "%.*s", (int)(colon - v), v);
+            ok = !tn_parse_double(from, &a->from) && !tn_parse_double(colon + 1, &a->to) && a->from < a->to;
         }
         if (!ok) {
             fprintf(stderr, "tentacle: simulate: --span '%s' is not FROM:TO in seconds with FROM < TO\n", v);

@@ -24,6 +24,8 @@ refused "tentacle: -o needs a value" run -o
 # One number rule (decimal) for simulate's design values and the option engine: hexadecimal is refused.
 refused "tentacle: simulate: design variable l = '0x1p-2' is not a decimal number" simulate l=0x1p-2 c=0.4 f=0.5 A=60
 refused "tentacle: --set #1: [model.tentacle] b_stiff = 0x1p-1: the value is not a decimal number: expected a finite number in [0, 1000000000000]" simulate --set model.tentacle.b_stiff=0x1p-1 l=0.4 c=0.4 f=0.5 A=60
+refused "tentacle: simulate: --fps '0x10' is not a number in (0, 100]" simulate --plot p --fps 0x10 l=0.4 c=0.4 f=0.5 A=60
+refused "tentacle: simulate: --span '0x0:1' is not FROM:TO in seconds with FROM < TO" simulate --plot p --span 0x0:1 l=0.4 c=0.4 f=0.5 A=60
 # A design too large for the machine's memory is refused (status 2) naming the setting, before
 # the folder is made; one whose memory a limit refuses fails (status 1) with nothing written.
 for cmd in doe run; do
