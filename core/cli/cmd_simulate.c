@@ -18,6 +18,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "text_width.h"
 
 static const char *const usage =
     "tentacle simulate [-c FILE] [--set S.K=V]... l=0.4 c=0.4 f=0.5 A=60 [--json] "
@@ -39,9 +40,8 @@ static int read_anim(const tn_cli *cli, tn_context *ctx, tn_anim_opts *a) {
         a->frames = (int)n;
     }
     if ((v = tn_cli_flag(cli, "--fps")) != NULL) {
-        errno = 0;
-        a->fps = strtod(v, &end);
-        if (!*v || *end || errno || !(a->fps > 0 && a->fps <= 100)) {
+        a->fps = NAN;
+        if (tn_parse_double(v, &a->fps) || !(a->fps > 0 && a->fps <= 100)) {
             fprintf(stderr, "tentacle: simulate: --fps '%s' is not a number in (0, 100]\n", v);
             return 2;
         }
@@ -58,12 +58,11 @@ static int read_anim(const tn_cli *cli, tn_context *ctx, tn_anim_opts *a) {
     }
     if ((v = tn_cli_flag(cli, "--span")) != NULL) {
         const char *colon = strchr(v, ':');
-        errno = 0;
-        a->from = colon ? strtod(v, &end) : NAN;
-        int ok = colon && end == colon && colon > v;
+        char from[128];
+        int ok = colon && colon > v && (size_t)(colon - v) < sizeof from;
         if (ok) {
-            a->to = strtod(colon + 1, &end);
-            ok = colon[1] && !*end && !errno && isfinite(a->from) && isfinite(a->to) && a->from < a->to;
+            snprintf(from, sizeof from, "%.*s", (int)(colon - v), v);
+            ok = !tn_parse_double(from, &a->from) && !tn_parse_double(colon + 1, &a->to) && a->from < a->to;
         }
         if (!ok) {
             fprintf(stderr, "tentacle: simulate: --span '%s' is not FROM:TO in seconds with FROM < TO\n", v);
@@ -165,8 +164,10 @@ static void print_json(const tn_cli *cli, const tn_space *sp, const double *x, c
 static void print_plain(const tn_cli *cli, const tn_sim *sim, const tn_sim_result *res) {
     int no;
     const tn_output_desc *outs = tn_sim_outputs(sim, &no);
-    for (int i = 0; i < no; i++)
-        printf("%-14s %14.6g %s\n", outs[i].name, res->outputs[i], outs[i].unit);
+    for (int i = 0; i < no; i++) {
+        tn_text_pad(stdout, outs[i].name, -14);
+        printf(" %14.6g %s\n", res->outputs[i], outs[i].unit && *outs[i].unit ? outs[i].unit : "-");
+    }
     printf("%-14s %14ld\n", "steps", res->steps);
     printf("%-14s %14ld\n", "rhs_evals", res->rhs_evals);
     printf("%-14s %14ld\n", "jac_evals", res->jac_evals);
