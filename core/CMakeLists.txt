@@ -40,6 +40,7 @@ set(TN_HOST_SOURCES
   jobqueue.c
   model_problem.c
   mpi_world.c
+  nlopt_module.c
   objectives.c
   outdir.c
   output_names.c
@@ -76,6 +77,9 @@ set(TN_PLOT_MODULE_SOURCES
 # the store module (tentacle-store.so): the sample store, with SQLite
 set(TN_STORE_MODULE_SOURCES
   store.c)
+# the NLopt module (tentacle-nlopt.so): NLopt's functions for the host's own searches
+set(TN_NLOPT_MODULE_SOURCES
+  nlopt_fns.c)
 # the MPI module (tentacle-mpi.so), built when MPI is found
 set(TN_MPI_MODULE_SOURCES
   mpi_module.c)
@@ -116,7 +120,9 @@ target_include_directories(tentacle_host PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(tentacle_host SYSTEM PUBLIC $<BUILD_INTERFACE:${GSL_INCLUDE_DIRS}>)
 target_link_libraries(tentacle_host
   PUBLIC tentacle m
-  PRIVATE tn_gsl tn_csv tn_inih PkgConfig::JANSSON PkgConfig::NLOPT Threads::Threads ${CMAKE_DL_LIBS})
+  PRIVATE tn_gsl tn_csv tn_inih PkgConfig::JANSSON Threads::Threads ${CMAKE_DL_LIBS})
+# NLopt's header only: its library is linked by the module tentacle-nlopt.so (below)
+target_include_directories(tentacle_host SYSTEM PRIVATE ${NLOPT_INCLUDE_DIRS})
 target_compile_definitions(tentacle_host PRIVATE
   TN_VERSION="${PROJECT_VERSION}"
   TN_BUILD_PLUGIN_DIR="${TN_PLUGIN_BUILD_DIR}"
@@ -156,6 +162,19 @@ endif()
 set_target_properties(tentacle_store PROPERTIES PREFIX "" OUTPUT_NAME tentacle-store
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/tentacle INSTALL_RPATH "$ORIGIN/..")
 install(TARGETS tentacle_store LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tentacle)
+# NLopt: the host's own searches (the acquisition's local search, the refinement on the model)
+# reach NLopt through the module tentacle-nlopt.so (lib/tentacle/), which nlopt_module.c loads on
+# the first search, so that the commands that run none do not load libnlopt. The nlopt optimizer
+# plugin links NLopt itself.
+add_library(tentacle_nlopt MODULE ${TN_NLOPT_MODULE_SOURCES})
+target_include_directories(tentacle_nlopt PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(tentacle_nlopt PRIVATE PkgConfig::NLOPT)
+if(NOT TN_FUZZ)
+  target_link_options(tentacle_nlopt PRIVATE -Wl,--no-undefined)
+endif()
+set_target_properties(tentacle_nlopt PROPERTIES PREFIX "" OUTPUT_NAME tentacle-nlopt
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/tentacle)
+install(TARGETS tentacle_nlopt LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tentacle)
 # MPI: every MPI call is in the module tentacle-mpi.so (lib/tentacle/), which mpi_world.c loads
 # only under an MPI launcher, so that no other start of the command loads libmpi.
 if(TN_HAVE_MPI)
@@ -178,7 +197,7 @@ target_include_directories(tentacle_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tentacle_cli PRIVATE tentacle_host tentacle tn_gsl PkgConfig::JANSSON Threads::Threads m)
 # No CBLAS in the command or its libraries (GSL is linked statically, cmake/TentacleDeps.cmake):
 # OpenBLAS is loaded (with its threads) only with a plugin that links it, such as mlp or gp.
-add_dependencies(tentacle_cli tentacle_plot tentacle_store)
+add_dependencies(tentacle_cli tentacle_plot tentacle_store tentacle_nlopt)
 if(TN_HAVE_MPI)
   add_dependencies(tentacle_cli tentacle_mpi)
 endif()

@@ -3,18 +3,20 @@
  * NLopt's BOBYQA from the best few of a randomly shifted Sobol set (GSL's qrng) and the observed
  * non-dominated designs; its predicted mean then joins the front (ehvi) or the observed values
  * (parego) as if it had been simulated, and the next design is chosen against that. Everything
- * runs on the calling thread, and every draw comes from the rng passed in. */
+ * runs on the calling thread, and every draw comes from the rng passed in. NLopt is reached
+ * through tn_nlopt (nlopt_module.h), loaded on the first search. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <gsl/gsl_qrng.h>
-#include <nlopt.h>
 
 #include <tentacle/host/acq.h>
 #include <tentacle/host/runtime.h>
 #include <tentacle/pareto.h>
 #include <tentacle/status.h>
+
+#include "nlopt_module.h"
 
 typedef struct acq_state {
     const tn_acq_problem *p;
@@ -103,7 +105,13 @@ static void parego_weights(acq_state *st, tn_rng *rng) {
  * returns its acquisition. */
 static double local_search(acq_state *st, double *u0, double start_value) {
     const tn_acq_problem *p = st->p;
-    nlopt_opt opt = nlopt_create(st->nfree >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_COBYLA, (unsigned)st->nfree);
+    char err[TN_NLOPT_ERR_SIZE];
+    const tn_nlopt_fns *nl = tn_nlopt(err, sizeof err);
+    if (!nl) {
+        st->rc = tn_error(st->ctx, TN_ERR, "acquisition: %s", err);
+        return start_value;
+    }
+    nlopt_opt opt = nl->create(st->nfree >= 2 ? NLOPT_LN_BOBYQA : NLOPT_LN_COBYLA, (unsigned)st->nfree);
     if (!opt) return start_value;
     double lb[TN_MAX_DIM], ub[TN_MAX_DIM], u[TN_MAX_DIM];
     for (int i = 0; i < st->nfree; i++) {
@@ -111,15 +119,15 @@ static double local_search(acq_state *st, double *u0, double start_value) {
         ub[i] = 1.0;
         u[i] = u0[i];
     }
-    nlopt_set_lower_bounds(opt, lb);
-    nlopt_set_upper_bounds(opt, ub);
-    nlopt_set_max_objective(opt, nl_objective, st);
-    nlopt_set_maxeval(opt, p->max_evals);
-    nlopt_set_xtol_abs1(opt, 1e-6);
-    nlopt_set_initial_step1(opt, 0.05);
+    nl->set_lower_bounds(opt, lb);
+    nl->set_upper_bounds(opt, ub);
+    nl->set_max_objective(opt, nl_objective, st);
+    nl->set_maxeval(opt, p->max_evals);
+    nl->set_xtol_abs1(opt, 1e-6);
+    nl->set_initial_step1(opt, 0.05);
     double val = -HUGE_VAL;
-    nlopt_result r = nlopt_optimize(opt, u, &val);
-    nlopt_destroy(opt);
+    nlopt_result r = nl->optimize(opt, u, &val);
+    nl->destroy(opt);
     if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED && r != NLOPT_FORCED_STOP) return start_value;
     if (!(val > start_value)) return start_value;
     memcpy(u0, u, (size_t)st->nfree * sizeof *u);

@@ -22,8 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <nlopt.h>
-
+#include "nlopt_module.h"
 #include "study_impl.h"
 
 static const nlopt_algorithm algorithms[] = { NLOPT_LN_BOBYQA, NLOPT_LN_COBYLA, NLOPT_LN_NELDERMEAD, NLOPT_LN_SBPLX };
@@ -65,6 +64,7 @@ typedef struct refine_run {
     int j;               /* the objective */
     int tag;             /* its iteration in the store */
     int budget;          /* simulations at most */
+    const tn_nlopt_fns *nl; /* NLopt (nlopt_module.h) */
     nlopt_opt opt;
     double *tagged;      /* designs stored under tag (ntagged x dim) */
     int ntagged, captagged;
@@ -117,7 +117,7 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
     if (!rc && es.simulated > 0) rc = tagged_add(R, x);
     if (rc) {
         R->rc = rc;
-        nlopt_force_stop(R->opt);
+        R->nl->force_stop(R->opt);
         return HUGE_VAL;
     }
     R->evals++;
@@ -127,7 +127,7 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
         R->failed++;
         snprintf(R->reason, sizeof R->reason, "a simulation failed (%s): the search stopped there",
                  r.status ? r.message : "a non-finite objective");
-        nlopt_force_stop(R->opt);
+        R->nl->force_stop(R->opt);
         return HUGE_VAL;
     }
     if (v < R->best) {
@@ -135,10 +135,10 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
         memcpy(R->bx, x, (size_t)dim * sizeof *x);
         *R->br = r;
     }
-    if (R->counted >= R->budget) nlopt_force_stop(R->opt);
+    if (R->counted >= R->budget) R->nl->force_stop(R->opt);
     if (tn_interrupted()) {
         R->rc = tn_error(S->ctx, TN_ERR_INTERRUPTED, "interrupted while refining on the model");
-        nlopt_force_stop(R->opt);
+        R->nl->force_stop(R->opt);
     }
     return v;
 }
@@ -178,6 +178,9 @@ static int search(refine_run *R, const double *x0, const tn_sim_result *r0) {
     study *S = R->S;
     const tn_active_opts *ao = S->ao;
     const int nfree = tn_space_nfree(S->sp);
+    char err[TN_NLOPT_ERR_SIZE];
+    R->nl = tn_nlopt(err, sizeof err);
+    if (!R->nl) return tn_error(S->ctx, TN_ERR, "refining on the model: %s", err);
     R->best = value_of(R, r0);
     memcpy(R->bx, x0, (size_t)S->sp->dim * sizeof *x0);
     *R->br = *r0;
@@ -189,21 +192,21 @@ static int search(refine_run *R, const double *x0, const tn_sim_result *r0) {
             ub[i] = 1;
             u[i] = u[i] < 0 ? 0 : u[i] > 1 ? 1 : u[i];
         }
-        R->opt = nlopt_create(algorithms[ao->refine_algorithm], (unsigned)nfree);
+        R->opt = R->nl->create(algorithms[ao->refine_algorithm], (unsigned)nfree);
         if (!R->opt) return tn_error(S->ctx, TN_ERR_NOMEM, "NLopt could not create its optimizer");
-        nlopt_set_lower_bounds(R->opt, lb);
-        nlopt_set_upper_bounds(R->opt, ub);
-        nlopt_set_min_objective(R->opt, objective, R);
+        R->nl->set_lower_bounds(R->opt, lb);
+        R->nl->set_upper_bounds(R->opt, ub);
+        R->nl->set_min_objective(R->opt, objective, R);
         /* the budget counts simulations (force-stopped); this bounds the evaluations the
          * store answers under another iteration's tag */
-        nlopt_set_maxeval(R->opt, 10 * R->budget + 10);
+        R->nl->set_maxeval(R->opt, 10 * R->budget + 10);
         /* a round ends when its steps are a fiftieth of the first: finer steps see only the
          * flat treads of a stepped output */
-        nlopt_set_xtol_abs1(R->opt, ao->refine_step / 50);
-        nlopt_set_initial_step1(R->opt, ao->refine_step);
+        R->nl->set_xtol_abs1(R->opt, ao->refine_step / 50);
+        R->nl->set_initial_step1(R->opt, ao->refine_step);
         double before = R->best, val = 0;
-        nlopt_result nr = nlopt_optimize(R->opt, u, &val);
-        nlopt_destroy(R->opt);
+        nlopt_result nr = R->nl->optimize(R->opt, u, &val);
+        R->nl->destroy(R->opt);
         R->opt = NULL;
         if (nr < 0 && nr != NLOPT_FORCED_STOP && !R->reason[0]) {
             snprintf(R->reason, sizeof R->reason, "NLopt stopped with code %d", (int)nr);
