@@ -7,7 +7,8 @@
 #   a cache without snapshots (an older one) loads the file of `plugins NAME`, as before, and
 #   enters the snapshot;
 #   `--version`, `config`, `simulate` and `plugins NAME` load neither libmpi, PLplot, giflib,
-#   OpenBLAS, libgsl nor SQLite (LD_DEBUG=files: "calling init: FILE");
+#   OpenBLAS, libgsl, SQLite nor NLopt (LD_DEBUG=files: "calling init: FILE"); a study whose
+#   acquisition searches with NLopt (ehvi) loads the module tentacle-nlopt.so;
 # - the listing, `plugins NAME` and `config --set KIND.plugin=NAME` for every plugin, `config`,
 #   `config --all`, `plugins --markdown` and configurations
 #   refused by a plugin's init or by its option table are byte for byte the same (with the exit
@@ -87,11 +88,18 @@ echo "$loaded" | grep -q "libsundials_arkode" && fail "simulate with cvode-bdf l
 echo "ok: simulate loads the model's, waveform's and integrator's files only (not ARKODE for cvode-bdf)"
 for args in "--version" "config" "plugins tentacle" "plugins mlp" "simulate l=0.4 c=0.4 f=0.5 A=60 --set integrator.max_steps=1"; do
     libs=$(inits $BIN $args)
-    for lib in libmpi libplplot libgif libopenblas libgsl libsqlite3; do
+    for lib in libmpi libplplot libgif libopenblas libgsl libsqlite3 libnlopt tentacle-nlopt; do
         echo "$libs" | grep -q "$lib" && fail "'$args' loads $lib"
     done
 done
-echo "ok: --version, config, plugins NAME and simulate load neither libmpi, PLplot, giflib, OpenBLAS, libgsl nor SQLite"
+echo "ok: --version, config, plugins NAME and simulate load neither libmpi, PLplot, giflib, OpenBLAS, libgsl, SQLite nor NLopt"
+libs=$(inits $BIN run --set model.plugin=branin-currin --set waveform.plugin=none --set sampler.plugin=lhs \
+       --set sampler.lhs.count=8 --set surrogate.plugin=gp --set optimizer.nsga2.population=8 \
+       --set optimizer.nsga2.generations=2 --set active.strategy=ehvi --set active.batch=2 --set active.max_iterations=2 \
+       --set active.hv_reference='18 6' --set active.hv_scale=1 --set active.polish=false --set active.verify=0 --set study.progress=false -o "$TMP/acq")
+echo "$libs" | grep -q "/lib/tentacle/tentacle-nlopt.so\$" || fail "an ehvi study did not load tentacle-nlopt.so: $libs"
+[ -s "$TMP/acq/pareto.csv" ] || fail "the ehvi study wrote no pareto.csv"
+echo "ok: an ehvi study loads tentacle-nlopt.so (its acquisition's local search)"
 for name in tentacle mlp; do
     n=$(inits $BIN plugins $name | grep -c "/plugins/")
     [ "$n" = 0 ] || fail "plugins $name loaded $n plugin files with a warm cache, expected none"
