@@ -4,9 +4,12 @@
  * it needs them: the data, an object
  * {"abi": [MAJOR, MINOR, STRUCT_SIZE], "kind", "name", "version", "state", "init",
  *  "options": [[name, null, type, offset, def, min, max, choices, min_len, max_len, unit]...],
- *  "design": [[name, unit, lo, hi, null]...], "sigma": [...] or null, "outputs": [[name, unit,
+ *  "design": [[name, unit, lo, hi]...], "sigma": [...] or null, "outputs": [[name, unit,
  *  objective]...] (models)}, then the texts, {"summary", "options": [help...], "design":
- *  [help...]}; a string may be null, a double is a "%a" string. */
+ *  [help...]}; a string may be null, a double is an integer where that is exact, else a "%a"
+ *  string. An option's trailing fields from choices on are left out where they hold their
+ *  defaults (null, 0, 0, null), which halves what config parses; the reader takes a row of 7 to
+ *  11 fields, and a design row of 4 or 5 (the fifth, null, as an earlier core wrote it). */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -18,6 +21,10 @@
 #include <tentacle/model.h>
 
 #include "plugin_snapshot.h"
+
+/* An option row's fields through max, which are always written. */
+#define SNAP_OPT_MIN 7
+#define SNAP_OPT_MAX 11
 
 typedef struct snap_desc {
     tn_plugin_desc d;
@@ -37,7 +44,10 @@ struct tn_snapshot {
 
 static json_t *jstr(const char *s) { return s ? json_string(s) : json_null(); }
 
+/* A double: an integer where that is exact (a JSON integer reads back to the same bits, and
+ * parses faster than a string), else its "%a" string. */
 static json_t *jdbl(double v) {
+    if (v == floor(v) && fabs(v) <= 9007199254740992.0 && !(v == 0 && signbit(v))) return json_integer((json_int_t)v);
     char b[64];
     snprintf(b, sizeof b, "%a", v);
     return json_string(b);
@@ -65,7 +75,13 @@ static json_t *write_options(const tn_option *t, json_t *helps) {
         int bad = !r || push(r, jstr(o->name)) || push(r, json_null()) || push(r, json_integer(o->type)) ||
                   push(r, json_integer((json_int_t)o->offset)) || push(r, jstr(o->def)) || push(r, jdbl(o->min)) ||
                   push(r, jdbl(o->max)) || push(r, ch) || push(r, json_integer(o->min_len)) ||
-                  push(r, json_integer(o->max_len)) || push(r, jstr(o->unit)) || push(a, r);
+                  push(r, json_integer(o->max_len)) || push(r, jstr(o->unit));
+        /* the trailing fields that hold their defaults (no choices, lengths 0, no unit) are left out */
+        for (size_t k; !bad && (k = json_array_size(r)) > SNAP_OPT_MIN; json_array_remove(r, k - 1)) {
+            json_t *last = json_array_get(r, k - 1);
+            if (!json_is_null(last) && !(json_is_integer(last) && json_integer_value(last) == 0)) break;
+        }
+        bad = bad || push(a, r);
         if (bad) {
             json_decref(a);
             return NULL;
@@ -85,7 +101,7 @@ static json_t *write_desc(const tn_plugin_desc *d, json_t **texts) {
     for (const tn_design_var *v = d->design; !bad && v && v->name; v++, nd++) {
         json_t *r = json_array();
         bad = !r || push(r, jstr(v->name)) || push(r, jstr(v->unit)) || push(r, jdbl(v->lo)) || push(r, jdbl(v->hi)) ||
-              push(r, json_null()) || push(design, r) || push(dhelp, jstr(v->help));
+              push(design, r) || push(dhelp, jstr(v->help));
     }
     if (!bad && TN_HAS_OP(d, design_sigma)) {
         json_decref(sigma);
@@ -174,6 +190,10 @@ static int rd_str(tn_snapshot *s, json_t *j, const char **out) {
 }
 
 static int rd_dbl(json_t *j, double *out) {
+    if (json_is_integer(j)) {
+        *out = (double)json_integer_value(j);
+        return 0;
+    }
     if (!json_is_string(j)) return -1;
     char *end;
     *out = strtod(json_string_value(j), &end);
@@ -195,19 +215,21 @@ static int rd_options(tn_snapshot *s, json_t *a, const tn_option **out) {
     for (size_t i = 0; i < n; i++) {
         json_t *r = json_array_get(a, i), *ch;
         tn_option *o = &t[i];
-        long long type, off, minl, maxl;
-        if (!json_is_array(r) || json_array_size(r) != 11 || rd_str(s, json_array_get(r, 0), &o->name) || !o->name ||
+        long long type, off, minl = 0, maxl = 0;
+        size_t nf = json_array_size(r);
+        if (!json_is_array(r) || nf < SNAP_OPT_MIN || nf > SNAP_OPT_MAX || rd_str(s, json_array_get(r, 0), &o->name) || !o->name ||
             rd_str(s, json_array_get(r, 1), &o->help) || rd_int(json_array_get(r, 2), 0, 1000, &type) ||
             rd_int(json_array_get(r, 3), 0, 1LL << 40, &off) || rd_str(s, json_array_get(r, 4), &o->def) ||
             rd_dbl(json_array_get(r, 5), &o->min) || rd_dbl(json_array_get(r, 6), &o->max) ||
-            rd_int(json_array_get(r, 8), -(1LL << 30), 1LL << 30, &minl) ||
-            rd_int(json_array_get(r, 9), -(1LL << 30), 1LL << 30, &maxl) || rd_str(s, json_array_get(r, 10), &o->unit))
+            (nf > 8 && rd_int(json_array_get(r, 8), -(1LL << 30), 1LL << 30, &minl)) ||
+            (nf > 9 && rd_int(json_array_get(r, 9), -(1LL << 30), 1LL << 30, &maxl)) ||
+            (nf > 10 && rd_str(s, json_array_get(r, 10), &o->unit)))
             return -1;
         o->type = (tn_opt_type)type;
         o->offset = (size_t)off;
         o->min_len = (int)minl;
         o->max_len = (int)maxl;
-        ch = json_array_get(r, 7);
+        ch = nf > 7 ? json_array_get(r, 7) : NULL;
         if (json_is_array(ch)) {
             size_t nc = json_array_size(ch);
             const char **c = keep(s, calloc(nc + 1, sizeof *c));
@@ -215,7 +237,7 @@ static int rd_options(tn_snapshot *s, json_t *a, const tn_option **out) {
             for (size_t k = 0; k < nc; k++)
                 if (rd_str(s, json_array_get(ch, k), &c[k]) || !c[k]) return -1;
             o->choices = c;
-        } else if (!json_is_null(ch)) {
+        } else if (ch && !json_is_null(ch)) {
             return -1;
         }
     }
@@ -249,9 +271,10 @@ static int rd_desc(tn_snapshot *s, json_t *o, snap_desc *sd) {
         if (!dv) return -1;
         for (size_t i = 0; i < nd; i++) {
             json_t *r = json_array_get(design, i);
-            if (!json_is_array(r) || json_array_size(r) != 5 || rd_str(s, json_array_get(r, 0), &dv[i].name) ||
+            size_t nf = json_array_size(r);
+            if (!json_is_array(r) || nf < 4 || nf > 5 || rd_str(s, json_array_get(r, 0), &dv[i].name) ||
                 !dv[i].name || rd_str(s, json_array_get(r, 1), &dv[i].unit) || rd_dbl(json_array_get(r, 2), &dv[i].lo) ||
-                rd_dbl(json_array_get(r, 3), &dv[i].hi) || rd_str(s, json_array_get(r, 4), &dv[i].help))
+                rd_dbl(json_array_get(r, 3), &dv[i].hi) || (nf > 4 && rd_str(s, json_array_get(r, 4), &dv[i].help)))
                 return -1;
         }
         d->design = dv;
