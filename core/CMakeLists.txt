@@ -5,10 +5,11 @@
 #   and the surrogate save/load helpers;
 # - libtentacle-host (target tentacle_host): what the command uses to run a study: the loader
 #   and registry, instances, configuration and runtime, simulations, the evaluator and MPI, the
-#   store, the surrogate wrapper, the report and plots, with three modules of its own that it
+#   store, the surrogate wrapper, the report and plots, with four modules of its own that it
 #   loads only when needed (lib/tentacle/): tentacle-store.so (the sample store: SQLite),
-#   tentacle-plot.so (the figures: PLplot, giflib) and tentacle-mpi.so (every MPI call: libmpi,
-#   under an MPI launcher only);
+#   tentacle-plot.so (the figures: PLplot, giflib), tentacle-nlopt.so (NLopt, for the
+#   acquisition's local search and the refinement on the model) and tentacle-mpi.so (every MPI
+#   call: libmpi, under an MPI launcher only);
 # - the tentacle command (target tentacle_cli).
 set(TN_RUNTIME_SOURCES
   context.c

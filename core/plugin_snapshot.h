@@ -5,7 +5,8 @@
  * table (every field), design variables and their design_sigma, whether it has an init, and a
  * model's outputs. A descriptor read back has no code: init, fini and every op are NULL, and
  * ops is NULL but for a model, whose ops table holds only outputs and n_outputs. Doubles are
- * kept as C99 hex floats, so every bound reads back bit for bit. Internal to libtentacle-host
+ * kept as integers where that is exact, else as C99 hex floats, so every bound reads back bit
+ * for bit. Internal to libtentacle-host
  * (registry.c). */
 #ifndef TENTACLE_CORE_PLUGIN_SNAPSHOT_H
 #define TENTACLE_CORE_PLUGIN_SNAPSHOT_H
