@@ -8,7 +8,8 @@
 #   enters the snapshot;
 #   `--version`, `config`, `simulate` and `plugins NAME` load neither libmpi, PLplot, giflib,
 #   OpenBLAS, libgsl, SQLite nor NLopt (LD_DEBUG=files: "calling init: FILE"); a study whose
-#   acquisition searches with NLopt (ehvi) loads the module tentacle-nlopt.so;
+#   acquisition searches with NLopt (ehvi) loads the module tentacle-nlopt.so, and without it
+#   stops with exit 1 naming the module's file;
 # - the listing, `plugins NAME` and `config --set KIND.plugin=NAME` for every plugin, `config`,
 #   `config --all`, `plugins --markdown` and configurations
 #   refused by a plugin's init or by its option table are byte for byte the same (with the exit
@@ -100,6 +101,20 @@ libs=$(inits $BIN run --set model.plugin=branin-currin --set waveform.plugin=non
 echo "$libs" | grep -q "/lib/tentacle/tentacle-nlopt.so\$" || fail "an ehvi study did not load tentacle-nlopt.so: $libs"
 [ -s "$TMP/acq/pareto.csv" ] || fail "the ehvi study wrote no pareto.csv"
 echo "ok: an ehvi study loads tentacle-nlopt.so (its acquisition's local search)"
+# the NLopt module missing (a copy of the libraries without it, ahead on LD_LIBRARY_PATH): exit 1, naming it
+LIBS=$(dirname "$(echo "$libs" | grep "/libtentacle-host\.so" | head -1)")
+mkdir -p "$TMP/tree/lib/tentacle"
+cp -P "$LIBS"/libtentacle*.so* "$TMP/tree/lib/" && cp "$LIBS/tentacle/tentacle-store.so" "$TMP/tree/lib/tentacle/" || fail "cannot copy $LIBS"
+LD_LIBRARY_PATH="$TMP/tree/lib" $BIN run --set model.plugin=branin-currin --set waveform.plugin=none --set sampler.plugin=lhs \
+       --set sampler.lhs.count=8 --set surrogate.plugin=gp --set optimizer.nsga2.population=8 \
+       --set optimizer.nsga2.generations=2 --set active.strategy=ehvi --set active.batch=2 --set active.max_iterations=2 \
+       --set active.hv_reference='18 6' --set active.hv_scale=1 --set active.polish=false --set active.verify=0 \
+       --set study.progress=false -o "$TMP/acq_nomodule" >"$TMP/out" 2>&1
+rc=$?
+[ $rc = 1 ] || fail "an ehvi study without tentacle-nlopt.so: exit $rc, expected 1: $(cat "$TMP/out")"
+grep -q "^tentacle: iteration 1: the ehvi batch: acquisition: the NLopt module $TMP/tree/lib/tentacle/tentacle-nlopt.so cannot be loaded: $TMP/tree/lib/tentacle/tentacle-nlopt.so: cannot open shared object file" "$TMP/out" \
+    || fail "an ehvi study without tentacle-nlopt.so: $(cat "$TMP/out")"
+echo "ok: an ehvi study without tentacle-nlopt.so stops with exit 1, naming the module"
 for name in tentacle mlp; do
     n=$(inits $BIN plugins $name | grep -c "/plugins/")
     [ "$n" = 0 ] || fail "plugins $name loaded $n plugin files with a warm cache, expected none"
