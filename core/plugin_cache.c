@@ -96,6 +96,19 @@ static int add(tn_pcache *c, const char *path, const tn_pcache_key *k, const cha
     return 0;
 }
 
+/* The key's seven numbers, separated by blanks, as "%llu %llu %llu %lld %lld %lld %lld" reads
+ * them (strtoull and strtoll: a seventh of sscanf's instructions); -1 if one is missing. */
+static int parse_key(const char *s, tn_pcache_key *k) {
+    unsigned long long *u[3] = { &k->dev, &k->ino, &k->size };
+    long long *v[4] = { &k->mtime_s, &k->mtime_ns, &k->ctime_s, &k->ctime_ns };
+    char *end;
+    for (int i = 0; i < 3; i++, s = end)
+        if (*u[i] = strtoull(s, &end, 10), end == s) return -1;
+    for (int i = 0; i < 4; i++, s = end)
+        if (*v[i] = strtoll(s, &end, 10), end == s) return -1;
+    return 0;
+}
+
 /* One line into an entry; a malformed line is skipped. */
 static void parse_line(tn_pcache *c, char *line) {
     char *t1 = strchr(line, '\t');
@@ -110,9 +123,7 @@ static void parse_line(tn_pcache *c, char *line) {
         if ((t4 = strchr(t3 + 1, '\t'))) *t4 = 0;
     }
     tn_pcache_key k;
-    if (sscanf(t1 + 1, "%llu %llu %llu %lld %lld %lld %lld", &k.dev, &k.ino, &k.size, &k.mtime_s, &k.mtime_ns,
-               &k.ctime_s, &k.ctime_ns) != 7 || line[0] != '/' || !t2[1])
-        return;
+    if (parse_key(t1 + 1, &k) || line[0] != '/' || !t2[1]) return;
     if (!find(c, line)) add(c, line, &k, t2 + 1, t3 ? t3 + 1 : NULL, t4 ? t4 + 1 : NULL);
 }
 
