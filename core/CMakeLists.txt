@@ -210,3 +210,11 @@ set_target_properties(tentacle_host PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(TARGETS tentacle_host LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 set_target_properties(tentacle_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS tentacle_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Where the build tree's layout is the install's (bin/ and lib/), the command and libtentacle-host
+# are built with their install RUNPATHs ($ORIGIN-relative): a build RUNPATH that install edits in
+# place gets an empty entry from CMake (".../build/lib:", room for the edit), which makes the
+# loader look for each library in the current folder too, 48 failed openat calls at each start
+# of the command (issue 17).
+if(CMAKE_INSTALL_LIBDIR STREQUAL "lib" AND CMAKE_INSTALL_BINDIR STREQUAL "bin")
+  set_target_properties(tentacle_cli tentacle_host PROPERTIES BUILD_WITH_INSTALL_RPATH ON)
+endif()
