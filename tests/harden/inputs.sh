@@ -28,6 +28,7 @@ refused "tentacle: simulate: --fps '0x10' is not a number in (0, 100]" simulate 
 refused "tentacle: simulate: --span '0x0:1' is not FROM:TO in seconds with FROM < TO" simulate --plot p --span 0x0:1 l=0.4 c=0.4 f=0.5 A=60
 # A design too large for the machine's memory is refused (status 2) naming the setting, before
 # the folder is made; one whose memory a limit refuses fails (status 1) with nothing written.
+asan=$(ldd "$BIN" 2>/dev/null | grep -E "lib(a|ub)san" || true)
 for cmd in doe run; do
     err=$("$BIN" $cmd --set sampler.factorial.levels=100 2>&1 >/dev/null)
     rc=$?
@@ -37,6 +38,11 @@ for cmd in doe run; do
     *) fail "$cmd levels=100 said: $err" ;;
     esac
     [ -z "$(ls -A)" ] || fail "$cmd levels=100 wrote: $(ls -A)"
+    # a sanitizer's runtime cannot map its shadow memory under ulimit -v: that build skips this
+    if [ -n "$asan" ]; then
+        echo "skip: $cmd levels=40 under ulimit -v (a sanitizer build)"
+        continue
+    fi
     err=$(ulimit -v 600000 && "$BIN" $cmd --set sampler.factorial.levels=40 2>&1 >/dev/null)
     rc=$?
     [ $rc -eq 1 ] || fail "$cmd levels=40 under ulimit -v exited $rc, expected 1: $err"
