@@ -20,6 +20,7 @@ set(TN_PLUGIN_FILTER ".*" CACHE STRING "build only the plugin folders whose path
 
 include(GNUInstallDirs)
 include(cmake/TentacleWarnings.cmake)
+include(cmake/TentacleLink.cmake)
 include(cmake/TentacleDeps.cmake)
 include(cmake/TentaclePlugin.cmake)
 if(TN_FUZZ)
