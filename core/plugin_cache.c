@@ -5,7 +5,9 @@
  * cache is ignored). */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,11 +25,25 @@ typedef struct pc_entry {
     tn_pcache_key key;
 } pc_entry;
 
+/* The entries read from the file point into text, the file's contents read in one piece (one
+ * read and no copies: fewer heap pages touched at each start, issue 17); the strings put later
+ * are allocated, and freed through pc_free. */
 struct tn_pcache {
     char file[PATH_MAX];
+    char *text;
+    size_t text_len;
     pc_entry *e;
     int n, cap, dirty;
 };
+
+static int in_text(const tn_pcache *c, const char *s) {
+    uintptr_t p = (uintptr_t)s, t = (uintptr_t)c->text;
+    return c->text && p >= t && p < t + c->text_len;
+}
+
+static void pc_free(const tn_pcache *c, char *s) {
+    if (!in_text(c, s)) free(s);
+}
 
 #define PC_HEAD_FMT "# tentacle %s plugin cache, ABI %d.%d\n"
 
@@ -70,8 +86,8 @@ static pc_entry *find(const tn_pcache *c, const char *path) {
     return NULL;
 }
 
-static int add(tn_pcache *c, const char *path, const tn_pcache_key *k, const char *plugins, const char *snapshot,
-               const char *verdicts) {
+/* Appends an entry; its strings are copied, or taken as they are when they lie in c->text. */
+static int add(tn_pcache *c, char *path, const tn_pcache_key *k, char *plugins, char *snapshot, char *verdicts) {
     if (c->n == c->cap) {
         int cap = c->cap ? 2 * c->cap : 32;
         pc_entry *e = realloc(c->e, (size_t)cap * sizeof *e);
@@ -80,16 +96,17 @@ static int add(tn_pcache *c, const char *path, const tn_pcache_key *k, const cha
         c->cap = cap;
     }
     pc_entry *e = &c->e[c->n];
-    e->path = strdup(path);
-    e->plugins = strdup(plugins);
-    e->snapshot = snapshot && *snapshot ? strdup(snapshot) : NULL;
-    e->verdicts = verdicts && *verdicts ? strdup(verdicts) : NULL;
+    int take = in_text(c, path);
+    e->path = take ? path : strdup(path);
+    e->plugins = take ? plugins : strdup(plugins);
+    e->snapshot = !snapshot || !*snapshot ? NULL : take ? snapshot : strdup(snapshot);
+    e->verdicts = !verdicts || !*verdicts ? NULL : take ? verdicts : strdup(verdicts);
     e->key = *k;
     if (!e->path || !e->plugins || (snapshot && *snapshot && !e->snapshot) || (verdicts && *verdicts && !e->verdicts)) {
-        free(e->path);
-        free(e->plugins);
-        free(e->snapshot);
-        free(e->verdicts);
+        pc_free(c, e->path);
+        pc_free(c, e->plugins);
+        pc_free(c, e->snapshot);
+        pc_free(c, e->verdicts);
         return -1;
     }
     c->n++;
@@ -109,14 +126,12 @@ static int parse_key(const char *s, tn_pcache_key *k) {
     return 0;
 }
 
-/* One line into an entry; a malformed line is skipped. */
+/* One line (its newline replaced by a NUL) into an entry; a malformed line is skipped. */
 static void parse_line(tn_pcache *c, char *line) {
     char *t1 = strchr(line, '\t');
     char *t2 = t1 ? strchr(t1 + 1, '\t') : NULL;
     if (!t2) return;
     *t1 = *t2 = 0;
-    char *nl = strchr(t2 + 1, '\n');
-    if (nl) *nl = 0;
     char *t3 = strchr(t2 + 1, '\t'), *t4 = NULL;
     if (t3) {
         *t3 = 0;
@@ -134,15 +149,30 @@ tn_pcache *tn_pcache_open(void) {
         free(c);
         return NULL;
     }
-    FILE *f = fopen(c->file, "r");
-    if (!f) return c;
-    char head[256], want[256], *line = NULL;
-    size_t cap = 0;
-    snprintf(want, sizeof want, PC_HEAD_FMT, tn_version(), TN_ABI_MAJOR, TN_ABI_MINOR);
-    if (fgets(head, sizeof head, f) && strcmp(head, want) == 0)
-        while (getline(&line, &cap, f) > 0) parse_line(c, line);
-    free(line);
-    fclose(f);
+    int fd = open(c->file, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return c;
+    struct stat st;
+    char want[256];
+    int head = snprintf(want, sizeof want, PC_HEAD_FMT, tn_version(), TN_ABI_MAJOR, TN_ABI_MINOR);
+    if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > head && (c->text = malloc((size_t)st.st_size + 1))) {
+        size_t len = 0;
+        ssize_t r;
+        while (len < (size_t)st.st_size && ((r = read(fd, c->text + len, (size_t)st.st_size - len)) > 0 ||
+                                            (r < 0 && errno == EINTR)))
+            if (r > 0) len += (size_t)r;
+        c->text[len] = 0;
+        c->text_len = len + 1;
+        /* a file of another core or truncated in its first line gives an empty cache; a line that
+         * a NUL, a truncation or garbage cut is skipped by parse_line */
+        if ((size_t)head <= len && memcmp(c->text, want, (size_t)head) == 0)
+            for (char *line = c->text + head, *end = c->text + len; line < end;) {
+                char *nl = memchr(line, '\n', (size_t)(end - line));
+                if (nl) *nl = 0;
+                parse_line(c, line);
+                line = nl ? nl + 1 : end;
+            }
+    }
+    close(fd);
     return c;
 }
 
@@ -170,14 +200,14 @@ void tn_pcache_put(tn_pcache *c, const char *path, const tn_pcache_key *k, const
             free(sn);
             return;
         }
-        free(e->plugins);
-        free(e->snapshot);
-        free(e->verdicts);
+        pc_free(c, e->plugins);
+        pc_free(c, e->snapshot);
+        pc_free(c, e->verdicts);
         e->plugins = p;
         e->snapshot = sn;
         e->verdicts = NULL;
         e->key = *k;
-    } else if (add(c, path, k, plugins, snapshot, NULL)) {
+    } else if (add(c, (char *)path, k, (char *)plugins, (char *)snapshot, NULL)) {
         return;
     }
     c->dirty = 1;
@@ -220,7 +250,7 @@ void tn_pcache_put_verdict(tn_pcache *c, const char *path, const tn_pcache_key *
     char *v = malloc(len);
     if (!v) return;
     snprintf(v, len, "%s%s%s", keep, *keep ? " " : "", w);
-    free(e->verdicts);
+    pc_free(c, e->verdicts);
     e->verdicts = v;
     c->dirty = 1;
 }
@@ -269,11 +299,12 @@ void tn_pcache_close(tn_pcache *c) {
     if (!c) return;
     tn_pcache_flush(c);
     for (int i = 0; i < c->n; i++) {
-        free(c->e[i].path);
-        free(c->e[i].plugins);
-        free(c->e[i].snapshot);
-        free(c->e[i].verdicts);
+        pc_free(c, c->e[i].path);
+        pc_free(c, c->e[i].plugins);
+        pc_free(c, c->e[i].snapshot);
+        pc_free(c, c->e[i].verdicts);
     }
     free(c->e);
+    free(c->text);
     free(c);
 }

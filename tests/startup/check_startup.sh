@@ -16,7 +16,8 @@
 #   status) with the cache off, with a cold cache and with a warm one;
 # - a cached plugin file replaced by another plugin shows the new descriptor (the old name is
 #   gone), touched is loaded again once, replaced by a broken file is refused (exit 2, the
-#   loader's reason), and a garbage cache file is ignored.
+#   loader's reason), and a garbage cache file is ignored, as is the part of one cut short or
+#   with NULs in its lines.
 #   check_startup.sh TENTACLE FIXTURE_DIR TMP
 set -u
 BIN=$1 FIX=$2 TMP=$3
@@ -172,4 +173,21 @@ out=$($BIN plugins tentacle 2>&1) || fail "plugins tentacle with a garbage cache
 echo "$out" | grep -q "^model tentacle " || fail "plugins tentacle with a garbage cache: $out"
 head -1 "$TMP/cache.tsv" | grep -q "^# tentacle .* plugin cache, ABI " || fail "the garbage cache was not replaced"
 echo "ok: a garbage cache file is ignored and rewritten"
+# a warm cache cut in the middle of a line (its last entry truncated), or with a NUL in a line:
+# the same outputs as without a cache, and the cut entry rewritten
+for args in "config" "plugins tentacle" "plugins mlp"; do
+    ref=$(TENTACLE_PLUGIN_CACHE=off $BIN $args 2>&1; echo "rc=$?")
+    $BIN $args >/dev/null 2>&1
+    size=$(wc -c <"$TMP/cache.tsv")
+    head -c $((size * 2 / 3)) "$TMP/cache.tsv" >"$TMP/cache.cut" && mv "$TMP/cache.cut" "$TMP/cache.tsv"
+    cut=$($BIN $args 2>&1; echo "rc=$?")
+    [ "$ref" = "$cut" ] || fail "'$args' with a truncated cache shows another output"
+    [ "$($BIN $args 2>&1; echo "rc=$?")" = "$ref" ] || fail "'$args' after a truncated cache shows another output"
+    tr '{' '\000' <"$TMP/cache.tsv" >"$TMP/cache.nul" && mv "$TMP/cache.nul" "$TMP/cache.tsv"
+    nul=$($BIN $args 2>&1; echo "rc=$?")
+    [ "$ref" = "$nul" ] || fail "'$args' with NULs in the cache shows another output"
+done
+n=$(tail -n +2 "$TMP/cache.tsv" | wc -l)
+[ "$n" -ge 10 ] || fail "the cache was not rewritten after a truncation: $n entries"
+echo "ok: a truncated cache, or one with NULs, gives the same outputs and is rewritten"
 echo "startup: all passed"
