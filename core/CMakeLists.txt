@@ -117,29 +117,39 @@ target_compile_definitions(tentacle PRIVATE TN_VERSION="${PROJECT_VERSION}")
 set_target_properties(tentacle PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-add_library(tentacle_host SHARED ${TN_HOST_SOURCES})
-target_include_directories(tentacle_host PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(tentacle_host SYSTEM PUBLIC $<BUILD_INTERFACE:${GSL_INCLUDE_DIRS}>)
-target_link_libraries(tentacle_host
-  PUBLIC tentacle m
-  PRIVATE tn_gsl tn_csv tn_inih PkgConfig::JANSSON Threads::Threads ${CMAKE_DL_LIBS})
+# The host's objects are compiled once and linked twice: into libtentacle-host (for the tests,
+# the fuzzers and programs that embed tentacle) and into the command itself, so that a start of
+# the command maps one shared object fewer (issue 17). No process has both: the command does not
+# link libtentacle-host, and the host's modules (tentacle-store.so, tentacle-plot.so) do not
+# NEED it; they take the host's functions from the program that loads them (the command, which
+# exports them, or a program linked with libtentacle-host).
+add_library(tentacle_host_objects OBJECT ${TN_HOST_SOURCES})
+target_include_directories(tentacle_host_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(tentacle_host_objects SYSTEM PUBLIC $<BUILD_INTERFACE:${GSL_INCLUDE_DIRS}>)
 # NLopt's header only: its library is linked by the module tentacle-nlopt.so (below)
-target_include_directories(tentacle_host SYSTEM PRIVATE ${NLOPT_INCLUDE_DIRS})
-target_compile_definitions(tentacle_host PRIVATE
+target_include_directories(tentacle_host_objects SYSTEM PRIVATE ${NLOPT_INCLUDE_DIRS})
+target_compile_definitions(tentacle_host_objects PRIVATE
   TN_VERSION="${PROJECT_VERSION}"
   TN_BUILD_PLUGIN_DIR="${TN_PLUGIN_BUILD_DIR}"
   TN_BUILD_BIN_DIR="${CMAKE_BINARY_DIR}"
   TN_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/tentacle/plugins")
+# what the host's objects link, wherever they are linked
+set(TN_HOST_LINK tn_gsl tn_csv tn_inih PkgConfig::JANSSON Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(tentacle_host_objects PUBLIC tentacle m PRIVATE ${TN_HOST_LINK})
+
+add_library(tentacle_host SHARED $<TARGET_OBJECTS:tentacle_host_objects>)
+target_include_directories(tentacle_host SYSTEM PUBLIC $<BUILD_INTERFACE:${GSL_INCLUDE_DIRS}>)
+target_link_libraries(tentacle_host PUBLIC tentacle m PRIVATE ${TN_HOST_LINK})
 # The figures: in the module tentacle-plot.so (lib/tentacle/), which plot_module.c loads on the
 # first figure, so that only the commands that draw load PLplot and giflib. -Bsymbolic: the
-# module's functions call their own definitions, not libtentacle-host's forwarders.
+# module's functions call their own definitions, not the host's forwarders. The host's
+# functions it calls are left undefined (no --no-undefined), taken from the program that loads
+# it: linking libtentacle-host here would load a second copy of the host into the command.
 add_library(tentacle_plot MODULE ${TN_PLOT_MODULE_SOURCES})
 target_include_directories(tentacle_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tentacle_plot PRIVATE tentacle_host tentacle tn_gsl PkgConfig::JANSSON Threads::Threads m)
+target_include_directories(tentacle_plot SYSTEM PRIVATE ${GSL_INCLUDE_DIRS})
+target_link_libraries(tentacle_plot PRIVATE tentacle tn_gsl PkgConfig::JANSSON Threads::Threads m)
 target_link_options(tentacle_plot PRIVATE -Wl,-Bsymbolic)
-if(NOT TN_FUZZ) # clang links its sanitizer runtimes into executables only, so a module has them undefined
-  target_link_options(tentacle_plot PRIVATE -Wl,--no-undefined)
-endif()
 set_target_properties(tentacle_plot PROPERTIES PREFIX "" OUTPUT_NAME tentacle-plot
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/tentacle INSTALL_RPATH "$ORIGIN/..")
 install(TARGETS tentacle_plot LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tentacle)
@@ -153,14 +163,13 @@ if(GIFLIB_FOUND)
 endif()
 # The sample store: in the module tentacle-store.so (lib/tentacle/), which store_module.c loads on
 # the first tn_store_ call, so that the commands that open no store do not load SQLite (whose
-# 1,600 symbolic relocations were most of the dynamic loader's work at each start).
+# 1,600 symbolic relocations were most of the dynamic loader's work at each start). As the plot
+# module, it takes the host's functions from the program that loads it.
 add_library(tentacle_store MODULE ${TN_STORE_MODULE_SOURCES})
 target_include_directories(tentacle_store PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tentacle_store PRIVATE tentacle_host tentacle PkgConfig::SQLITE m)
+target_include_directories(tentacle_store SYSTEM PRIVATE ${GSL_INCLUDE_DIRS})
+target_link_libraries(tentacle_store PRIVATE tentacle PkgConfig::SQLITE m)
 target_link_options(tentacle_store PRIVATE -Wl,-Bsymbolic)
-if(NOT TN_FUZZ)
-  target_link_options(tentacle_store PRIVATE -Wl,--no-undefined)
-endif()
 set_target_properties(tentacle_store PROPERTIES PREFIX "" OUTPUT_NAME tentacle-store
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/tentacle INSTALL_RPATH "$ORIGIN/..")
 install(TARGETS tentacle_store LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tentacle)
@@ -180,7 +189,7 @@ install(TARGETS tentacle_nlopt LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/tenta
 # MPI: every MPI call is in the module tentacle-mpi.so (lib/tentacle/), which mpi_world.c loads
 # only under an MPI launcher, so that no other start of the command loads libmpi.
 if(TN_HAVE_MPI)
-  target_compile_definitions(tentacle_host PRIVATE TN_HAVE_MPI=1)
+  target_compile_definitions(tentacle_host_objects PRIVATE TN_HAVE_MPI=1)
   add_library(tentacle_mpi MODULE ${TN_MPI_MODULE_SOURCES})
   target_include_directories(tentacle_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/include)
   target_include_directories(tentacle_mpi SYSTEM PRIVATE ${GSL_INCLUDE_DIRS})
@@ -196,7 +205,9 @@ add_executable(tentacle_cli ${TN_CLI_SOURCES})
 set_target_properties(tentacle_cli PROPERTIES OUTPUT_NAME tentacle
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_include_directories(tentacle_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tentacle_cli PRIVATE tentacle_host tentacle tn_gsl PkgConfig::JANSSON Threads::Threads m)
+# the host's objects linked in (above), their functions exported for the host's modules
+target_link_libraries(tentacle_cli PRIVATE tentacle_host_objects tentacle ${TN_HOST_LINK} m)
+target_link_options(tentacle_cli PRIVATE "LINKER:--export-dynamic")
 # No CBLAS in the command or its libraries (GSL is linked statically, cmake/TentacleDeps.cmake):
 # OpenBLAS is loaded (with its threads) only with a plugin that links it, such as mlp or gp.
 add_dependencies(tentacle_cli tentacle_plot tentacle_store tentacle_nlopt)

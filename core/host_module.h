@@ -7,6 +7,11 @@
 
 #include <stddef.h>
 
+/* The folder of the libtentacle that is running (where libtentacle-host is installed, with its
+ * modules in tentacle/ and the plugins in tentacle/plugins/) into out; 0, or -1 if it is unknown
+ * or longer than size. */
+int tn_host_lib_dir(char *out, size_t size);
+
 /* Loads the module FILE (e.g. "tentacle-plot.so") with dlopen's flags and returns the address
  * of its symbol entry; NULL with "PATH cannot be loaded: REASON" in err (err_size bytes). */
 void *tn_host_module_symbol(const char *file, int flags, const char *entry, char *err, size_t err_size);

@@ -16,6 +16,7 @@
 
 #include <tentacle/host/registry.h>
 
+#include "host_module.h"
 #include "plugin_cache.h"
 #include "plugin_snapshot.h"
 
@@ -615,20 +616,11 @@ static int scan_search_path(tn_registry *reg, tn_context *ctx, const char *const
     }
     /* The install folder: beside the libtentacle that is running (so that an installed tree
      * can be moved), else where it was configured to go. */
-    Dl_info info;
-    char here[PATH_MAX] = "";
-    if (dladdr((void *)tn_registry_new, &info) && info.dli_fname) {
-        char *lib = realpath(info.dli_fname, NULL);
-        if (lib) {
-            char *slash = strrchr(lib, '/');
-            if (slash) {
-                *slash = 0;
-                snprintf(here, sizeof here, "%s/tentacle/plugins", lib);
-            }
-            free(lib);
-        }
+    char lib[PATH_MAX], here[PATH_MAX + 32];
+    if (tn_host_lib_dir(lib, sizeof lib) == 0) {
+        snprintf(here, sizeof here, "%s/tentacle/plugins", lib);
+        if (is_dir(here)) tn_registry_scan(reg, ctx, here);
     }
-    if (here[0] && is_dir(here)) tn_registry_scan(reg, ctx, here);
     if (is_dir(TN_INSTALL_PLUGIN_DIR)) tn_registry_scan(reg, ctx, TN_INSTALL_PLUGIN_DIR);
     return 0;
 }

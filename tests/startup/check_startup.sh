@@ -7,9 +7,11 @@
 #   a cache without snapshots (an older one) loads the file of `plugins NAME`, as before, and
 #   enters the snapshot;
 #   `--version`, `config`, `simulate` and `plugins NAME` load neither libmpi, PLplot, giflib,
-#   OpenBLAS, libgsl, SQLite nor NLopt (LD_DEBUG=files: "calling init: FILE"); a study whose
-#   acquisition searches with NLopt (ehvi) loads the module tentacle-nlopt.so, and without it
-#   stops with exit 1 naming the module's file;
+#   OpenBLAS, libgsl, SQLite, NLopt nor libtentacle-host (the host is linked into the command)
+#   (LD_DEBUG=files: "calling init: FILE"); a study whose acquisition searches with NLopt (ehvi)
+#   loads the modules tentacle-nlopt.so and tentacle-store.so and no libtentacle-host, and
+#   without tentacle-nlopt.so stops with exit 1 naming the module's file; `simulate --plot`
+#   loads tentacle-plot.so and no libtentacle-host;
 # - the listing, `plugins NAME` and `config --set KIND.plugin=NAME` for every plugin, `config`,
 #   `config --all`, `plugins --markdown` and configurations
 #   refused by a plugin's init or by its option table are byte for byte the same (with the exit
@@ -90,20 +92,28 @@ echo "$loaded" | grep -q "libsundials_arkode" && fail "simulate with cvode-bdf l
 echo "ok: simulate loads the model's, waveform's and integrator's files only (not ARKODE for cvode-bdf)"
 for args in "--version" "config" "plugins tentacle" "plugins mlp" "simulate l=0.4 c=0.4 f=0.5 A=60 --set integrator.max_steps=1"; do
     libs=$(inits $BIN $args)
-    for lib in libmpi libplplot libgif libopenblas libgsl libsqlite3 libnlopt tentacle-nlopt; do
+    for lib in libmpi libplplot libgif libopenblas libgsl libsqlite3 libnlopt tentacle-nlopt libtentacle-host; do
         echo "$libs" | grep -q "$lib" && fail "'$args' loads $lib"
     done
 done
-echo "ok: --version, config, plugins NAME and simulate load neither libmpi, PLplot, giflib, OpenBLAS, libgsl, SQLite nor NLopt"
+echo "ok: --version, config, plugins NAME and simulate load neither libmpi, PLplot, giflib, OpenBLAS, libgsl, SQLite, NLopt nor libtentacle-host"
 libs=$(inits $BIN run --set model.plugin=branin-currin --set waveform.plugin=none --set sampler.plugin=lhs \
        --set sampler.lhs.count=8 --set surrogate.plugin=gp --set optimizer.nsga2.population=8 \
        --set optimizer.nsga2.generations=2 --set active.strategy=ehvi --set active.batch=2 --set active.max_iterations=2 \
        --set active.hv_reference='18 6' --set active.hv_scale=1 --set active.polish=false --set active.verify=0 --set study.progress=false -o "$TMP/acq")
 echo "$libs" | grep -q "/lib/tentacle/tentacle-nlopt.so\$" || fail "an ehvi study did not load tentacle-nlopt.so: $libs"
+# the host is linked into the command: its modules do not bring a second copy (libtentacle-host)
+echo "$libs" | grep -q "/lib/tentacle/tentacle-store.so\$" || fail "an ehvi study did not load tentacle-store.so: $libs"
+echo "$libs" | grep -q "libtentacle-host" && fail "a study loads libtentacle-host beside the command's own host: $libs"
 [ -s "$TMP/acq/pareto.csv" ] || fail "the ehvi study wrote no pareto.csv"
-echo "ok: an ehvi study loads tentacle-nlopt.so (its acquisition's local search)"
+echo "ok: an ehvi study loads tentacle-nlopt.so (its acquisition's local search) and tentacle-store.so, not libtentacle-host"
+libs=$(inits $BIN simulate l=0.4 c=0.4 f=0.5 A=60 --set model.t_end=0.05 --plot "$TMP/figs")
+echo "$libs" | grep -q "/lib/tentacle/tentacle-plot.so\$" || fail "simulate --plot did not load tentacle-plot.so: $libs"
+echo "$libs" | grep -q "libtentacle-host" && fail "simulate --plot loads libtentacle-host beside the command's own host: $libs"
+ls "$TMP/figs" | grep -q . || fail "simulate --plot wrote no figure in $TMP/figs"
+echo "ok: simulate --plot loads tentacle-plot.so, not libtentacle-host"
 # the NLopt module missing (a copy of the libraries without it, ahead on LD_LIBRARY_PATH): exit 1, naming it
-LIBS=$(dirname "$(echo "$libs" | grep "/libtentacle-host\.so" | head -1)")
+LIBS=$(dirname "$(echo "$libs" | grep "/libtentacle\.so" | head -1)")
 mkdir -p "$TMP/tree/lib/tentacle"
 cp -P "$LIBS"/libtentacle*.so* "$TMP/tree/lib/" && cp "$LIBS/tentacle/tentacle-store.so" "$TMP/tree/lib/tentacle/" || fail "cannot copy $LIBS"
 LD_LIBRARY_PATH="$TMP/tree/lib" $BIN run --set model.plugin=branin-currin --set waveform.plugin=none --set sampler.plugin=lhs \
