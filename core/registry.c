@@ -399,14 +399,8 @@ static void load_all_listed(tn_registry *reg) {
         if (!reg->e[i].desc) load_listed(reg, reg->e[i].file), i = -1;
 }
 
-/* Lists the plugins of path from the cache (not loading it): 1 when listed, 0 when skipped
- * because a plugin of it was found in an earlier folder (first match wins), -1 when the file
- * must be loaded (no entry for this version of it, or a name that an earlier file of the same
- * folder holds, which loading refuses). */
-static int list_cached(tn_registry *reg, const char *path, const char *dir, const char *plugins,
-                       const tn_pcache_key *key) {
-    char buf[4096];
-    if (snprintf(buf, sizeof buf, "%s", plugins) >= (int)sizeof buf) return -1;
+/* list_cached's work on buf, its copy of the plugin list (cut into words here). */
+static int list_words(tn_registry *reg, const char *path, const char *dir, char *buf, const tn_pcache_key *key) {
     int kinds[64], n = 0;
     char *names[64], *save = NULL;
     for (char *tok = strtok_r(buf, " ", &save); tok; tok = strtok_r(NULL, " ", &save)) {
@@ -434,6 +428,20 @@ static int list_cached(tn_registry *reg, const char *path, const char *dir, cons
     }
     reg->nlazy += n;
     return 1;
+}
+
+/* Lists the plugins of path from the cache (not loading it): 1 when listed, 0 when skipped
+ * because a plugin of it was found in an earlier folder (first match wins), -1 when the file
+ * must be loaded (no entry for this version of it, or a name that an earlier file of the same
+ * folder holds, which loading refuses). */
+static int list_cached(tn_registry *reg, const char *path, const char *dir, const char *plugins,
+                       const tn_pcache_key *key) {
+    /* a copy to cut into words, on the heap: this runs at the deepest point of the start, where
+     * each 4 KB more of stack is one more page fault (issue 17) */
+    char *buf = strdup(plugins);
+    int rc = buf ? list_words(reg, path, dir, buf, key) : -1;
+    free(buf);
+    return rc;
 }
 
 /* Enters the plugins just loaded from path (entries first.. of the registry) in the cache, with
@@ -576,6 +584,32 @@ static int is_dir(const char *p) {
     return 1;
 }
 
+/* Whether the running program is in the build tree. The path buffers of this and of
+ * install_plugin_dir are on the heap, not on the stack of the scans below them (each 4 KB of
+ * stack deeper is a page fault more at each start, issue 17). */
+static int in_build_tree(void) {
+    char *exe = malloc(PATH_MAX), *rb = exe ? realpath(TN_BUILD_BIN_DIR, NULL) : NULL;
+    ssize_t k = rb ? readlink("/proc/self/exe", exe, PATH_MAX - 1) : -1;
+    size_t lb = rb ? strlen(rb) : 0;
+    int in = 0;
+    if (k > 0) {
+        exe[k] = 0;
+        in = strncmp(exe, rb, lb) == 0 && exe[lb] == '/';
+    }
+    free(rb);
+    free(exe);
+    return in;
+}
+
+/* lib/tentacle/plugins beside the running libtentacle (malloc'ed), or NULL. */
+static char *install_plugin_dir(void) {
+    static const char sub[] = "/tentacle/plugins";
+    char *here = malloc(PATH_MAX + sizeof sub);
+    if (here && tn_host_lib_dir(here, PATH_MAX) == 0) return strcat(here, sub);
+    free(here);
+    return NULL;
+}
+
 static int scan_search_path(tn_registry *reg, tn_context *ctx, const char *const *extra, int nextra);
 
 int tn_registry_load_search_path(tn_registry *reg, tn_context *ctx, const char *const *extra, int nextra) {
@@ -602,25 +636,12 @@ static int scan_search_path(tn_registry *reg, tn_context *ctx, const char *const
         free(copy);
     }
     /* The build tree's plugins folder, when the running program is in the build tree. */
-    char exe[PATH_MAX];
-    ssize_t k = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (k > 0) {
-        exe[k] = 0;
-        char *rb = realpath(TN_BUILD_BIN_DIR, NULL);
-        if (rb) {
-            size_t lb = strlen(rb);
-            if (strncmp(exe, rb, lb) == 0 && exe[lb] == '/' && is_dir(TN_BUILD_PLUGIN_DIR))
-                tn_registry_scan(reg, ctx, TN_BUILD_PLUGIN_DIR);
-            free(rb);
-        }
-    }
+    if (in_build_tree() && is_dir(TN_BUILD_PLUGIN_DIR)) tn_registry_scan(reg, ctx, TN_BUILD_PLUGIN_DIR);
     /* The install folder: beside the libtentacle that is running (so that an installed tree
      * can be moved), else where it was configured to go. */
-    char lib[PATH_MAX], here[PATH_MAX + 32];
-    if (tn_host_lib_dir(lib, sizeof lib) == 0) {
-        snprintf(here, sizeof here, "%s/tentacle/plugins", lib);
-        if (is_dir(here)) tn_registry_scan(reg, ctx, here);
-    }
+    char *here = install_plugin_dir();
+    if (here && is_dir(here)) tn_registry_scan(reg, ctx, here);
+    free(here);
     if (is_dir(TN_INSTALL_PLUGIN_DIR)) tn_registry_scan(reg, ctx, TN_INSTALL_PLUGIN_DIR);
     return 0;
 }
