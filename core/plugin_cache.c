@@ -1,6 +1,6 @@
 /* The plugin cache (plugin_cache.h): one line per plugin file,
  * "PATH<TAB>DEV INO SIZE MTIME_S MTIME_NS CTIME_S CTIME_NS<TAB>KIND:NAME KIND:NAME...", then
- * optionally "<TAB>SNAPSHOT" (one line of JSON) and "<TAB>NAME=HASH NAME=HASH..." (the init
+ * optionally "<TAB>SNAPSHOT" (plugin_snapshot.h) and "<TAB>NAME=HASH NAME=HASH..." (the init
  * verdicts, hex hashes), after a first line naming the core's version and ABI (another core's
  * cache is ignored). */
 #define _POSIX_C_SOURCE 200809L
@@ -45,7 +45,9 @@ static void pc_free(const tn_pcache *c, char *s) {
     if (!in_text(c, s)) free(s);
 }
 
-#define PC_HEAD_FMT "# tentacle %s plugin cache, ABI %d.%d\n"
+/* "snapshots 2": the snapshots' format (plugin_snapshot.c); a cache of another format, as of
+ * another core, is ignored and rewritten */
+#define PC_HEAD_FMT "# tentacle %s plugin cache, ABI %d.%d, snapshots 2\n"
 
 static int cache_file(char *out, size_t size) {
     const char *env = getenv("TENTACLE_PLUGIN_CACHE");

@@ -1,12 +1,12 @@
 /* Descriptor snapshots: what the core reads of a plugin's descriptors without running its code,
- * as one line of JSON texts that the plugin cache keeps beside the file's key, so that a command can
+ * as one line of text that the plugin cache keeps beside the file's key, so that a command can
  * check and print a configuration from the cache without loading the plugin's shared object.
  * A snapshot holds each descriptor's ABI head, kind, name, version, summary, state size, option
  * table (every field), design variables and their design_sigma, whether it has an init, and a
  * model's outputs. A descriptor read back has no code: init, fini and every op are NULL, and
  * ops is NULL but for a model, whose ops table holds only outputs and n_outputs. Doubles are
  * kept as integers where that is exact, else as C99 hex floats, so every bound reads back bit
- * for bit. Internal to libtentacle-host
+ * for bit. The format (plugin_snapshot.c) needs no JSON parser. Internal to libtentacle-host
  * (registry.c). */
 #ifndef TENTACLE_CORE_PLUGIN_SNAPSHOT_H
 #define TENTACLE_CORE_PLUGIN_SNAPSHOT_H
@@ -15,11 +15,10 @@
 
 typedef struct tn_snapshot tn_snapshot;
 
-/* The snapshot of n descriptors (already checked by the loader), two JSON texts each (its data,
- * then its summary and help texts) after an RS (0x1e) each, as a JSON text sequence,
- * NUL-terminated, without a tab or a newline (malloc'd; the caller frees it); NULL on no memory
- * or a descriptor that cannot be kept (more than TN_MAX_OUTPUTS outputs, a string that is not
- * UTF-8). */
+/* The snapshot of n descriptors (already checked by the loader), two texts each (its data,
+ * then its summary and help texts) after an RS (0x1e) each, NUL-terminated, without a tab or a
+ * newline (malloc'd; the caller frees it); NULL on no memory or a descriptor that cannot be kept
+ * (more than TN_MAX_OUTPUTS outputs, a string with an RS, a US (0x1f), a tab or a newline). */
 char *tn_snapshot_write(const tn_plugin_desc *const *descs, int n);
 
 /* The index-th descriptor of a snapshot's text (only its texts are parsed), with its summary

@@ -72,6 +72,10 @@ foreach(src ${TN_TEST_SOURCES})
     TIMEOUT 900)
 endforeach()
 
+# The snapshots' reader and writer are internal to libtentacle-host: compiled into their test.
+target_sources(test_snapshot PRIVATE ${CMAKE_SOURCE_DIR}/core/plugin_snapshot.c)
+target_include_directories(test_snapshot PRIVATE ${CMAKE_SOURCE_DIR}/core)
+
 # Malformed configurations: tests/data/config/NAME.ini with the message expected on stderr in
 # NAME.expect (a substring, after replacing %DATA% with the folder).
 file(GLOB TN_BAD_CONFIGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/config/bad_*.ini)
