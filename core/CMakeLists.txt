@@ -105,7 +105,8 @@ set(TN_CLI_SOURCES
   cli/cmd_run.c
   cli/cmd_simulate.c
   cli/common.c
-  cli/main.c)
+  cli/main.c
+  cli/prefault.c)
 
 add_library(tentacle SHARED ${TN_RUNTIME_SOURCES})
 target_include_directories(tentacle PUBLIC

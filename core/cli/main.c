@@ -7,6 +7,7 @@
 #include <tentacle/context.h>
 
 #include "commands.h"
+#include "prefault.h"
 
 typedef struct subcommand {
     const char *name;
@@ -64,6 +65,7 @@ int main(int argc, char **argv) {
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    tn_cli_prefault_heap();
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0) return commands[i].fn(argc - 2, argv + 2);
     fprintf(stderr, "tentacle: unknown command '%s'\n", argv[1]);
