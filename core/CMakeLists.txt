@@ -3,7 +3,8 @@
 #   the context, options, status codes, random streams, the kinds' contracts, Pareto tools
 #   (constrained domination too), the evolutionary variation operators, the optimizer result
 #   and the surrogate save/load helpers;
-# - libtentacle-host (target tentacle_host): what the command uses to run a study: the loader
+# - libtentacle-host (target tentacle_host, from the objects tentacle_host_objects that the
+#   command links too, below): what the command uses to run a study: the loader
 #   and registry, instances, configuration and runtime, simulations, the evaluator and MPI, the
 #   store, the surrogate wrapper, the report and plots, with four modules of its own that it
 #   loads only when needed (lib/tentacle/): tentacle-store.so (the sample store: SQLite),

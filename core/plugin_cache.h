@@ -29,7 +29,7 @@ int tn_pcache_key_of(const char *path, tn_pcache_key *k);
  * the kind's number), or NULL if the cache has no entry for this version of the file. */
 const char *tn_pcache_lookup(const tn_pcache *c, const char *path, const tn_pcache_key *k);
 
-/* The snapshot of the descriptors of the file at path with key k (one line of JSON, see
+/* The snapshot of the descriptors of the file at path with key k (one line of text, see
  * plugin_snapshot.h), or NULL if the cache has none for this version of the file. */
 const char *tn_pcache_snapshot(const tn_pcache *c, const char *path, const tn_pcache_key *k);
 
