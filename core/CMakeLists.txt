@@ -41,6 +41,7 @@ set(TN_HOST_SOURCES
   host_module.c
   instance.c
   jobqueue.c
+  json_lazy.c
   model_problem.c
   mpi_world.c
   nlopt_module.c
@@ -135,8 +136,12 @@ target_compile_definitions(tentacle_host_objects PRIVATE
   TN_BUILD_PLUGIN_DIR="${TN_PLUGIN_BUILD_DIR}"
   TN_BUILD_BIN_DIR="${CMAKE_BINARY_DIR}"
   TN_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/tentacle/plugins")
+# jansson: its header only; libjansson is loaded on the first JSON call (json_lazy.c)
+set(TN_JANSSON_SONAME "libjansson.so.4" CACHE STRING "the file name that jansson's library is loaded by")
+target_include_directories(tentacle_host_objects SYSTEM PRIVATE ${JANSSON_INCLUDE_DIRS})
+target_compile_definitions(tentacle_host_objects PRIVATE TN_JANSSON_SONAME="${TN_JANSSON_SONAME}")
 # what the host's objects link, wherever they are linked
-set(TN_HOST_LINK tn_gsl tn_csv tn_inih PkgConfig::JANSSON Threads::Threads ${CMAKE_DL_LIBS})
+set(TN_HOST_LINK tn_gsl tn_csv tn_inih Threads::Threads ${CMAKE_DL_LIBS})
 target_link_libraries(tentacle_host_objects PUBLIC tentacle m PRIVATE ${TN_HOST_LINK})
 
 add_library(tentacle_host SHARED $<TARGET_OBJECTS:tentacle_host_objects>)
@@ -209,6 +214,7 @@ set_target_properties(tentacle_cli PROPERTIES OUTPUT_NAME tentacle
 target_include_directories(tentacle_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # the host's objects linked in (above), their functions exported for the host's modules
 target_link_libraries(tentacle_cli PRIVATE tentacle_host_objects tentacle ${TN_HOST_LINK} m)
+target_include_directories(tentacle_cli SYSTEM PRIVATE ${JANSSON_INCLUDE_DIRS})
 target_link_options(tentacle_cli PRIVATE "LINKER:--export-dynamic")
 # No CBLAS in the command or its libraries (GSL is linked statically, cmake/TentacleDeps.cmake):
 # OpenBLAS is loaded (with its threads) only with a plugin that links it, such as mlp or gp.

@@ -3,7 +3,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <ini.h>
-#include <jansson.h>
+#include "json_lazy.h"
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

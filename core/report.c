@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <jansson.h>
+#include "json_lazy.h"
 
 #include <tentacle/host/report.h>
 

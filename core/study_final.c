@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <jansson.h>
+#include "json_lazy.h"
 
 #include <tentacle/pareto.h>
 

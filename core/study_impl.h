@@ -2,7 +2,7 @@
 #ifndef TENTACLE_STUDY_IMPL_H
 #define TENTACLE_STUDY_IMPL_H
 
-#include <jansson.h>
+#include "json_lazy.h"
 
 #include <tentacle/optimizer.h>
 #include <tentacle/host/study.h>

@@ -3,7 +3,7 @@
 #ifndef TENTACLE_CLI_BENCH_H
 #define TENTACLE_CLI_BENCH_H
 
-#include <jansson.h>
+#include "json_lazy.h"
 
 #include <tentacle/host/runtime.h>
 

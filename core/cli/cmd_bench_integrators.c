@@ -14,7 +14,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include <jansson.h>
+#include "json_lazy.h"
 
 #include <tentacle/host/plot_wp.h>
 #include <tentacle/host/sim.h>

@@ -3,7 +3,7 @@
  * of the true front's, its evaluations and its wall time; and the time of the exact
  * hypervolume of 100,000 random 2-D points. */
 #define _POSIX_C_SOURCE 200809L
-#include <jansson.h>
+#include "json_lazy.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -9,7 +9,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>
-#include <jansson.h>
+#include "json_lazy.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

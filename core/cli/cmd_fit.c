@@ -9,7 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <jansson.h>
+#include "json_lazy.h"
 
 #include <tentacle/model.h>
 #include <tentacle/host/store.h>

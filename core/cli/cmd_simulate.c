@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <jansson.h>
+#include "json_lazy.h"
 
 #include <tentacle/options.h>
 #include <tentacle/host/sim.h>

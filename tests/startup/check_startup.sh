@@ -7,8 +7,9 @@
 #   a cache without snapshots (an older one) loads the file of `plugins NAME`, as before, and
 #   enters the snapshot;
 #   `--version`, `config`, `simulate` and `plugins NAME` load neither libmpi, PLplot, giflib,
-#   OpenBLAS, libgsl, SQLite, NLopt nor libtentacle-host (the host is linked into the command)
-#   (LD_DEBUG=files: "calling init: FILE"); a study whose acquisition searches with NLopt (ehvi)
+#   OpenBLAS, libgsl, SQLite, NLopt, libtentacle-host (the host is linked into the command) nor
+#   libjansson (LD_DEBUG=files: "calling init: FILE"), which simulate --json and config -c FILE
+#   load on their first JSON call; a study whose acquisition searches with NLopt (ehvi)
 #   loads the modules tentacle-nlopt.so and tentacle-store.so and no libtentacle-host, and
 #   without tentacle-nlopt.so stops with exit 1 naming the module's file; `simulate --plot`
 #   loads tentacle-plot.so and no libtentacle-host;
@@ -92,11 +93,23 @@ echo "$loaded" | grep -q "libsundials_arkode" && fail "simulate with cvode-bdf l
 echo "ok: simulate loads the model's, waveform's and integrator's files only (not ARKODE for cvode-bdf)"
 for args in "--version" "config" "plugins tentacle" "plugins mlp" "simulate l=0.4 c=0.4 f=0.5 A=60 --set integrator.max_steps=1"; do
     libs=$(inits $BIN $args)
-    for lib in libmpi libplplot libgif libopenblas libgsl libsqlite3 libnlopt tentacle-nlopt libtentacle-host; do
+    for lib in libmpi libplplot libgif libopenblas libgsl libsqlite3 libnlopt tentacle-nlopt libtentacle-host libjansson; do
         echo "$libs" | grep -q "$lib" && fail "'$args' loads $lib"
     done
 done
-echo "ok: --version, config, plugins NAME and simulate load neither libmpi, PLplot, giflib, OpenBLAS, libgsl, SQLite, NLopt nor libtentacle-host"
+echo "ok: --version, config, plugins NAME and simulate load neither libmpi, PLplot, giflib, OpenBLAS, libgsl, SQLite, NLopt, libtentacle-host nor libjansson"
+# jansson is loaded by the first JSON call: simulate --json, and a configuration file read (its
+# duplicate keys are found through a jansson object)
+for args in "simulate l=0.4 c=0.4 f=0.5 A=60 --set model.t_end=0.05 --json" "config -c $(cd "$(dirname "$0")/../.." && pwd)/examples/studies/quick.ini"; do
+    inits $BIN $args | grep -q "libjansson" || fail "'$args' did not load libjansson"
+    $BIN $args >/dev/null 2>&1 || fail "'$args' failed"
+done
+printf '[study]\nseed = 1\nseed = 2\n' >"$TMP/dup.ini"
+out=$($BIN config -c "$TMP/dup.ini" 2>&1)
+rc=$?
+[ $rc = 2 ] || fail "a key given twice: exit $rc, expected 2"
+[ "$out" = "tentacle: $TMP/dup.ini:3: [study] seed = 2: the key is given twice (first at line 2)" ] || fail "a key given twice: $out"
+echo "ok: simulate --json and config -c FILE load libjansson on their first JSON call (a key given twice is refused, exit 2)"
 libs=$(inits $BIN run --set model.plugin=branin-currin --set waveform.plugin=none --set sampler.plugin=lhs \
        --set sampler.lhs.count=8 --set surrogate.plugin=gp --set optimizer.nsga2.population=8 \
        --set optimizer.nsga2.generations=2 --set active.strategy=ehvi --set active.batch=2 --set active.max_iterations=2 \
