@@ -17,8 +17,9 @@ pkg_check_modules(CHECK IMPORTED_TARGET check)
 # where the distribution ships the archive: one shared object fewer each to open, map and
 # relocate at each start (issue 17; docs/benchmarks.md, "Start-up"). The target that links one
 # (libtentacle-host) has a hidden copy (--exclude-libs), and no ini or csv handle crosses its
-# API. (Debian's libjansson.a is not PIC, so jansson stays shared.) -DTN_SHARED_DEPS=ON links the
-# shared libraries instead.
+# API. (Debian's libjansson.a is not PIC, so jansson stays shared; the host and the command load
+# it on their first JSON call, core/json_lazy.c.) -DTN_SHARED_DEPS=ON links the shared libraries
+# instead.
 # tn_prefer_static(TARGET ARCHIVE SHARED_TARGET_OR_LIB INCLUDE_DIRS)
 function(tn_prefer_static target archive shared incdirs)
   string(MAKE_C_IDENTIFIER "TN_STATIC_${archive}" var)
