@@ -76,6 +76,11 @@ endforeach()
 target_sources(test_snapshot PRIVATE ${CMAKE_SOURCE_DIR}/core/plugin_snapshot.c)
 target_include_directories(test_snapshot PRIVATE ${CMAKE_SOURCE_DIR}/core)
 
+# The jansson table (core/json_lazy.c) with a library name that does not exist.
+target_sources(test_json_lazy PRIVATE ${CMAKE_SOURCE_DIR}/core/json_lazy.c)
+target_include_directories(test_json_lazy PRIVATE ${CMAKE_SOURCE_DIR}/core)
+target_compile_definitions(test_json_lazy PRIVATE TN_JANSSON_SONAME="libtn-no-such-jansson.so.4")
+
 # Malformed configurations: tests/data/config/NAME.ini with the message expected on stderr in
 # NAME.expect (a substring, after replacing %DATA% with the folder).
 file(GLOB TN_BAD_CONFIGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/config/bad_*.ini)
