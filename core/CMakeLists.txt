@@ -63,6 +63,7 @@ set(TN_HOST_SOURCES
   study_con.c
   study_final.c
   study_refine.c
+  front_gaps.c
   study_select.c
   study_warm.c
   surr.c)

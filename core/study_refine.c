@@ -22,6 +22,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <tentacle/pareto.h>
+
+#include "front_gaps.h"
 #include "nlopt_module.h"
 #include "study_impl.h"
 
@@ -41,7 +44,19 @@ static void key_where(const study *S, const char *key, char *where, size_t n) {
 int tn_study_refine_check(const study *S) {
     const tn_active_opts *ao = S->ao;
     char where[512];
+    if (ao->refine <= 0 && ao->refine_gaps > 0) {
+        key_where(S, "refine_gaps", where, sizeof where);
+        return tn_error(S->ctx, TN_ERR_INVALID,
+                        "%s[active] refine_gaps = %d needs refine > 0, the simulations of each search (expected refine = N "
+                        "with N > 0, or refine_gaps = 0)", where, ao->refine_gaps);
+    }
     if (ao->refine <= 0) return 0;
+    if (ao->refine_gaps > 0 && S->nobj != 2) {
+        key_where(S, "refine_gaps", where, sizeof where);
+        return tn_error(S->ctx, TN_ERR_INVALID,
+                        "%s[active] refine_gaps = %d searches the gaps of a two-objective front, and the study has %d "
+                        "objectives (expected refine_gaps = 0)", where, ao->refine_gaps, S->nobj);
+    }
     if (S->C->n > 0) {
         key_where(S, "refine", where, sizeof where);
         return tn_error(S->ctx, TN_ERR_INVALID,
@@ -58,10 +73,14 @@ int tn_study_refine_check(const study *S) {
     return 0;
 }
 
-/* One objective's search. */
+/* One search: of an objective, or of a gap of the front. */
 typedef struct refine_run {
     study *S;
-    int j;               /* the objective */
+    int j;               /* the objective; -1: the gap below */
+    double corner[2];    /* a gap's corner and widths, minimisation values (front_gaps.h) */
+    double width[2];
+    double *gf;          /* a gap search's successful results, minimisation values (ngf x 2) */
+    int ngf, capgf;
     int tag;             /* its iteration in the store */
     int budget;          /* simulations at most */
     const tn_nlopt_fns *nl; /* NLopt (nlopt_module.h) */
@@ -97,10 +116,33 @@ static int tagged_add(refine_run *R, const double *x) {
     return 0;
 }
 
-/* The minimised value of a simulated result: sign x the objective; NaN for a failed one. */
+/* The minimised value of a simulated result: sign x the objective, or for a gap the
+ * Tchebycheff distance past its corner, max_k (f_k - corner_k) / width_k (negative where the
+ * design dominates the corner); NaN for a failed one. */
 static double value_of(const refine_run *R, const tn_sim_result *r) {
     const study *S = R->S;
-    return r->status != 0 ? NAN : S->sign[R->j] * r->outputs[S->obj[R->j]];
+    if (r->status != 0) return NAN;
+    if (R->j >= 0) return S->sign[R->j] * r->outputs[S->obj[R->j]];
+    double v = -HUGE_VAL;
+    for (int k = 0; k < 2; k++) {
+        double t = (S->sign[k] * r->outputs[S->obj[k]] - R->corner[k]) / R->width[k];
+        v = t > v ? t : v;
+    }
+    return v;
+}
+
+static int gf_add(refine_run *R, const tn_sim_result *r) {
+    const study *S = R->S;
+    if (R->ngf == R->capgf) {
+        int cap = R->capgf ? 2 * R->capgf : 64;
+        double *t = realloc(R->gf, (size_t)cap * 2 * sizeof *t);
+        if (!t) return TN_ERR_NOMEM;
+        R->gf = t;
+        R->capgf = cap;
+    }
+    for (int k = 0; k < 2; k++) R->gf[2 * R->ngf + k] = S->sign[k] * r->outputs[S->obj[k]];
+    R->ngf++;
+    return 0;
 }
 
 static double objective(unsigned n, const double *u, double *grad, void *data) {
@@ -123,6 +165,11 @@ static double objective(unsigned n, const double *u, double *grad, void *data) {
     R->evals++;
     if (es.simulated > 0 || tagged_has(R, x)) R->counted++;
     double v = value_of(R, &r);
+    if (R->j < 0 && isfinite(v) && (rc = gf_add(R, &r)) != 0) {
+        R->rc = tn_error(S->ctx, rc, "out of memory");
+        R->nl->force_stop(R->opt);
+        return HUGE_VAL;
+    }
     if (!isfinite(v)) {
         R->failed++;
         snprintf(R->reason, sizeof R->reason, "a simulation failed (%s): the search stopped there",
@@ -217,7 +264,86 @@ static int search(refine_run *R, const double *x0, const tn_sim_result *r0) {
     return R->rc;
 }
 
-static void report_add(json_t *report, const char *what, int tag, const char *alg, double start, double best, const refine_run *R) {
+typedef struct ranked {
+    double v;
+    int i;
+} ranked;
+
+static int by_value(const void *pa, const void *pb) {
+    const ranked *a = pa, *b = pb;
+    if (a->v != b->v) return a->v < b->v ? -1 : 1;
+    return (a->i > b->i) - (a->i < b->i);
+}
+
+/* The search from up to [active] refine_starts starts among the n samples (sx, sr): the best by
+ * value (then in the store's order), each further one at least refine_step from every earlier
+ * start in each free variable of the unit cube, the budget shared equally among them in that
+ * order. R->best, bx and br end as the best of all. *nstarts gets the starts searched. */
+static int multi_search(refine_run *R, int n, const double *sx, const tn_sim_result *sr, int *nstarts) {
+    study *S = R->S;
+    const tn_active_opts *ao = S->ao;
+    const int dim = S->sp->dim, nfree = tn_space_nfree(S->sp);
+    const int want = ao->refine_starts > 0 ? ao->refine_starts : 1;
+    ranked *rk = malloc((size_t)(n > 0 ? n : 1) * sizeof *rk);
+    int *start = malloc((size_t)want * sizeof *start);
+    double *su = malloc((size_t)want * (nfree > 0 ? nfree : 1) * sizeof *su);
+    if (!rk || !start || !su) {
+        free(rk);
+        free(start);
+        free(su);
+        return tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    }
+    int nr = 0, ns = 0;
+    for (int i = 0; i < n; i++) {
+        double v = value_of(R, &sr[i]);
+        if (isfinite(v)) rk[nr++] = (ranked){ v, i };
+    }
+    qsort(rk, (size_t)nr, sizeof *rk, by_value);
+    for (int r = 0; r < nr && ns < want; r++) {
+        double u[TN_MAX_DIM];
+        tn_space_to_unit(S->sp, sx + (size_t)rk[r].i * dim, u);
+        int far = 1;
+        for (int s = 0; s < ns && far; s++) {
+            int near = 1;
+            for (int k = 0; k < nfree && near; k++) near = fabs(u[k] - su[(size_t)s * nfree + k]) < ao->refine_step;
+            far = !near;
+        }
+        if (!far) continue;
+        memcpy(su + (size_t)ns * nfree, u, (size_t)nfree * sizeof *u);
+        start[ns++] = rk[r].i;
+    }
+    const int total = R->budget;
+    double gbest = HUGE_VAL, gx[TN_MAX_DIM];
+    tn_sim_result gres;
+    memset(&gres, 0, sizeof gres);
+    int rc = 0, done = 0;
+    for (int s = 0; s < ns && !rc; s++) {
+        R->budget = (int)((long)total * (s + 1) / ns);
+        if (R->counted >= R->budget) continue;
+        rc = search(R, sx + (size_t)start[s] * dim, &sr[start[s]]);
+        done++;
+        if (s == 0 || R->best < gbest) {
+            gbest = R->best;
+            memcpy(gx, R->bx, (size_t)dim * sizeof *gx);
+            gres = *R->br;
+        }
+        if (R->failed) break;
+    }
+    R->budget = total;
+    if (done > 0) {
+        R->best = gbest;
+        memcpy(R->bx, gx, (size_t)dim * sizeof *gx);
+        *R->br = gres;
+    }
+    *nstarts = done;
+    free(rk);
+    free(start);
+    free(su);
+    return rc;
+}
+
+static void report_add(json_t *report, const char *what, int tag, const char *alg, double start, double best, const refine_run *R,
+                       int nstarts) {
     if (!report) return;
     json_t *o = json_object();
     json_object_set_new(o, "objective", json_string(what));
@@ -228,6 +354,7 @@ static void report_add(json_t *report, const char *what, int tag, const char *al
     json_object_set_new(o, "evaluations", json_integer(R->evals));
     json_object_set_new(o, "simulations", json_integer(R->counted));
     json_object_set_new(o, "failed", json_integer(R->failed));
+    json_object_set_new(o, "starts", json_integer(nstarts));
     json_array_append_new(report, o);
 }
 
@@ -254,19 +381,108 @@ static int refine_end(study *S, int j, int tag, double *x, tn_sim_result *res, i
         double t0 = tn_now(), start = sr[best].outputs[S->obj[j]];
         fprintf(stderr, "run: refining %s (%s) on the model with %s: up to %d simulations from %.10g [%s]\n", S->objname[j],
                 S->sign[j] < 0 ? "max" : "min", algorithm_names[ao->refine_algorithm], ao->refine, start, unit);
-        rc = search(&R, sx + (size_t)best * S->sp->dim, &sr[best]);
+        int nst = 0;
+        rc = multi_search(&R, n, sx, sr, &nst);
         if (!rc) {
             *have = 1;
             double b = S->sign[j] * R.best;
-            fprintf(stderr, "run: refined %s: %.10g [%s] (%+.4g %%) after %d evaluations, %d counted as simulations (%d "
+            char starts[64] = "";
+            if (ao->refine_starts > 1) snprintf(starts, sizeof starts, " from %d starts", nst);
+            fprintf(stderr, "run: refined %s: %.10g [%s] (%+.4g %%) after %d evaluations%s, %d counted as simulations (%d "
                     "failed) in %.1f s%s%s\n", S->objname[j], b, unit, start != 0 ? 100.0 * (b - start) / fabs(start) : 0.0,
-                    R.evals, R.counted, R.failed, tn_now() - t0, R.reason[0] ? "; " : "", R.reason);
-            report_add(report, S->objname[j], tag, algorithm_names[ao->refine_algorithm], start, b, &R);
+                    R.evals, starts, R.counted, R.failed, tn_now() - t0, R.reason[0] ? "; " : "", R.reason);
+            report_add(report, S->objname[j], tag, algorithm_names[ao->refine_algorithm], start, b, &R, nst);
         }
     }
     free(sx);
     free(sr);
     free(R.tagged);
+    return rc;
+}
+
+/* The objectives' values "name = value, name = value" of minimisation values g. */
+static void format_point(const study *S, const double *g, char *buf, size_t n) {
+    size_t len = 0;
+    buf[0] = 0;
+    for (int k = 0; k < 2 && len < n; k++)
+        len += (size_t)snprintf(buf + len, n - len, "%s%s = %.7g", k ? ", " : "", S->objname[k], S->sign[k] * g[k] + 0.0);
+}
+
+/* Gap search number g (of ao->refine_gaps), stored under tag: the widest gap of the front of
+ * every successful sample before tag that no earlier search tried (its corner added to
+ * *tried), searched from its neighbours (multi_search: both are the best starts). *done = 1 when no
+ * untried gap is left. */
+static int refine_gap(study *S, int g, int tag, double **tried, int *ntried, int *done, json_t *report) {
+    const tn_active_opts *ao = S->ao;
+    refine_run R;
+    memset(&R, 0, sizeof R);
+    R.S = S;
+    R.j = -1;
+    R.tag = tag;
+    R.budget = ao->refine;
+    double bx[TN_MAX_DIM];
+    tn_sim_result br;
+    R.bx = bx;
+    R.br = &br;
+    double *sx = NULL, *f = NULL;
+    tn_sim_result *sr = NULL;
+    int n = 0, rc = samples_before(&R, &sx, &sr, &n), a = -1, b = -1, found = 0;
+    if (!rc && !(f = malloc((size_t)(n + 1) * 2 * sizeof *f))) rc = tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    for (int i = 0; !rc && i < n; i++)
+        for (int k = 0; k < 2; k++) f[2 * i + k] = S->sign[k] * sr[i].outputs[S->obj[k]];
+    if (!rc) {
+        double *t = realloc(*tried, (size_t)(*ntried + 1) * 2 * sizeof *t);
+        if (!t) rc = tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+        else *tried = t;
+    }
+    if (!rc) found = tn_front_gap_pick(n, f, S->O->ref, *ntried, *tried, &a, &b, R.corner);
+    if (found < 0) rc = tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    if (!rc && !found) {
+        fprintf(stderr, "run: refining the front's gaps: no untried gap left after %d searches\n", g);
+        *done = 1;
+    }
+    if (!rc && found) {
+        memcpy(*tried + 2 * (*ntried)++, R.corner, 2 * sizeof *R.corner);
+        R.width[0] = R.corner[0] - f[2 * a];
+        R.width[1] = R.corner[1] - f[2 * b + 1];
+        char pa[256], pb[256];
+        format_point(S, f + 2 * a, pa, sizeof pa);
+        format_point(S, f + 2 * b, pb, sizeof pb);
+        double hv0 = tn_pareto_hv(n, 2, f, S->O->ref), t0 = tn_now();
+        fprintf(stderr, "run: refining the front's gap %d of %d on the model with %s, between (%s) and (%s): up to %d "
+                "simulations\n", g + 1, ao->refine_gaps, algorithm_names[ao->refine_algorithm], pa, pb, ao->refine);
+        int nst = 0;
+        rc = multi_search(&R, n, sx, sr, &nst);
+        if (!rc) {
+            double *all = realloc(f, (size_t)(n + R.ngf + 1) * 2 * sizeof *f);
+            if (!all) rc = tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+            else {
+                f = all;
+                if (R.ngf) memcpy(f + 2 * n, R.gf, (size_t)R.ngf * 2 * sizeof *f);
+            }
+        }
+        if (!rc) {
+            double hv1 = tn_pareto_hv(n + R.ngf, 2, f, S->O->ref);
+            fprintf(stderr, "run: refined gap %d: hypervolume of the simulated front %.10g -> %.10g [%s] after %d "
+                    "evaluations from %d start%s, %d counted as simulations (%d failed) in %.1f s%s%s\n", g + 1, hv0 * ao->hv_scale,
+                    hv1 * ao->hv_scale, S->hv_unit, R.evals, nst, nst == 1 ? "" : "s", R.counted, R.failed, tn_now() - t0, R.reason[0] ? "; " : "",
+                    R.reason);
+            report_add(report, "gap", tag, algorithm_names[ao->refine_algorithm], 0.0, R.best, &R, nst);
+            json_t *o = report ? json_array_get(report, json_array_size(report) - 1) : NULL;
+            if (o) {
+                json_t *c = json_array();
+                for (int k = 0; k < 2; k++) json_array_append_new(c, json_real(S->sign[k] * R.corner[k] + 0.0));
+                json_object_set_new(o, "corner", c);
+                json_object_set_new(o, "hv_before", json_real(hv0 * ao->hv_scale));
+                json_object_set_new(o, "hv_after", json_real(hv1 * ao->hv_scale));
+            }
+        }
+    }
+    free(f);
+    free(sx);
+    free(sr);
+    free(R.tagged);
+    free(R.gf);
     return rc;
 }
 
@@ -276,5 +492,10 @@ int tn_study_refine(study *S, int tag0, double *x, tn_sim_result *res, int *have
     for (int j = 0; j < S->nobj; j++) have[j] = 0;
     for (int j = 0; !rc && ao->refine > 0 && j < S->nobj; j++)
         rc = refine_end(S, j, tag0 + j, x + (size_t)j * S->sp->dim, &res[j], &have[j], report);
+    double *tried = NULL;
+    int ntried = 0, done = 0;
+    for (int g = 0; !rc && !done && ao->refine > 0 && g < ao->refine_gaps; g++)
+        rc = refine_gap(S, g, tag0 + S->nobj + g, &tried, &ntried, &done, report);
+    free(tried);
     return rc;
 }

@@ -103,6 +103,10 @@ foreach(t test_bench_integrators test_gsl_integrators)
   endif()
 endforeach()
 
+# The front's gaps, compiled into the refine test (internal to libtentacle-host).
+target_sources(test_study_refine PRIVATE ${PROJECT_SOURCE_DIR}/core/front_gaps.c)
+target_include_directories(test_study_refine PRIVATE ${PROJECT_SOURCE_DIR}/core)
+
 # The bench's curve and fronts, compiled into its test (they are internal to the command).
 target_sources(test_bench_studies PRIVATE ${PROJECT_SOURCE_DIR}/core/cli/bench_curve.c
   ${PROJECT_SOURCE_DIR}/core/cli/bench_fronts.c)

@@ -63,6 +63,8 @@ typedef struct tn_active_opts {
     int refine;           /* the end's simulations per objective refining the front's ends; 0: none */
     int refine_algorithm; /* 0 bobyqa, 1 cobyla, 2 neldermead, 3 sbplx (NLopt's local derivative-free) */
     double refine_step;   /* the search's initial step, a fraction of each free variable's range */
+    int refine_gaps;      /* then searches of the front's widest gaps, refine simulations each; 0: none */
+    int refine_starts;    /* each search's distinct starts, sharing its simulations */
 } tn_active_opts;
 
 typedef struct tn_runtime_args {
