@@ -45,6 +45,8 @@ const tn_option tn_active_table[] = {
                  "how a batch is chosen: perturb (the paper's: Gaussian perturbations of designs spread along the surrogate's front), ehvi (batch expected hypervolume improvement; needs a surrogate with variances, such as gp) or parego (expected improvement of random augmented Tchebycheff scalarisations; likewise)"),
     TN_OPT_INT_(tn_active_opts, budget, "budget", "0", 0, 100000000,
                 "stop once the study has simulated this many designs, the design of experiments included (the last batch is cut to fit; the end's verification and polished ends come on top); 0: no limit"),
+    TN_OPT_INT_(tn_active_opts, exploit, "exploit", "0", 0, 100000,
+                "the first designs of each batch (at most this many): the surrogate's predicted front, spread along it as the end's verification is, the rest chosen by the strategy (ehvi and parego take them as observed at their predicted means; perturb's are drawn first, as without); 0: none"),
     TN_OPT_INT_(tn_active_opts, acq_candidates, "acq_candidates", "1024", 1, 1000000,
                 "ehvi, parego: points of a randomly shifted Sobol set screened, with the observed front's designs, for the starts of the acquisition's maximisation"),
     TN_OPT_INT_(tn_active_opts, acq_starts, "acq_starts", "4", 1, 10000,

@@ -182,21 +182,56 @@ static int acq_predict(void *user, tn_context *ctx, int n, const double *x, doub
     return 0;
 }
 
+/* [active] exploit = K: the first min(K, nb) designs of iteration k's batch, spread along the
+ * surrogate's front as the end's verification is (tn_pareto_spread), written to batch; *ne gets
+ * their number. */
+static int exploit_designs(study *S, int nb, double *batch, int *ne) {
+    const int dim = S->sp->dim;
+    int want = S->ao->exploit < nb ? S->ao->exploit : nb;
+    *ne = 0;
+    if (want <= 0 || S->front.n <= 0) return 0;
+    int *idx = malloc((size_t)S->front.n * sizeof *idx);
+    if (!idx) return tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    int n = tn_pareto_spread(S->front.n, S->nobj, S->front.f, want, idx);
+    for (int i = 0; i < n; i++) memcpy(batch + (size_t)i * dim, S->front.x + (size_t)idx[i] * dim, (size_t)dim * sizeof *batch);
+    free(idx);
+    if (n < 0) return tn_error(S->ctx, n, "choosing the batch's designs from the surrogate's front");
+    *ne = n;
+    return 0;
+}
+
 /* [active] strategy = ehvi | parego: the batch of iteration k from the acquisition, against the
- * samples the surrogate was fitted on (those of the iterations before k). */
+ * samples the surrogate was fitted on (those of the iterations before k); with [active] exploit,
+ * its first designs are the surrogate's front's (exploit_designs), which the acquisition then
+ * takes as observed at their predicted means. */
 static int acquire(study *S, int k, int nb, double *batch) {
     const tn_active_opts *ao = S->ao;
-    const int m = S->nobj;
-    double *f = malloc((size_t)(S->tn > 0 ? S->tn : 1) * m * sizeof *f);
-    if (!f) return tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    const int m = S->nobj, dim = S->sp->dim;
+    int ne = 0, rc = exploit_designs(S, nb, batch, &ne);
+    if (rc) return rc;
+    if (ne == nb) return 0;
+    const int nobs = S->tn + ne;
+    double *f = malloc((size_t)(nobs > 0 ? nobs : 1) * m * sizeof *f);
+    double *x = ne ? malloc((size_t)nobs * dim * sizeof *x) : NULL;
+    if (!f || (ne && !x)) {
+        free(f);
+        free(x);
+        return tn_error(S->ctx, TN_ERR_NOMEM, "out of memory");
+    }
     for (int i = 0; i < S->tn; i++)
         for (int j = 0; j < m; j++) f[(size_t)i * m + j] = S->sign[j] * S->ty[(size_t)i * S->ny + j];
-    tn_acq_problem p = { ao->strategy, S->sp->dim, m, S->sp->lo, S->sp->hi, S->O->ref, acq_predict, S, S->tn, S->tx, f,
+    if (ne) {
+        memcpy(x, S->tx, (size_t)S->tn * dim * sizeof *x);
+        memcpy(x + (size_t)S->tn * dim, batch, (size_t)ne * dim * sizeof *x);
+        rc = acq_predict(S, S->ctx, ne, batch, f + (size_t)S->tn * m, NULL);
+    }
+    tn_acq_problem p = { ao->strategy, dim, m, S->sp->lo, S->sp->hi, S->O->ref, acq_predict, S, nobs, ne ? x : S->tx, f,
                          ao->acq_candidates, ao->acq_starts, ao->acq_evals, ao->acq_mc_samples };
-    tn_rng *rng = tn_rng_new(S->ctx, "acquisition", (uint64_t)k);
-    int rc = rng ? tn_acq_batch(&p, S->ctx, rng, nb, batch) : TN_ERR_NOMEM;
+    tn_rng *rng = rc ? NULL : tn_rng_new(S->ctx, "acquisition", (uint64_t)k);
+    if (!rc) rc = rng ? tn_acq_batch(&p, S->ctx, rng, nb - ne, batch + (size_t)ne * dim) : TN_ERR_NOMEM;
     tn_rng_free(rng);
     free(f);
+    free(x);
     if (rc) return tn_error_prefix(S->ctx, "iteration %d: the %s batch", k, ao->strategy == TN_ACQ_EHVI ? "ehvi" : "parego");
     return 0;
 }
@@ -347,6 +382,8 @@ static int run_loop(study *S, int resume) {
                                                         rng, batch, from);
             if (rc) rc = tn_error(S->ctx, rc, "iteration %d: choosing the batch from a front of %d points", k, S->front.n);
             if (!rc && ao->redraw_stored) redraw_stored(S, k, batch, from, rng);
+            int ne = 0;
+            if (!rc) rc = exploit_designs(S, nb, batch, &ne);
             free(from);
             tn_rng_free(rng);
             if (!rc) rc = tn_evaluate(S->ev, S->ctx, S->st, nb, batch, k, NULL, NULL, &es);

@@ -2,7 +2,9 @@
  * batches are the same bits on 1 and 2 threads, a study killed (SIGKILL) after its second
  * iteration and resumed ends with the files of an uninterrupted one, [active] budget stops at
  * exactly that many simulations (the last batch cut), and a surrogate without variances is
- * refused with exit status 2 before anything is written. */
+ * refused with exit status 2 before anything is written. [active] exploit: a batch's first
+ * designs are those a batch made of the surrogate's spread front alone holds (the same fit),
+ * for ehvi and for perturb, and the rest are the acquisition's own. */
 #define _POSIX_C_SOURCE 200809L
 #include <signal.h>
 #include <stdio.h>
@@ -184,6 +186,72 @@ START_TEST(refuses_mlp) {
 }
 END_TEST
 
+/* Iteration it's designs (hex of x, sorted, one per line). */
+static char *iteration_designs(const char *dir, int it) {
+    char cmd[4096], *out = NULL;
+    snprintf(cmd, sizeof cmd, "sqlite3 %s/samples.db \"select hex(x) from samples where iteration = %d order by hex(x)\"", dir,
+             it);
+    ck_assert_int_eq(tt_run(cmd, &out, NULL), 0);
+    ck_assert_ptr_nonnull(out);
+    return out;
+}
+
+static int lines_in(const char *text) {
+    int n = 0;
+    for (const char *p = text; *p; p++) n += *p == '\n';
+    return n;
+}
+
+/* Every line of sub is a line of text. */
+static int lines_within(const char *sub, const char *text) {
+    for (const char *p = sub; *p;) {
+        const char *e = strchr(p, '\n');
+        size_t len = e ? (size_t)(e - p) : strlen(p);
+        int found = 0;
+        for (const char *q = text; *q && !found;) {
+            const char *f = strchr(q, '\n');
+            size_t l2 = f ? (size_t)(f - q) : strlen(q);
+            found = l2 == len && !memcmp(p, q, len);
+            q += l2 + (f ? 1 : 0);
+        }
+        if (!found) return 0;
+        p += len + (e ? 1 : 0);
+    }
+    return 1;
+}
+
+/* The first batch after the design of experiments is fitted on the same 8 samples in every run
+ * below, so its surrogate front is the same: exploit = 2 of a batch of 2 is that front's two
+ * ends; a batch of 4 with exploit = 2 holds them and two designs of the acquisition's (not the
+ * ends of exploit = 4's spread of 4, which holds the ends too); perturb's batch with exploit = 2
+ * holds them as well. */
+START_TEST(exploit_takes_the_front) {
+    char a[1024], b[1024], c[1024], p[1024];
+    snprintf(a, sizeof a, "%s", tt_tmpdir("exploit_a"));
+    snprintf(b, sizeof b, "%s", tt_tmpdir("exploit_b"));
+    snprintf(c, sizeof c, "%s", tt_tmpdir("exploit_c"));
+    snprintf(p, sizeof p, "%s", tt_tmpdir("exploit_p"));
+    run_bc(a, "--set active.exploit=2 --set active.budget=12");
+    run_bc(b, "--set active.exploit=2 --set active.batch=2 --set active.budget=10");
+    run_bc(c, "--set active.exploit=4 --set active.budget=12");
+    run_bc(p, "--set active.strategy=perturb --set active.exploit=2 --set active.budget=12");
+    char *da = iteration_designs(a, 1), *db = iteration_designs(b, 1), *dc = iteration_designs(c, 1),
+         *dp = iteration_designs(p, 1);
+    ck_assert_int_eq(lines_in(db), 2);
+    ck_assert_int_eq(lines_in(da), 4);
+    ck_assert_int_eq(lines_in(dc), 4);
+    ck_assert_int_eq(lines_in(dp), 4);
+    ck_assert_msg(lines_within(db, da), "exploit = 2 of 4 lacks the front's ends:\n%s\nnot all in\n%s", db, da);
+    ck_assert_msg(lines_within(db, dc), "the spread of 4 lacks the front's ends:\n%s\nnot all in\n%s", db, dc);
+    ck_assert_msg(lines_within(db, dp), "perturb with exploit = 2 lacks the front's ends:\n%s\nnot all in\n%s", db, dp);
+    ck_assert_msg(!lines_within(da, dc), "exploit = 2 of 4 is the spread of 4: the acquisition chose nothing");
+    free(da);
+    free(db);
+    free(dc);
+    free(dp);
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("study_acq");
     TCase *t = tcase_create("study_acq");
@@ -193,6 +261,7 @@ static Suite *suite(void) {
     tcase_add_test(t, resume_after_kill);
     tcase_add_test(t, resume_after_kill_warm_start);
     tcase_add_test(t, refuses_mlp);
+    tcase_add_test(t, exploit_takes_the_front);
     suite_add_tcase(s, t);
     return s;
 }

@@ -65,6 +65,7 @@ typedef struct tn_active_opts {
     double refine_step;   /* the search's initial step, a fraction of each free variable's range */
     int refine_gaps;      /* then searches of the front's widest gaps, refine simulations each; 0: none */
     int refine_starts;    /* each search's distinct starts, sharing its simulations */
+    int exploit;          /* each batch's designs taken from the surrogate's front, spread; 0: none */
 } tn_active_opts;
 
 typedef struct tn_runtime_args {
