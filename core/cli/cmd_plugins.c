@@ -127,7 +127,10 @@ static void markdown(const tn_runtime *rt) {
            "included, failed ones too) are in the store, the last batch cut to fit; the end then simulates up to `verify` "
            "front designs and the polished ends on top, and `--resume` continues to the same N. `refine = N` then "
            "searches each objective's end on the model itself (NLopt, `refine_algorithm`), up to N simulations per "
-           "objective on top of the budget, from the best simulated design for it. Each search's simulations are stored under an iteration of "
+           "objective on top of the budget, from the best simulated design for it (from `refine_starts` distinct ones, sharing "
+           "the N); with two objectives `refine_gaps = K` then searches the K widest gaps of the front of every simulated "
+           "design, one after another, N simulations each. `exploit = K` makes the first K designs of each batch the "
+           "surrogate's front, spread along it. Each search's simulations are stored under an iteration of "
            "their own, and `--resume` replays a killed search from the store.\n\n");
     md_table(tn_runtime_core_table("active"));
     printf("## [plot]\n\nRead by `tentacle plot` (and `run`) from the folder's study.ini.\n\n");
