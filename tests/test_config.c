@@ -67,6 +67,33 @@ START_TEST(branin_currin_ehvi_ini_spends_100) {
 }
 END_TEST
 
+/* examples/studies/efficient.ini spends at most 1,000 simulations: the budget, the verified front
+ * designs, the 2 polished ends, and refine for each of the 2 ends and each gap search. */
+static int key_int(const char *text, const char *key) {
+    char pat[64];
+    snprintf(pat, sizeof pat, "\n%s = ", key);
+    const char *p = strstr(text, pat);
+    ck_assert_msg(p != NULL, "no %s", key);
+    return atoi(p + strlen(pat));
+}
+
+START_TEST(efficient_ini_spends_1000) {
+    char cmd[4096], *a = NULL, *err = NULL;
+    snprintf(cmd, sizeof cmd, "%s config -c %s/../examples/studies/efficient.ini", TN_TEST_BIN, TN_TEST_SOURCE_DIR);
+    ck_assert_int_eq(tt_run(cmd, &a, &err), 0);
+    int budget = key_int(a, "budget"), verify = key_int(a, "verify"), refine = key_int(a, "refine");
+    int gaps = key_int(a, "refine_gaps"), starts = key_int(a, "refine_starts");
+    ck_assert_ptr_nonnull(strstr(a, "\npolish = true\n"));
+    ck_assert_ptr_nonnull(strstr(a, "\nstrategy = ehvi\n"));
+    ck_assert_int_eq(key_int(a, "exploit"), 10);
+    ck_assert_int_ge(verify, 1);
+    ck_assert_int_eq(starts, 1);
+    ck_assert_int_eq(budget + verify + 2 + refine * (2 + gaps), 1000);
+    free(a);
+    free(err);
+}
+END_TEST
+
 START_TEST(set_overrides_file) {
     tn_context *ctx = tn_context_new(1);
     tn_config *cfg = tn_config_new();
@@ -269,6 +296,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, round_trip);
     tcase_add_test(tc, paper_ini_is_the_builtin);
     tcase_add_test(tc, branin_currin_ehvi_ini_spends_100);
+    tcase_add_test(tc, efficient_ini_spends_1000);
     tcase_add_test(tc, set_overrides_file);
     tcase_add_test(tc, missing_file);
     tcase_add_test(tc, bad_set_from_command_line);
