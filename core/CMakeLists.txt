@@ -66,6 +66,7 @@ set(TN_HOST_SOURCES
   study_final.c
   study_refine.c
   front_gaps.c
+  refine_search.c
   study_select.c
   study_warm.c
   surr.c)
