@@ -64,7 +64,7 @@ const tn_option tn_active_table[] = {
     TN_OPT_INT_(tn_active_opts, refine_starts, "refine_starts", "1", 1, 1000,
                 "refine: each search's starts, sharing its simulations equally: the best simulated designs for it, each at least refine_step from every earlier start in some free variable (unit cube)"),
     TN_OPT_INT_(tn_active_opts, refine_gaps, "refine_gaps", "0", 0, 1000000,
-                "after refine's ends, with 2 objectives: searches on the model of the widest gaps of the front of every simulated design, one after another, each of refine simulations minimising the Tchebycheff distance past the gap's corner from its neighbour of the better first objective (on top of the budget); 0: none"),
+                "after refine's ends, with 2 objectives: searches on the model of the widest gaps of the front of every simulated design, one after another, each of refine simulations minimising the Tchebycheff distance past the gap's corner, started as refine's searches are from the best simulated designs for that distance: the gap's two neighbours, the one stored first (on top of the budget); 0: none"),
     TN_OPT_END
 };
 

@@ -124,8 +124,11 @@ static void format_point(const study *S, const double *g, char *buf, size_t n) {
 
 /* Gap search number g (of ao->refine_gaps), stored under tag: the widest gap of the front of
  * every successful sample before tag that no earlier search tried (its corner added to
- * *tried), searched from its neighbours (multi_search: both are the best starts). *done = 1 when no
- * untried gap is left. */
+ * *tried). tn_refine_multi_search starts it from the designs of least distance past the
+ * corner, 0: the gap's two neighbours (and designs with their values), in the store's order;
+ * with refine_starts > 1 the next starts must lie refine_step from the earlier ones, so the
+ * second neighbour is skipped when it is that close to the first. *done = 1 when no untried
+ * gap is left. */
 static int refine_gap(study *S, int g, int tag, double **tried, int *ntried, int *done, json_t *report) {
     const tn_active_opts *ao = S->ao;
     refine_run R;
