@@ -69,7 +69,8 @@ set(TN_HOST_SOURCES
   refine_search.c
   study_select.c
   study_warm.c
-  surr.c)
+  surr.c
+  surr_features.c)
 # the plot module (tentacle-plot.so): the figures, with PLplot and giflib
 set(TN_PLOT_MODULE_SOURCES
   gif.c

@@ -395,6 +395,19 @@ static int resolve_constraints(tn_runtime *rt, tn_context *ctx) {
     return tn_error_prefix(ctx, "[study] constraints"), rc;
 }
 
+/* [active] features = true needs a model with the features op (ABI 2.3); the model's file is
+ * loaded for it if the kind was opened from a snapshot. */
+static int check_features(tn_runtime *rt, tn_context *ctx) {
+    if (!rt->active.features) return 0;
+    const tn_plugin_desc *d = tn_runtime_plugin(rt, TN_KIND_MODEL);
+    const tn_model_ops *mo = d ? d->ops : NULL;
+    if (mo && TN_HAS_OP(mo, features)) return 0;
+    int rc = tn_error(ctx, TN_ERR_INVALID, "the model '%s' declares no features (it has no 'features' op, ABI 2.3); "
+                      "expected features = false", d && d->name ? d->name : "?");
+    const tn_config_entry *e = tn_config_find(rt->cfg, "active", "features");
+    return e ? entry_error(ctx, e, rc) : rc;
+}
+
 /* With constraints, the optimizer must say it honours them (ABI 2.2 constraints op): one built
  * before 2.2, or one without the op, would ignore them silently, so it is refused. */
 static int check_constrained_optimizer(const tn_runtime *rt, tn_context *ctx, const tn_instance *in) {
@@ -570,6 +583,7 @@ int tn_runtime_open_lazy(tn_context *ctx, const tn_runtime_args *args, unsigned 
     if (!rc) rc = apply_core(rt, ctx, "plot", tn_plot_table, &rt->plot);
     if (!rc) rc = resolve_objectives(rt, ctx);
     if (!rc) rc = resolve_constraints(rt, ctx);
+    if (!rc) rc = check_features(rt, ctx);
     /* Every kind's options are checked now, so that a study fails before it starts. */
     for (int k = TN_KIND_FIRST; !rc && k <= TN_KIND_LAST; k++) {
         tn_instance *in = NULL;

@@ -501,9 +501,9 @@ int tn_study_run(const tn_runtime *rt, tn_context *ctx, const char *dir, int res
     int n = 0;
     if (!rc) rc = tn_doe_points(rt, ctx, &x, &n);
     if (!rc) rc = tn_evaluator_reserve(S.ev, ctx, n);
+    if (!rc) rc = tn_surr_new(rt, ctx, NULL, &S.surr);
     if (!rc) rc = tn_outdir_open(rt, ctx, dir, resume, 1, S.outs, S.nout, &S.st);
     if (!rc) tn_store_set_constraints(S.st, S.C);
-    if (!rc) rc = tn_surr_new(rt, ctx, NULL, &S.surr);
     tn_eval_stats es = { 0, 0, 0, 0, 0 };
     if (!rc) rc = tn_evaluate(S.ev, ctx, S.st, n, x, 0, NULL, "doe", &es);
     free(x);

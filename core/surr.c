@@ -10,6 +10,8 @@
 
 #include "tentacle/host/surr.h"
 
+#include "surr_features.h"
+
 #define SURR_MAX_OUT 64
 #define SURR_NAME_MAX 128
 
@@ -21,7 +23,28 @@ struct tn_surr {
     int nout;
     char (*oname)[SURR_NAME_MAX]; /* nout names */
     double *ymean, *ysd;          /* nout each; ysd 0: the output was constant in the fit */
+    tn_surr_feat feat;            /* the model's features, appended to the inputs; n = 0: none */
 };
+
+/* The plugin's inputs per design: the free variables, then the model's features. */
+static int n_inputs(const tn_surr *s) { return tn_space_nfree(&s->space) + s->feat.n; }
+
+/* Design x (the space's order) as the plugin's inputs u (n_inputs values). */
+static int to_inputs(const tn_surr *s, tn_context *ctx, const double *x, double *u)
+{
+    tn_space_to_unit(&s->space, x, u);
+    return s->feat.n ? tn_surr_feat_eval(&s->feat, ctx, x, u + tn_space_nfree(&s->space)) : 0;
+}
+
+/* [active] features = true: attaches the study's model to a new surrogate. */
+static int attach_features(tn_surr *s, const tn_runtime *rt, tn_context *ctx)
+{
+    const tn_active_opts *ao = tn_runtime_active(rt);
+    int rc = ao && ao->features ? tn_surr_feat_attach(&s->feat, rt, ctx, NULL, -1) : 0;
+    if (rc)
+        tn_surr_free(s);
+    return rc;
+}
 
 /* --- helpers --- */
 
@@ -134,7 +157,10 @@ int tn_surr_new(const tn_runtime *rt, tn_context *ctx, const char *plugin, tn_su
                     : tn_runtime_instance(rt, ctx, TN_KIND_SURROGATE, &inst);
     if (rc)
         return rc;
-    return make(ctx, inst, tn_runtime_space(rt), out);
+    rc = make(ctx, inst, tn_runtime_space(rt), out);
+    if (!rc && (rc = attach_features(*out, rt, ctx)))
+        *out = NULL;
+    return rc;
 }
 
 int tn_surr_new_kv(const tn_runtime *rt, tn_context *ctx, const char *plugin,
@@ -151,7 +177,10 @@ int tn_surr_new_kv(const tn_runtime *rt, tn_context *ctx, const char *plugin,
     int rc = tn_runtime_instance_named(rt, ctx, TN_KIND_SURROGATE, plugin, kv, &inst);
     if (rc)
         return rc;
-    return make(ctx, inst, tn_runtime_space(rt), out);
+    rc = make(ctx, inst, tn_runtime_space(rt), out);
+    if (!rc && (rc = attach_features(*out, rt, ctx)))
+        *out = NULL;
+    return rc;
 }
 
 int tn_surr_new_desc(tn_context *ctx, const tn_plugin_desc *desc, const char *const *kv,
@@ -174,6 +203,7 @@ void tn_surr_free(tn_surr *s)
     if (!s)
         return;
     tn_instance_free(s->inst);
+    tn_surr_feat_free(&s->feat);
     clear_outputs(s);
     free(s);
 }
@@ -255,8 +285,8 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
         s->ymean[o] = m;
         s->ysd[o] = (sd > 0 && isfinite(sd)) ? sd : 1.0;
     }
-    const int nfree = tn_space_nfree(&s->space);
-    double *u = malloc(sizeof(double) * (size_t)n * (size_t)nfree);
+    const int nin = n_inputs(s);
+    double *u = malloc(sizeof(double) * (size_t)n * (size_t)nin);
     double *ys = malloc(sizeof(double) * (size_t)n * (size_t)nout);
     tn_rng *rng = fit_rng(seed);
     if (!u || !ys || !rng) {
@@ -267,8 +297,8 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
         clear_outputs(s);
         return tn_error(ctx, TN_ERR_NOMEM, "surrogate: no memory for %d samples", n);
     }
-    for (int i = 0; i < n; i++) {
-        tn_space_to_unit(&s->space, x + (long)i * dim, u + (long)i * nfree);
+    for (int i = 0; i < n && !rc; i++) {
+        rc = to_inputs(s, ctx, x + (long)i * dim, u + (long)i * nin);
         for (int o = 0; o < nout; o++)
             ys[(long)i * nout + o] = s->ysd[o] > 0
                                          ? (y[(long)i * nout + o] - s->ymean[o]) / s->ysd[o]
@@ -278,7 +308,14 @@ int tn_surr_fit(tn_surr *s, tn_context *ctx, int n, const double *x, const doubl
     memset(&rep, 0, sizeof rep);
     rep.final_val_loss = NAN;
     rep.log_likelihood = NAN;
-    rc = s->ops->fit(s->inst->state, ctx, n, nfree, nout, u, ys, rng, &rep);
+    if (rc) {
+        tn_rng_free(rng);
+        free(u);
+        free(ys);
+        clear_outputs(s);
+        return tn_error_prefix(ctx, "surrogate %s: fit", tn_surr_plugin_name(s));
+    }
+    rc = s->ops->fit(s->inst->state, ctx, n, nin, nout, u, ys, rng, &rep);
     tn_rng_free(rng);
     free(u);
     free(ys);
@@ -313,9 +350,13 @@ int tn_surr_predict(const tn_surr *s, tn_context *ctx, int n, const double *x, d
                         tn_surr_plugin_name(s));
     if (n <= 0)
         return 0;
+    if (grad && s->feat.n) /* the features step: no gradient to give */
+        return tn_error(ctx, TN_ERR_UNSUPPORTED, "surrogate %s gives no gradients with the model's features "
+                        "([active] features = true)", tn_surr_plugin_name(s));
+    const int nin = n_inputs(s);
     /* in chunks, so that the scaled inputs stay in cache */
     const int cap = n < SURR_CHUNK ? n : SURR_CHUNK;
-    double *u = malloc(sizeof(double) * (size_t)cap * (size_t)nfree);
+    double *u = malloc(sizeof(double) * (size_t)cap * (size_t)nin);
     /* with fixed variables the plugin's gradients (free variables only) go through gf */
     double *gf = grad && nfree < dim ? malloc(sizeof(double) * (size_t)cap * (size_t)nout * (size_t)nfree) : NULL;
     if (!u || (grad && nfree < dim && !gf)) {
@@ -329,8 +370,10 @@ int tn_surr_predict(const tn_surr *s, tn_context *ctx, int n, const double *x, d
     int rc = 0, nonfinite = 0;
     for (int start = 0; start < n && !rc; start += cap) {
         const int B = n - start < cap ? n - start : cap;
-        for (int i = 0; i < B; i++)
-            tn_space_to_unit(&s->space, x + ((long)start + i) * dim, u + (long)i * nfree);
+        for (int i = 0; i < B && !rc; i++)
+            rc = to_inputs(s, ctx, x + ((long)start + i) * dim, u + (long)i * nin);
+        if (rc)
+            break;
         double *bm = mean + (long)start * nout;
         double *bv = var ? var + (long)start * nout : NULL;
         double *bg = grad ? grad + (long)start * nout * dim : NULL;
@@ -388,6 +431,8 @@ static int write_model(const tn_surr *s, tn_context *ctx, FILE *f)
             desc->name, desc->version ? desc->version : "0", s->space.dim);
     for (int d = 0; d < s->space.dim; d++)
         fprintf(f, "input %s %a %a\n", s->vname[d], s->space.lo[d], s->space.hi[d]);
+    if (s->feat.n)
+        fprintf(f, "features %s %d\n", tn_surr_feat_model(&s->feat), s->feat.n);
     fprintf(f, "nout %d\n", s->nout);
     for (int o = 0; o < s->nout; o++)
         fprintf(f, "output %s %a %a\n", s->oname[o], s->ymean[o], s->ysd[o]);
@@ -512,10 +557,22 @@ static int read_model(const load_src *src, tn_context *ctx, FILE *f, tn_surr **o
                             "are not the study's %d", space.dim, vname[0], rs->dim);
         space.nmodel = rs->nmodel;
     }
-    int nout = 0;
-    rc = tn_surr_read_int(f, ctx, "nout", &nout);
-    if (rc)
-        return rc;
+    char fmodel[SURR_NAME_MAX] = "", tag[16] = "";
+    int nfeat = 0, nout = 0;
+    if (fscanf(f, "%15s", tag) != 1)
+        return tn_error(ctx, TN_ERR_IO, "truncated: no nout line");
+    if (strcmp(tag, "features") == 0) { /* the model's features: the study's model computes them */
+        if (fscanf(f, "%127s %d", fmodel, &nfeat) != 2 || nfeat < 1 || nfeat > TN_MAX_FEATURES)
+            return tn_error(ctx, TN_ERR_IO, "the features line is not 'features MODEL N' with N in [1, %d]",
+                            TN_MAX_FEATURES);
+        if (!src->rt)
+            return tn_error(ctx, TN_ERR_INVALID, "fitted with the features of the model '%s': it needs the study's "
+                            "configuration to predict", fmodel);
+        if (fscanf(f, "%15s", tag) != 1)
+            return tn_error(ctx, TN_ERR_IO, "truncated: no nout line");
+    }
+    if (strcmp(tag, "nout") != 0 || fscanf(f, "%d", &nout) != 1)
+        return tn_error(ctx, TN_ERR_IO, "expected 'nout N', read '%s'", tag);
     if (nout < 1 || nout > SURR_MAX_OUT)
         return tn_error(ctx, TN_ERR_IO, "nout %d is out of range", nout);
 
@@ -532,7 +589,9 @@ static int read_model(const load_src *src, tn_context *ctx, FILE *f, tn_surr **o
     rc = make(ctx, inst, &space, &s);
     if (rc)
         return rc;
-    rc = alloc_outputs(s, ctx, nout);
+    rc = nfeat ? tn_surr_feat_attach(&s->feat, src->rt, ctx, fmodel, nfeat) : 0;
+    if (!rc)
+        rc = alloc_outputs(s, ctx, nout);
     for (int o = 0; !rc && o < nout; o++) {
         rc = tn_surr_read_word(f, ctx, "output", s->oname[o], SURR_NAME_MAX);
         if (!rc && fscanf(f, "%lf %lf", &s->ymean[o], &s->ysd[o]) != 2)
@@ -552,10 +611,10 @@ static int read_model(const load_src *src, tn_context *ctx, FILE *f, tn_surr **o
             tn_error_prefix(ctx, "%s payload", name);
     }
     if (!rc && TN_HAS_OP(s->ops, dims) && s->ops->dims) { /* the payload against the header */
-        int din = -1, dout = -1, nfree = tn_space_nfree(&s->space);
-        if (s->ops->dims(s->inst->state, &din, &dout) != 0 || din != nfree || dout != s->nout)
+        int din = -1, dout = -1, nin = n_inputs(s);
+        if (s->ops->dims(s->inst->state, &din, &dout) != 0 || din != nin || dout != s->nout)
             rc = tn_error(ctx, TN_ERR_IO, "the %s payload's model takes %d inputs and gives %d outputs; "
-                          "the header declares %d free inputs and %d outputs", name, din, dout, nfree, s->nout);
+                          "the header declares %d free inputs and %d outputs", name, din, dout, nin, s->nout);
     }
     if (!rc) {
         char w1[64], w2[64];

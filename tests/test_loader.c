@@ -56,9 +56,20 @@ END_TEST
 
 START_TEST(refuses_no_entry) { refused("fx_noentry", "refused: no entry symbol 'tn_plugin_entry'"); }
 END_TEST
-START_TEST(refuses_other_major) { refused("fx_major", "built for plugin ABI 3.0, this core has ABI 2.2 (another major version)"); }
+/* The fixtures are built against this core's ABI: fx_major one major up, fx_minor seven minors up. */
+START_TEST(refuses_other_major) {
+    char want[128];
+    snprintf(want, sizeof want, "built for plugin ABI %d.0, this core has ABI %d.%d (another major version)",
+             TN_ABI_MAJOR + 1, TN_ABI_MAJOR, TN_ABI_MINOR);
+    refused("fx_major", want);
+}
 END_TEST
-START_TEST(refuses_newer_minor) { refused("fx_minor", "built for plugin ABI 2.9, newer than this core's 2.2"); }
+START_TEST(refuses_newer_minor) {
+    char want[128];
+    snprintf(want, sizeof want, "built for plugin ABI %d.%d, newer than this core's %d.%d", TN_ABI_MAJOR,
+             TN_ABI_MINOR + 7, TN_ABI_MAJOR, TN_ABI_MINOR);
+    refused("fx_minor", want);
+}
 END_TEST
 START_TEST(refuses_small_struct) { refused("fx_small", "refused: its descriptor is 24 bytes, smaller than the"); }
 END_TEST

@@ -114,6 +114,58 @@ START_TEST(geometry) {
 }
 END_TEST
 
+/* The features (tn_model_ops.features): u[0] wraps exactly where the segments' count steps,
+ * u[1] is the stiff fraction tent_build makes, and their values at known designs. */
+static int stiff_count(const tent_eqs *e) {
+    int k = 0;
+    for (int i = 0; i < e->n; i++) k += e->b[i] == DEFAULTS.b_stiff;
+    return k;
+}
+
+START_TEST(features_wrap_where_the_outputs_step) {
+    double u[2] = { -1, -1 };
+    ck_assert_int_eq(tent_features(0.025, 0.2, 0.5, 2, u), 2);
+    tt_assert_close(u[0], 0.5, 1e-12); /* 8 segments, l mid-way */
+    tt_assert_close(u[1], 0.5, 0);     /* 4 of 8 stiff */
+    ck_assert_int_eq(tent_features(0.025, 0.1875, 0.0, 2, u), 2);
+    tt_assert_close(u[0], 0.0, 1e-12); /* 7.5 rounds up to 8: the phase restarts */
+    tt_assert_close(u[1], 0.0, 0);
+    ck_assert_int_eq(tent_features(0.025, 0.005, 1.0, 0, NULL), 2); /* the count only */
+    ck_assert_int_eq(tent_features(0.025, 0.005, 1.0, 2, u), 2);
+    tt_assert_close(u[0], 0.0, 0); /* 1 segment of 0.2: clamped */
+    tt_assert_close(u[1], 1.0, 0);
+    tent_eqs e;
+    memset(&e, 0, sizeof e);
+    int wraps = 0, pn = 0;
+    double prev = 0;
+    for (int i = 0; i <= 4000; i++) { /* l from 0.1 to 0.6 m at c = 0.37 */
+        double l = 0.1 + 0.5 * i / 4000.0;
+        ck_assert_int_eq(tent_features(0.025, l, 0.37, 2, u), 2);
+        ck_assert(u[0] >= 0 && u[0] <= 1);
+        int n = tent_segments(l, 0.025);
+        if (i > 0) {
+            ck_assert_msg((n != pn) == (u[0] < prev), "l = %.6f: n %d -> %d, phase %g -> %g", l, pn, n, prev, u[0]);
+            wraps += u[0] < prev;
+        }
+        pn = n;
+        prev = u[0];
+    }
+    ck_assert_int_eq(wraps, 20); /* 4 to 24 segments */
+    int steps = 0, pk = 0;
+    for (int i = 0; i <= 2400; i++) { /* c from 0 to 1 at l = 0.3 m (12 segments), the ties included */
+        double c = i / 2400.0;
+        ck_assert_int_eq(tent_build(&e, &DEFAULTS, 0.3, c), 0);
+        ck_assert_int_eq(tent_features(0.025, 0.3, c, 2, u), 2);
+        int k = stiff_count(&e);
+        ck_assert_msg(u[1] == (double)k / 12, "c = %.6f: %d stiff, feature %.17g", c, k, u[1]);
+        steps += i > 0 && k != pk;
+        pk = k;
+    }
+    ck_assert_int_eq(steps, 12);
+    tent_free(&e);
+}
+END_TEST
+
 START_TEST(jacobian_against_differences) {
     tent_eqs e;
     memset(&e, 0, sizeof e);
@@ -668,6 +720,7 @@ static Suite *suite(void) {
     tcase_add_checked_fixture(tc, setup, teardown);
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, geometry);
+    tcase_add_test(tc, features_wrap_where_the_outputs_step);
     tcase_add_test(tc, jacobian_against_differences);
     tcase_add_test(tc, zero_amplitude);
     tcase_add_test(tc, rigid_symmetric);

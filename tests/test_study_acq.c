@@ -26,19 +26,31 @@
            "--set active.hv_reference='18 6' --set active.hv_scale=1 --set active.acq_candidates=256 " \
            "--set study.progress=false"
 
-static void run_bc(const char *dir, const char *extra) {
+/* The paper's model, short: 2 s simulated, a Sobol start of 12, batches of 4 on the gp. */
+#define TENT "--set sampler.plugin=sobol --set sampler.sobol.count=12 --set model.t_end=2 " \
+             "--set surrogate.plugin=gp --set optimizer.plugin=nsga2 --set optimizer.nsga2.population=24 " \
+             "--set optimizer.nsga2.generations=20 --set active.strategy=ehvi --set active.batch=4 " \
+             "--set active.max_iterations=100 --set active.patience=100 --set active.verify=2 " \
+             "--set active.polish=false --set active.acq_candidates=256 --set study.progress=false"
+#define BC_OUTS "hex(f1), hex(f2)"
+#define TENT_OUTS "hex(thrust_mN), hex(velocity_cms)"
+
+/* A study with the base options (BC or TENT) and extra ones, to the end. */
+static void run_base(const char *base, const char *dir, const char *extra) {
     char cmd[4096], *err = NULL;
-    snprintf(cmd, sizeof cmd, "%s run " BC " %s -o %s", TN_TEST_BIN, extra, dir);
+    snprintf(cmd, sizeof cmd, "%s run %s %s -o %s", TN_TEST_BIN, base, extra, dir);
     int rc = tt_run(cmd, NULL, &err);
     ck_assert_msg(rc == 0, "%s: %d: %s", cmd, rc, err);
     free(err);
 }
 
+static void run_bc(const char *dir, const char *extra) { run_base(BC, dir, extra); }
+
 /* The sorted dump of the samples' values (the designs' bits, outputs, status, iteration). */
-static char *db_dump(const char *dir) {
+static char *db_dump(const char *dir, const char *outs) {
     char cmd[4096], *out = NULL;
-    snprintf(cmd, sizeof cmd, "sqlite3 %s/samples.db \"select iteration, hex(x), hex(f1), hex(f2), status from samples "
-             "order by iteration, hex(x)\"", dir);
+    snprintf(cmd, sizeof cmd, "sqlite3 %s/samples.db \"select iteration, hex(x), %s, status from samples "
+             "order by iteration, hex(x)\"", dir, outs);
     ck_assert_int_eq(tt_run(cmd, &out, NULL), 0);
     ck_assert_ptr_nonnull(out);
     return out;
@@ -75,7 +87,7 @@ static char *file_without(const char *dir, const char *name, int col_from_end) {
     return out;
 }
 
-static void same_results(const char *a, const char *b, const char *what) {
+static void same_results_of(const char *a, const char *b, const char *what, const char *outs) {
     const char *names[] = { "samples.csv", "history.csv", "pareto.csv", "sweeps.csv" };
     const int wall[] = { 2, 2, 0, 0 };
     for (int i = 0; i < 4; i++) {
@@ -84,11 +96,13 @@ static void same_results(const char *a, const char *b, const char *what) {
         free(x);
         free(y);
     }
-    char *x = db_dump(a), *y = db_dump(b);
+    char *x = db_dump(a, outs), *y = db_dump(b, outs);
     ck_assert_msg(strcmp(x, y) == 0, "samples.db differs %s", what);
     free(x);
     free(y);
 }
+
+static void same_results(const char *a, const char *b, const char *what) { same_results_of(a, b, what, BC_OUTS); }
 
 START_TEST(threads_same_bits) {
     char a[1024], b[1024];
@@ -121,16 +135,17 @@ START_TEST(budget_exact) {
 }
 END_TEST
 
-/* Runs the study with extra options to the end in one folder and, in another, kills it as it
- * reports its second iteration and resumes it: the same results. ref is the first folder. */
-static void kill_and_resume(const char *extra, char *ref, size_t refsize) {
+/* Runs the study (base options BC or TENT, whose outputs outs) with extra options to the end in
+ * one folder and, in another, kills it as it reports its second iteration and resumes it: the
+ * same results. ref is the first folder. */
+static void kill_and_resume_of(const char *base, const char *outs, const char *extra, char *ref, size_t refsize) {
     char dir[1024], cmd[4096], opts[1024];
     snprintf(ref, refsize, "%s", tt_tmpdir("acq_ref"));
     snprintf(dir, sizeof dir, "%s", tt_tmpdir("acq_kill"));
     snprintf(opts, sizeof opts, "--set active.budget=40 %s", extra);
-    run_bc(ref, opts);
+    run_base(base, ref, opts);
     /* killed as soon as it reports its second iteration (no timing: on the line itself) */
-    snprintf(cmd, sizeof cmd, "%s run " BC " %s -o %s", TN_TEST_BIN, opts, dir);
+    snprintf(cmd, sizeof cmd, "%s run %s %s -o %s", TN_TEST_BIN, base, opts, dir);
     ck_assert_msg(tt_run_kill_at(cmd, "iter   2 "), "the study was not killed");
     /* it had not finished: no summary, fewer than the budget's designs */
     char path[2048];
@@ -138,8 +153,8 @@ static void kill_and_resume(const char *extra, char *ref, size_t refsize) {
     ck_assert_int_ne(access(path, F_OK), 0);
     ck_assert_int_lt(tt_db_long(dir, "select count(*) from samples"), 40);
     snprintf(cmd, sizeof cmd, "%s --resume", opts);
-    run_bc(dir, cmd);
-    same_results(ref, dir, "after a kill and --resume");
+    run_base(base, dir, cmd);
+    same_results_of(ref, dir, "after a kill and --resume", outs);
     snprintf(path, sizeof path, "%s/summary.json", dir);
     char *a = file_without(ref, "summary.json", 0), *b = tt_read_file(path);
     /* summary.json differs only in wall_s */
@@ -149,6 +164,10 @@ static void kill_and_resume(const char *extra, char *ref, size_t refsize) {
     ck_assert_str_eq(a, b);
     free(a);
     free(b);
+}
+
+static void kill_and_resume(const char *extra, char *ref, size_t refsize) {
+    kill_and_resume_of(BC, BC_OUTS, extra, ref, refsize);
 }
 
 START_TEST(resume_after_kill) {
@@ -166,6 +185,26 @@ START_TEST(resume_after_kill_warm_start) {
     run_bc(cold, "--set active.budget=40");
     char *a = file_without(cold, "pareto.csv", 0), *b = file_without(warm, "pareto.csv", 0);
     ck_assert_msg(strcmp(a, b) != 0, "warm_start gave the cold study's front");
+    free(a);
+    free(b);
+}
+END_TEST
+
+/* [active] features = true on the paper's model (short): the gp's model file carries the
+ * model's features (and warm_start reloads it from the store); killed and resumed the study ends
+ * as uninterrupted, and the features change the study (another front than without). */
+START_TEST(resume_after_kill_features) {
+    char feat[1024], plain[1024];
+    kill_and_resume_of(TENT, TENT_OUTS, "--set active.features=true --set surrogate.warm_start=true", feat, sizeof feat);
+    char path[2048];
+    snprintf(path, sizeof path, "%s/surrogate.model", feat);
+    char *m = tt_read_file(path);
+    ck_assert_msg(m && strstr(m, "\nfeatures tentacle 2\nnout 2\n"), "%s: no features line", path);
+    free(m);
+    snprintf(plain, sizeof plain, "%s", tt_tmpdir("acq_plain"));
+    run_base(TENT, plain, "--set active.budget=40 --set surrogate.warm_start=true");
+    char *a = file_without(plain, "pareto.csv", 0), *b = file_without(feat, "pareto.csv", 0);
+    ck_assert_msg(strcmp(a, b) != 0, "features gave the plain study's front");
     free(a);
     free(b);
 }
@@ -260,6 +299,7 @@ static Suite *suite(void) {
     tcase_add_test(t, budget_exact);
     tcase_add_test(t, resume_after_kill);
     tcase_add_test(t, resume_after_kill_warm_start);
+    tcase_add_test(t, resume_after_kill_features);
     tcase_add_test(t, refuses_mlp);
     tcase_add_test(t, exploit_takes_the_front);
     suite_add_tcase(s, t);

@@ -415,6 +415,92 @@ START_TEST(runtime_surrogates_round_trip)
 }
 END_TEST
 
+static tn_runtime *open_rt_sets(const char *const *sets, int nsets)
+{
+    const char *paths[] = { TN_TEST_PLUGIN_DIR };
+    tn_runtime_args a = { NULL, sets, nsets, paths, 1 };
+    tn_runtime *rt = NULL;
+    ck_assert_msg(tn_runtime_open(ctx, &a, &rt) == 0, "%s", tn_errmsg(ctx));
+    return rt;
+}
+
+/* A sawtooth in l: 10 times l's phase within its 25 mm segments (the steps of the paper's
+ * model), on a smooth trend. */
+static double sawtooth(const tn_space *sp, const double *x)
+{
+    double r = x[0] / 0.025, n = floor(r + 0.5);
+    double u[TN_MAX_DIM];
+    tn_space_to_unit(sp, x, u);
+    return 10 * (r - n + 0.5) + 5 * u[1] + 3 * u[2] * u[3];
+}
+
+/* [active] features = true: the gp sees the model's phases and fits the sawtooth the plain gp
+ * cannot; the model file names the model's features and reads back to the same predictions;
+ * gradients, a load without the study, and a model without features are refused by name. */
+START_TEST(features_from_the_model)
+{
+    static const char *const on[] = { "active.features=true" };
+    static const char *const legacy[] = { "active.features=true", "model.plugin=tentacle-legacy" };
+    tn_runtime *rt = open_rt_sets(on, 1), *plain = open_rt();
+    const tn_space *sp = tn_runtime_space(rt);
+    enum { M = 200, T = 300 };
+    double x[(M + T) * TN_MAX_DIM], y[M + T];
+    tn_rng *r = tn_rng_new(ctx, "features", 0);
+    for (int i = 0; i < M + T; i++) {
+        double u[TN_MAX_DIM];
+        for (int d = 0; d < sp->dim; d++)
+            u[d] = tn_rng_uniform(r);
+        tn_space_from_unit(sp, u, x + i * sp->dim);
+        y[i] = sawtooth(sp, x + i * sp->dim);
+    }
+    tn_rng_free(r);
+    static const char *const name[] = { "y" };
+    double rmse[2];
+    tn_surr *s[2] = { NULL, NULL };
+    for (int k = 0; k < 2; k++) {
+        ck_assert_msg(tn_surr_new(k ? plain : rt, ctx, "gp", &s[k]) == 0, "%s", tn_errmsg(ctx));
+        ck_assert_msg(tn_surr_fit(s[k], ctx, M, x, y, 1, name, 3, NULL) == 0, "%s", tn_errmsg(ctx));
+        double p[T], q = 0;
+        ck_assert_int_eq(tn_surr_predict(s[k], ctx, T, x + M * sp->dim, p, NULL, NULL), 0);
+        for (int i = 0; i < T; i++)
+            q += (p[i] - y[M + i]) * (p[i] - y[M + i]);
+        rmse[k] = sqrt(q / T);
+    }
+    ck_assert_msg(rmse[0] < 0.1 && rmse[1] > 1.5, "held-out rmse %g with the features, %g without", rmse[0], rmse[1]);
+    double g[TN_MAX_DIM], m1[T], m2[T];
+    ck_assert_int_eq(tn_surr_predict(s[0], ctx, 1, x, m1, NULL, g), TN_ERR_UNSUPPORTED);
+    ck_assert_msg(strstr(tn_errmsg(ctx), "gives no gradients with the model's features") != NULL, "%s", tn_errmsg(ctx));
+    ck_assert_int_eq(tn_surr_predict(s[1], ctx, 1, x, m1, NULL, g), 0); /* the plain gp gives them */
+    char path[1024], *text = NULL;
+    snprintf(path, sizeof path, "%s/f.model", tt_tmpdir("surr_features"));
+    ck_assert_msg(tn_surr_save(s[0], ctx, path) == 0, "%s", tn_errmsg(ctx));
+    ck_assert_int_eq(tn_surr_model_text(s[0], ctx, &text), 0);
+    ck_assert_msg(strstr(text, "\nfeatures tentacle 2\nnout 1\n") != NULL, "%s", text);
+    free(text);
+    tn_surr *back = NULL;
+    ck_assert_msg(tn_surr_load(rt, ctx, path, &back) == 0, "%s", tn_errmsg(ctx));
+    ck_assert_int_eq(tn_surr_predict(s[0], ctx, T, x + M * sp->dim, m1, NULL, NULL), 0);
+    ck_assert_int_eq(tn_surr_predict(back, ctx, T, x + M * sp->dim, m2, NULL, NULL), 0);
+    ck_assert(memcmp(m1, m2, sizeof m1) == 0);
+    tn_surr_free(back);
+    back = NULL;
+    ck_assert_int_ne(tn_surr_load_registry(tn_runtime_registry(rt), ctx, path, NULL, &back), 0);
+    ck_assert_msg(strstr(tn_errmsg(ctx), "fitted with the features of the model 'tentacle': it needs the study's "
+                         "configuration") != NULL, "%s", tn_errmsg(ctx));
+    tn_surr_free(s[0]);
+    tn_surr_free(s[1]);
+    tn_runtime_free(rt);
+    tn_runtime_free(plain);
+    const char *paths[] = { TN_TEST_PLUGIN_DIR };
+    tn_runtime_args a = { NULL, legacy, 2, paths, 1 };
+    tn_runtime *lg = NULL;
+    ck_assert_int_eq(tn_runtime_open(ctx, &a, &lg), TN_ERR_INVALID);
+    ck_assert_ptr_null(lg);
+    ck_assert_msg(strstr(tn_errmsg(ctx), "[active] features = true: the model 'tentacle-legacy' declares no features (it "
+                         "has no 'features' op, ABI 2.3); expected features = false") != NULL, "%s", tn_errmsg(ctx));
+}
+END_TEST
+
 /* A store of synthetic samples in a fresh folder, with its study.ini. */
 static const char *synthetic_store(const char *tag, int n)
 {
@@ -562,6 +648,7 @@ static Suite *suite(void)
     tcase_add_test(tc, refuses_another_plugin);
     tcase_add_test(tc, refuses_truncated_and_foreign);
     tcase_add_test(tc, runtime_surrogates_round_trip);
+    tcase_add_test(tc, features_from_the_model);
     tcase_add_test(tc, fit_command);
     tcase_set_timeout(tc, 600);
     suite_add_tcase(s, tc);

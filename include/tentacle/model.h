@@ -93,7 +93,20 @@ typedef struct tn_model_ops {
      * and y only and changes nothing the simulation uses. */
     int (*shape)(void *self, double t, const double *y, int max_points, double *xy,
                  int *material);
+    /* ABI 2.3: what a surrogate of the model may see besides the design (optional) */
+    /** Optional (NULL): features of a design for a surrogate, where the outputs do not vary
+     * smoothly with the design variables, each a value in [0, 1]: the phase of a length within
+     * the segment it is cut into, for example, whose wrap from 1 to 0 is a step of the outputs
+     * (a smooth surrogate then sees the step; `[active] features = true`). Writes
+     * min(count, max) values into u for the model's design variables vars (its descriptor's
+     * design table, in order) and returns count, the same for every design and at most
+     * TN_MAX_FEATURES; max = 0 (u NULL) asks for the count. Or a negative status. Pure: reads
+     * the instance's options (after init) and vars only, from any thread. */
+    int (*features)(const void *self, const double *vars, int max, double *u);
 } tn_model_ops;
+
+/** The most features a model's features op may declare. */
+#define TN_MAX_FEATURES 8
 
 /* The smallest model ops table the core accepts: the 2.0 layout, frozen. */
 #define TN_MODEL_OPS_MIN_SIZE TN_SIZE_THROUGH(tn_model_ops, series)

@@ -66,6 +66,7 @@ typedef struct tn_active_opts {
     int refine_gaps;      /* then searches of the front's widest gaps, refine simulations each; 0: none */
     int refine_starts;    /* each search's distinct starts, sharing its simulations */
     int exploit;          /* each batch's designs taken from the surrogate's front, spread; 0: none */
+    int features;         /* the surrogate also sees the model's features (tn_model_ops.features) */
 } tn_active_opts;
 
 typedef struct tn_runtime_args {

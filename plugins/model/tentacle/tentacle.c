@@ -294,6 +294,13 @@ static int model_shape(void *self, double t, const double *y, int max_points, do
     return tent_joints(n, L, y, max_points, xy);
 }
 
+/* A surrogate's features of a design: the phases of l and c within their segments (the outputs
+ * step where either wraps). */
+static int model_features(const void *self, const double *vars, int max, double *u) {
+    const model *m = self;
+    return vars ? tent_features(m->p.segment, vars[0], vars[1], max, u) : 2;
+}
+
 static const tn_model_ops model_ops = {
     .struct_size = sizeof(tn_model_ops),
     .outputs = tent_outputs,
@@ -308,6 +315,7 @@ static const tn_model_ops model_ops = {
     .series = model_series,
     .shape_materials = shape_mats,
     .shape = model_shape,
+    .features = model_features,
 };
 
 const tn_plugin_desc tent_tentacle_desc = {

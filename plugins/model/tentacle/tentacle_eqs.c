@@ -32,6 +32,23 @@ int tent_segments(double l, double segment) {
     return n < 1 ? 1 : (int)n;
 }
 
+static double clamp01(double v) { return v < 0 ? 0.0 : v > 1 ? 1.0 : v; }
+
+int tent_stiff_count(double l, double c, int n) {
+    double L = l / n, z = ceil(c * n - 0.5);
+    int k = z < 0 ? 0 : z > n ? n : (int)z;
+    while (k < n && (k + 0.5) * L < c * l) k++; /* tent_build's test, at the rounding's edge */
+    while (k > 0 && !((k - 0.5) * L < c * l)) k--;
+    return k;
+}
+
+int tent_features(double segment, double l, double c, int max, double *u) {
+    int n = tent_segments(l, segment);
+    if (max > 0) u[0] = clamp01(l / segment - n + 0.5);
+    if (max > 1) u[1] = (double)tent_stiff_count(l, c, n) / n;
+    return 2;
+}
+
 static int grow(double **p, int n) {
     double *q = realloc(*p, (size_t)n * sizeof(double));
     if (!q) return -1;

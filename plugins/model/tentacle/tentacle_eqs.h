@@ -33,6 +33,16 @@ typedef struct tent_eqs {
 /** The number of segments for a length: max(1, round(l / segment)), halves away from zero. */
 int tent_segments(double l, double segment);
 
+/** The number of stiff segments of a tentacle of length l [m] in n segments at composition c:
+ * those whose centre lies within c l of the base, as tent_build makes them. */
+int tent_stiff_count(double l, double c, int n);
+
+/** The features of the design (l, c) for a surrogate (tn_model_ops.features): u[0] the phase
+ * of l within its segments, l / segment - n + 1/2 clamped to [0, 1] (it wraps to 0 where n
+ * steps up), u[1] the stiff fraction as built, tent_stiff_count / n (c acts only through it:
+ * the outputs are flat in c between its steps). Writes min(2, max) values and returns 2. */
+int tent_features(double segment, double l, double c, int max, double *u);
+
 /** Builds the geometry of the design (l, c); grows the arrays if needed. 0 or -1 (no memory). */
 int tent_build(tent_eqs *e, const tent_params *p, double l, double c);
 
