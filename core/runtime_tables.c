@@ -66,7 +66,7 @@ const tn_option tn_active_table[] = {
     TN_OPT_INT_(tn_active_opts, refine_gaps, "refine_gaps", "0", 0, 1000000,
                 "after refine's ends, with 2 objectives: searches on the model of the widest gaps of the front of every simulated design, one after another, each of refine simulations minimising the Tchebycheff distance past the gap's corner, started as refine's searches are from the best simulated designs for that distance: the gap's two neighbours, the one stored first (on top of the budget); 0: none"),
     TN_OPT_BOOL_(tn_active_opts, features, "features", "false",
-                 "the surrogate also sees the model's features of each design, values in [0, 1] where its outputs do not vary smoothly (the paper's model: the phases of l within its segments and of c within its stiff segments), as more inputs; needs a model with a features op (ABI 2.3); the surrogate then gives no gradients"),
+                 "the surrogate also sees the model's features of each design, values in [0, 1] where its outputs do not vary smoothly (the paper's model: the phase of l within its segments and the stiff fraction as built), as more inputs; needs a model with a features op (ABI 2.3); the surrogate then gives no gradients"),
     TN_OPT_END
 };
 
