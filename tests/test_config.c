@@ -86,6 +86,7 @@ START_TEST(efficient_ini_spends_1000) {
     ck_assert_ptr_nonnull(strstr(a, "\npolish = true\n"));
     ck_assert_ptr_nonnull(strstr(a, "\nstrategy = ehvi\n"));
     ck_assert_int_eq(key_int(a, "exploit"), 10);
+    ck_assert_ptr_nonnull(strstr(a, "\nfeatures = true\n"));
     ck_assert_int_ge(verify, 1);
     ck_assert_int_eq(starts, 1);
     ck_assert_int_eq(budget + verify + 2 + refine * (2 + gaps), 1000);

@@ -20,9 +20,11 @@ enum { TN_FRONT_ZDT1 = 1, TN_FRONT_ZDT2, TN_FRONT_ZDT3, TN_FRONT_DTLZ2, TN_FRONT
 /** The paper's model's best known hypervolume of its two objectives (both maximised, in their
  * own units) against [0, 0]: that of docs/data/paper_front.csv, the non-dominated set of the
  * previous best known fronts (the built-in study, nine 1,000-simulation efficient.ini runs: 69,620.14;
- * with the 44 runs of the refine experiments: 69,875.78) and of the 90 runs of issue 18's
- * experiments with exploit, refine_gaps and refine_starts (docs/benchmarks.md). */
-#define TN_FRONT_PAPER_HV 70236.05181403784
+ * with the 44 runs of the refine experiments: 69,875.78; with the 90 runs of the experiments
+ * with exploit, refine_gaps and refine_starts: 70,236.05), of the built-in study run again and
+ * of the 46 runs of issue 18's experiments with the model's features (docs/benchmarks.md,
+ * "Fourth round"). */
+#define TN_FRONT_PAPER_HV 70409.837179367983
 
 /** Writes npts >= 2 points of the true front into f (npts x nobj) and returns the number
  * written: the non-dominated ones of an even sampling of f1 (ZDT; for ZDT3 fewer than npts),
