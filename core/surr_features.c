@@ -36,6 +36,18 @@ int tn_surr_feat_attach(tn_surr_feat *F, const tn_runtime *rt, tn_context *ctx,
     F->ops = ops;
     F->n = n;
     F->nmodel = tn_runtime_space(rt)->nmodel;
+    /* the op at designs spread over the box (its corners first), so that a broken one is refused
+     * before a study starts */
+    const tn_space *sp = tn_runtime_space(rt);
+    for (int i = 0; i < 33; i++) {
+        double x[TN_MAX_DIM], u[TN_MAX_FEATURES];
+        for (int k = 0; k < sp->dim; k++)
+            x[k] = sp->lo[k] + (i < 2 ? i : fmod((i + 1) * (0.7548776662466927 + 0.1 * k), 1.0)) * (sp->hi[k] - sp->lo[k]);
+        if ((rc = tn_surr_feat_eval(F, ctx, x, u))) {
+            tn_surr_feat_free(F);
+            return rc;
+        }
+    }
     return 0;
 }
 

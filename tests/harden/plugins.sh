@@ -5,7 +5,8 @@
 # another case (exit 2, nothing written), studies on 1 output, 8 outputs, unusual names and units
 # and 10 design variables (run, report, fit, plot exit 0, the header of samples.csv exact), and
 # a finish that returns codes without a message (each failure stored with a message naming the
-# model and the code).
+# model and the code); a features op that breaks its contract (refused by name before a study
+# writes anything).
 #   plugins.sh TENTACLE ODD_FIXTURE_DIR WORK SOURCE_DIR
 set -u
 BIN=$1 ODD=$2 WORK=$3 SRC=$4
@@ -201,4 +202,27 @@ badshape() { # MODE EXPECTED
 badshape unsorted "setup gave observation time 1 = 0.5, expected above 1 and at most t1 = 1"
 badshape beyond "setup gave observation time 1 = 2, expected above 0.5 and at most t1 = 1"
 badshape infinite "setup gave neq = 1, nobs = 2, span [0, inf], nquad = 0"
+# 9. A features op (ABI 2.3) that breaks its contract: a value outside [0, 1], NaN, or more
+#    features than it declared. A study with [active] features = true refuses it before anything
+#    is written (exit 2, the model and the value named); check-plugin names it (exit 1). In its
+#    good mode the study runs and its model file carries the feature.
+badfeat() { # MODE EXPECTED
+    err=$("$BIN" run --plugin-path "$ODD" -c base.ini --set model.plugin=fx-badfeatures --set model.fx-badfeatures.mode=$1 \
+        --set active.features=true -o "feat$1" 2>&1 >/dev/null)
+    rc=$?
+    [ $rc -eq 2 ] || fail "run fx-badfeatures mode $1 exited $rc, expected 2: $err"
+    [ "$err" = "tentacle: model 'fx-badfeatures': $2" ] || fail "run fx-badfeatures mode $1 said: $err"
+    [ ! -e "feat$1" ] || fail "run fx-badfeatures mode $1 wrote feat$1"
+}
+badfeat range "feature 1 of the design 1, ... is 1.5, expected a value in [0, 1]"
+badfeat nan "feature 1 of the design 1, ... is nan, expected a value in [0, 1]"
+badfeat count "its features op gave 2 features of the design 0, ..., expected 1"
+out=$("$BIN" check-plugin --plugin-path "$ODD" fx-badfeatures --set model.fx-badfeatures.mode=count 2>&1)
+rc=$?
+[ $rc -eq 1 ] || fail "check-plugin fx-badfeatures mode count exited $rc, expected 1"
+echo "$out" | grep -qx "FAIL model 'fx-badfeatures': features: the op gives 2 features at the design 0, ... and declared 1" ||
+    fail "check-plugin fx-badfeatures mode count said: $out"
+"$BIN" run --plugin-path "$ODD" -c base.ini --set model.plugin=fx-badfeatures --set active.features=true -o featgood \
+    >featgood.log 2>&1 || fail "run fx-badfeatures in its good mode: $(cat featgood.log)"
+grep -qx "features fx-badfeatures 1" featgood/surrogate.model || fail "fx-badfeatures: no features line in surrogate.model"
 echo "harden_plugins: ok"
