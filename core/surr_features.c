@@ -15,8 +15,8 @@ int tn_surr_feat_attach(tn_surr_feat *F, const tn_runtime *rt, tn_context *ctx,
                         "study's model is '%s'", expect_model, name);
     const tn_model_ops *ops = d ? d->ops : NULL;
     if (!ops || !TN_HAS_OP(ops, features))
-        return tn_error(ctx, TN_ERR_INVALID, "[active] features = true: the model '%s' declares no features (it "
-                        "has no 'features' op, ABI 2.3); expected features = false", name);
+        return tn_error(ctx, TN_ERR_INVALID, "the model '%s' declares no features (it has no 'features' op, ABI 2.3)",
+                        name);
     tn_instance *inst = NULL;
     int rc = tn_runtime_instance(rt, ctx, TN_KIND_MODEL, &inst);
     if (rc)
@@ -35,18 +35,21 @@ int tn_surr_feat_attach(tn_surr_feat *F, const tn_runtime *rt, tn_context *ctx,
     F->model = inst;
     F->ops = ops;
     F->n = n;
-    F->nmodel = tn_runtime_space(rt)->nmodel;
-    /* the op at designs spread over the box (its corners first), so that a broken one is refused
-     * before a study starts */
-    const tn_space *sp = tn_runtime_space(rt);
-    for (int i = 0; i < 33; i++) {
+    /* so that a broken op is refused before a study writes anything */
+    if ((rc = tn_surr_feat_probe(F, ctx, tn_runtime_space(rt), 33)))
+        tn_surr_feat_free(F);
+    return rc;
+}
+
+int tn_surr_feat_probe(const tn_surr_feat *F, tn_context *ctx, const tn_space *sp, int designs)
+{
+    for (int i = 0; i < designs; i++) {
         double x[TN_MAX_DIM], u[TN_MAX_FEATURES];
         for (int k = 0; k < sp->dim; k++)
             x[k] = sp->lo[k] + (i < 2 ? i : fmod((i + 1) * (0.7548776662466927 + 0.1 * k), 1.0)) * (sp->hi[k] - sp->lo[k]);
-        if ((rc = tn_surr_feat_eval(F, ctx, x, u))) {
-            tn_surr_feat_free(F);
+        int rc = tn_surr_feat_eval(F, ctx, x, u);
+        if (rc)
             return rc;
-        }
     }
     return 0;
 }

@@ -194,15 +194,20 @@ typedef struct next_model_ops {
     int (*fx_extra)(void *self);
 } next_model_ops;
 
-static const tn_model_ops *load_abi_fixture(tn_context *ctx, tn_registry *reg, const char *name, const char *plugin) {
+static const tn_model_ops *load_abi_fixture_minor(tn_context *ctx, tn_registry *reg, const char *name, const char *plugin,
+                                                 unsigned minor) {
     char p[1100];
     snprintf(p, sizeof p, "%s/abi/%s.so", TN_TEST_FIXTURE_DIR, name);
     ck_assert_msg(tn_registry_load(reg, ctx, p) == 0, "%s", tn_errmsg(ctx));
     const tn_plugin_desc *d = tn_registry_find(reg, TN_KIND_MODEL, plugin);
     ck_assert_ptr_nonnull(d);
     ck_assert_uint_eq(d->abi_major, 2);
-    ck_assert_uint_eq(d->abi_minor, 0);
+    ck_assert_uint_eq(d->abi_minor, minor);
     return d->ops;
+}
+
+static const tn_model_ops *load_abi_fixture(tn_context *ctx, tn_registry *reg, const char *name, const char *plugin) {
+    return load_abi_fixture_minor(ctx, reg, name, plugin, 0);
 }
 
 /* A plugin built against the frozen 2.0 headers loads; the core's TN_HAS_OP sees its optional
@@ -220,6 +225,28 @@ START_TEST(loads_plugin_built_for_2_0) {
     double y = 1.5, yd = 0;
     ck_assert_int_eq(ops->rhs(NULL, 0, &y, &yd), 0);
     ck_assert(yd == -3.0);
+    tn_registry_free(reg);
+    tn_context_free(ctx);
+}
+END_TEST
+
+/* A plugin built against the last release's headers (2.2, frozen in abi/v2_2) loads: the core
+ * sees its 2.1 shape op, and the features op appended in 2.3 as absent, without reading past its
+ * table. */
+START_TEST(loads_plugin_built_for_2_2) {
+    tn_context *ctx = tn_context_new(1);
+    tn_registry *reg = tn_registry_new();
+    const tn_model_ops *ops = load_abi_fixture_minor(ctx, reg, "fx_abi22", "fx-abi22", 2);
+    ck_assert_uint_eq(ops->struct_size, TN_SIZE_THROUGH(tn_model_ops, shape));
+    ck_assert_uint_lt(ops->struct_size, sizeof(tn_model_ops));
+    ck_assert(TN_HAS_OP(ops, shape));
+    ck_assert(!TN_HAS_OP(ops, features));
+    double xy[4];
+    ck_assert_int_eq(ops->shape(NULL, 0, NULL, 2, xy, NULL), 2);
+    ck_assert(xy[2] == 1.0);
+    double y = 1.0, yd = 0;
+    ck_assert_int_eq(ops->rhs(NULL, 0, &y, &yd), 0);
+    ck_assert(yd == -4.0);
     tn_registry_free(reg);
     tn_context_free(ctx);
 }
@@ -306,6 +333,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, refuses_faulty_option_tables);
     tcase_add_test(tc, refusals_are_reported);
     tcase_add_test(tc, loads_plugin_built_for_2_0);
+    tcase_add_test(tc, loads_plugin_built_for_2_2);
     tcase_add_test(tc, loads_plugin_with_a_newer_op);
     tcase_add_test(tc, refuses_duplicate_name);
     tcase_add_test(tc, init_failure_is_reported);

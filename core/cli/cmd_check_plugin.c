@@ -22,6 +22,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "surr_features.h"
 
 static const char *const usage = "tentacle check-plugin NAME|FILE [--plugin-path DIR]";
 
@@ -80,33 +81,20 @@ static void check_waveform(checker *c, tn_instance *in) {
     report(c, ok2, "acceleration against the finite difference of the rate: largest error %.3g rad/s^2 of %.3g", e2, s2);
 }
 
-/* --- model: its features (ABI 2.3) at designs spread over the box: one count, values in [0, 1] --- */
+/* --- model: its features (ABI 2.3) at designs spread over the box: one count, values in [0, 1]
+ * (the checks a study makes when its surrogate attaches them, at more designs) --- */
 static void check_features(checker *c, const tn_runtime *rt, tn_context *ctx, const tn_space *sp) {
-    const tn_model_ops *o = c->d->ops;
-    if (!TN_HAS_OP(o, features)) { report(c, 1, "has no features (optional): a surrogate sees the design only"); return; }
-    tn_instance *m = NULL;
-    if (tn_runtime_instance(rt, ctx, TN_KIND_MODEL, &m)) { report(c, 0, "features: %s", tn_errmsg(ctx)); return; }
-    int n = o->features(m->state, NULL, 0, NULL), bad = n < 1 || n > TN_MAX_FEATURES;
-    if (bad) report(c, 0, "features: the op declares %d features, expected 1 to %d", n, TN_MAX_FEATURES);
-    enum { DESIGNS = 257 };
-    for (int i = 0; !bad && i < DESIGNS; i++) {
-        double x[TN_MAX_DIM], u[TN_MAX_FEATURES];
-        for (int k = 0; k < sp->dim; k++) /* a Kronecker sequence over the box, its corners first */
-            x[k] = sp->lo[k] + (i < 2 ? i : fmod((i + 1) * (0.7548776662466927 + 0.1 * k), 1.0)) * (sp->hi[k] - sp->lo[k]);
-        int got = o->features(m->state, x, n, u);
-        for (int k = 0; got == n && k < n; k++)
-            if (!(u[k] >= 0 && u[k] <= 1)) {
-                report(c, 0, "features: feature %d of the design %g, ... is %g, expected a value in [0, 1]", k + 1, x[0], u[k]);
-                bad = 1;
-                break;
-            }
-        if (got != n) {
-            report(c, 0, "features: the op gives %d features at the design %g, ... and declared %d", got, x[0], n);
-            bad = 1;
-        }
+    if (!TN_HAS_OP((const tn_model_ops *)c->d->ops, features)) {
+        report(c, 1, "has no features (optional): a surrogate sees the design only");
+        return;
     }
-    if (!bad) report(c, 1, "features: %d per design, every one in [0, 1] at %d designs over the box", n, DESIGNS);
-    tn_instance_free(m);
+    enum { DESIGNS = 257 };
+    tn_surr_feat F;
+    if (tn_surr_feat_attach(&F, rt, ctx, NULL, -1) || tn_surr_feat_probe(&F, ctx, sp, DESIGNS))
+        report(c, 0, "features: %s", tn_errmsg(ctx));
+    else
+        report(c, 1, "features: %d per design, every one in [0, 1] at %d designs over the box", F.n, DESIGNS);
+    tn_surr_feat_free(&F);
 }
 
 /* --- model: the Jacobian against central differences of rhs, and one simulation --- */

@@ -220,7 +220,7 @@ badfeat count "its features op gave 2 features of the design 0, ..., expected 1"
 out=$("$BIN" check-plugin --plugin-path "$ODD" fx-badfeatures --set model.fx-badfeatures.mode=count 2>&1)
 rc=$?
 [ $rc -eq 1 ] || fail "check-plugin fx-badfeatures mode count exited $rc, expected 1"
-echo "$out" | grep -qx "FAIL model 'fx-badfeatures': features: the op gives 2 features at the design 0, ... and declared 1" ||
+echo "$out" | grep -qx "FAIL model 'fx-badfeatures': features: model 'fx-badfeatures': its features op gave 2 features of the design 0, ..., expected 1" ||
     fail "check-plugin fx-badfeatures mode count said: $out"
 "$BIN" run --plugin-path "$ODD" -c base.ini --set model.plugin=fx-badfeatures --set active.features=true -o featgood \
     >featgood.log 2>&1 || fail "run fx-badfeatures in its good mode: $(cat featgood.log)"
