@@ -6,7 +6,7 @@ tn_add_plugin(tentacle SOURCES family.c tentacle.c tentacle_eqs.c actuation.c se
               legacy_eqs.c)
 # tentacle's right-hand side's loops are the hot path of every simulation: -O3 (no fast-math, so
 # the results are those of -O2, bit for bit).
-set_source_files_properties(tentacle.c tentacle_eqs.c PROPERTIES COMPILE_OPTIONS "-O3")
+set_source_files_properties(tentacle.c tentacle_eqs.c base_torque.c PROPERTIES COMPILE_OPTIONS "-O3")
 # tentacle-legacy had a file of its own before (tentacle-legacy.so): left in a build or install
 # folder, it would be loaded first and refuse this whole file for the name tentacle-legacy.
 file(REMOVE ${TN_PLUGIN_BUILD_DIR}/tentacle-legacy.so)

@@ -64,6 +64,7 @@ int tent_build(tent_eqs *e, const tent_params *p, double l, double c) {
                            &e->cs, &e->sn, &e->U, &e->W, &e->alpha };
         for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++)
             if (grow(arr[i], n + 1)) return -1;
+        if (grow(&e->bt, 7 * n)) return -1;
         e->cap = n;
     }
     e->n = n;
@@ -96,7 +97,8 @@ int tent_build(tent_eqs *e, const tent_params *p, double l, double c) {
 
 void tent_free(tent_eqs *e) {
     free(e->m); free(e->I); free(e->a); free(e->ma); free(e->cm); free(e->k); free(e->b);
-    free(e->cs); free(e->sn); free(e->U); free(e->W); free(e->alpha);
+    free(e->cs); free(e->sn); free(e->U); free(e->W); free(e->alpha); free(e->bt);
+    e->bt = NULL;
     e->m = e->I = e->a = e->ma = e->cm = e->k = e->b = NULL;
     e->cs = e->sn = e->U = e->W = e->alpha = NULL;
     e->cap = e->n = 0;

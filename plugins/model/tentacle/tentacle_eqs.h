@@ -28,6 +28,7 @@ typedef struct tent_eqs {
     double mtot;                 /* tentacle and body */
     /* workspace (n each) */
     double *cs, *sn, *U, *W, *alpha;
+    double *bt; /* tent_base_torque's: 7 n */
 } tent_eqs;
 
 /** The number of segments for a length: max(1, round(l / segment)), halves away from zero. */
