@@ -75,6 +75,18 @@ struct tn_sim {
     int series_err;
 };
 
+/* 1 if no element is NaN or infinite: their exponents' bits, a chain of one-cycle ORs
+ * rather than of additions (and no finite value can overflow it). */
+static int all_finite(int n, const double *v) {
+    uint64_t bad = 0;
+    for (int i = 0; i < n; i++) {
+        uint64_t u;
+        memcpy(&u, v + i, sizeof u);
+        bad |= (u & 0x7ff0000000000000u) == 0x7ff0000000000000u;
+    }
+    return !bad;
+}
+
 static int sim_rhs(void *user, double t, const double *y, double *ydot) {
     tn_sim *s = user;
     if ((++s->nrhs & 63u) == 0) {
@@ -88,19 +100,15 @@ static int sim_rhs(void *user, double t, const double *y, double *ydot) {
         }
     }
     int r = s->mops->rhs(s->model->state, t, y, ydot);
-    if (r == 0) {
-        /* A NaN or infinity anywhere makes the sum non-finite: one cheap pass, and a model
-         * gone wrong fails at once with its reason instead of shrinking steps to the budget. */
-        double sum = 0;
-        for (int i = 0; i < s->neq; i++) sum += ydot[i];
-        if (!isfinite(sum)) {
-            int bad = 0;
-            while (bad < s->neq && isfinite(ydot[bad])) bad++;
-            s->stop = TN_ERR_NONFINITE;
-            s->bad_t = t;
-            s->bad_i = bad;
-            return TN_ERR_NONFINITE;
-        }
+    if (r == 0 && !all_finite(s->neq, ydot)) {
+        /* a model gone wrong fails at once with its reason instead of shrinking steps to the
+         * budget */
+        int bad = 0;
+        while (bad < s->neq && isfinite(ydot[bad])) bad++;
+        s->stop = TN_ERR_NONFINITE;
+        s->bad_t = t;
+        s->bad_i = bad;
+        return TN_ERR_NONFINITE;
     }
     return r;
 }
