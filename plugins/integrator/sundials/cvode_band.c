@@ -138,11 +138,13 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
  * unrolls for the usual narrow bands. The ML + 1 entries of w that step k touches stay in
  * registers (r[i] = w[k + i]), so the chain from one step to the next is one multiply and
  * one subtraction, not a store and a reload; a pivot swap (rare) goes through memory. The
- * arithmetic is the textbook loop's, operation for operation. w has n + ml + 1 entries. */
+ * arithmetic is the textbook loop's, operation for operation. It reads b (bd, zero past its
+ * end) and writes the solution's vector w, which may be b itself: each entry is read before
+ * it is written, so no copy is made. */
 #define FORWARD_FIXED(ML)                                                                   \
     do {                                                                                    \
         realtype r[(ML) + 1];                                                               \
-        _Pragma("GCC unroll 8") for (int i = 0; i <= (ML); i++) r[i] = w[i];                \
+        _Pragma("GCC unroll 8") for (int i = 0; i <= (ML); i++) r[i] = i < n ? bd[i] : 0.0; \
         for (sunindextype k = 0; k < n; k++) {                                              \
             const sunindextype d = piv[k] - k;                                              \
             _Pragma("GCC unroll 8") for (int i = 1; i <= (ML); i++) if (d == i) {           \
@@ -152,7 +154,7 @@ static int ls_setup(SUNLinearSolver S, SUNMatrix A) {
             }                                                                               \
             const realtype t = r[0], *l = lcol + k * (ML);                                  \
             _Pragma("GCC unroll 8") for (int i = 0; i < (ML); i++) r[i] = r[i + 1] - l[i] * t; \
-            r[(ML)] = w[k + 1 + (ML)];                                                      \
+            r[(ML)] = k + 1 + (ML) < n ? bd[k + 1 + (ML)] : 0.0;                            \
             w[k] = t;                                                                       \
         }                                                                                   \
     } while (0)
@@ -201,14 +203,16 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, real
     const realtype *rdiag = c->rdiag, *lcol = c->lcol, *urow = c->urow;
     realtype *w = c->work;
     (void)tol;
-    memcpy(w, NV_DATA_S(b), (size_t)n * sizeof *w);
-    for (sunindextype i = 0; i <= ml; i++) w[n + i] = 0.0;
+    const realtype *bd = NV_DATA_S(b);
     switch (ml) {
-    case 1: FORWARD_FIXED(1); break;
-    case 2: FORWARD_FIXED(2); break;
-    case 3: FORWARD_FIXED(3); break;
-    case 4: FORWARD_FIXED(4); break;
-    default: FORWARD(ml) break;
+    case 1: w = NV_DATA_S(x); FORWARD_FIXED(1); break;
+    case 2: w = NV_DATA_S(x); FORWARD_FIXED(2); break;
+    case 3: w = NV_DATA_S(x); FORWARD_FIXED(3); break;
+    case 4: w = NV_DATA_S(x); FORWARD_FIXED(4); break;
+    default:
+        memcpy(w, bd, (size_t)n * sizeof *w);
+        for (sunindextype i = 0; i <= ml; i++) w[n + i] = 0.0;
+        FORWARD(ml)
     }
     switch (smu) {
     case 2: BACKWARD_FIXED(2); break;
@@ -218,7 +222,7 @@ static int ls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, real
     case 6: BACKWARD_FIXED(6); break;
     default: BACKWARD(smu) break;
     }
-    memcpy(NV_DATA_S(x), w, (size_t)n * sizeof *w);
+    if (w != NV_DATA_S(x)) memcpy(NV_DATA_S(x), w, (size_t)n * sizeof *w);
     return (LSC(S)->last_flag = SUNLS_SUCCESS);
 }
 
