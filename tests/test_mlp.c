@@ -315,6 +315,151 @@ START_TEST(threads_same_bits)
 }
 END_TEST
 
+/* The parameters in a model file's text: every number after its "params" line. */
+static int model_params(const char *text, double *v, int max)
+{
+    const char *p = strstr(text, "params ");
+    ck_assert_ptr_nonnull(p);
+    p = strchr(p, '\n');
+    int n = 0;
+    while (p && *p && n < max) {
+        char *end;
+        double d = strtod(p, &end);
+        if (end == p) {
+            p++;
+            continue;
+        }
+        v[n++] = d;
+        p = end;
+    }
+    return n;
+}
+
+/* precision = single after 4 epochs: the predictions of the double fit to float's accuracy
+ * (the same split, shuffles and initial weights; a product with a wrong index or a lost lane
+ * would be far off), every weight a float's exact value, and the same bits when fitted again:
+ * wide, narrow and odd layers (the products' masked tails), odd batches and remainders, each
+ * activation. */
+START_TEST(single_tracks_double)
+{
+    static const char *const hidden[] = { "64 64", "16 12", "5 33 7", "1", "64 64", "3 65" };
+    static const char *const batch[] = { "64", "64", "17", "64", "333", "8" };
+    static const int n[] = { 378, 250, 199, 101, 500, 61 };
+    static const char *const act[] = { "tanh", "relu", "silu", "relu", "tanh", "silu" };
+    tn_space s = space4();
+    char *model[3];
+    double mean[3][131 * 2];
+    for (int run = 0; run < 3; run++) {
+        const char *kv[] = { "precision", run ? "single" : "double", "hidden", hidden[_i],
+                             "batch_size", batch[_i], "activation", act[_i], "max_epochs", "4",
+                             NULL };
+        tn_surr *sur = NULL;
+        ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
+        double *x = malloc(sizeof(double) * (size_t)n[_i] * 4);
+        double *y = malloc(sizeof(double) * (size_t)n[_i] * 2);
+        tn_rng *r = tn_rng_new(ctx, "data", 4);
+        sample(&s, r, n[_i], x, y);
+        tn_rng_free(r);
+        tn_fit_report rep;
+        ck_assert_msg(tn_surr_fit(sur, ctx, n[_i], x, y, 2, outnames, 5, &rep) == 0, "%s",
+                      tn_errmsg(ctx));
+        ck_assert_int_eq(rep.epochs, 4);
+        double px[131 * 4], py[131 * 2];
+        r = tn_rng_new(ctx, "points", 5);
+        sample(&s, r, 131, px, py);
+        tn_rng_free(r);
+        ck_assert_int_eq(tn_surr_predict(sur, ctx, 131, px, mean[run], NULL, NULL), 0);
+        char path[1024];
+        snprintf(path, sizeof path, "%s/p%d.model", tt_tmpdir("mlp_single"), run);
+        ck_assert_msg(tn_surr_save(sur, ctx, path) == 0, "%s", tn_errmsg(ctx));
+        model[run] = tt_read_file(path);
+        ck_assert_ptr_nonnull(model[run]);
+        free(x);
+        free(y);
+        tn_surr_free(sur);
+    }
+    double worst = 0;
+    for (int i = 0; i < 131 * 2; i++) {
+        double e = fabs(mean[1][i] - mean[0][i]) / (1 + fabs(mean[0][i]));
+        if (e > worst)
+            worst = e;
+    }
+    ck_assert_msg(worst < 1e-4, "hidden %s: single differs from double by %g", hidden[_i], worst);
+    ck_assert_msg(worst > 0, "hidden %s: single gave double's bits", hidden[_i]);
+    ck_assert_str_eq(model[1], model[2]);
+    ck_assert(memcmp(mean[1], mean[2], sizeof mean[1]) == 0);
+    static double v[20000];
+    int np = model_params(model[1], v, 20000);
+    ck_assert_int_ge(np, 9); /* hidden 1: 4 + 1 + 2 + 2 */
+    for (int k = 0; k < np; k++)
+        ck_assert_msg((double)(float)v[k] == v[k], "parameter %d = %.17g is not a float", k, v[k]);
+    for (int run = 0; run < 3; run++)
+        free(model[run]);
+}
+END_TEST
+
+/* The paper's recipe in float32 learns the smooth function as well as in double (held-out
+ * RMSE below 0.03, within 10 % of the double fit's). */
+START_TEST(single_learns_smooth_function)
+{
+    tn_space s = space4();
+    enum { N = 2000, T = 1000 };
+    double *x = malloc(sizeof(double) * N * 4), *y = malloc(sizeof(double) * N * 2);
+    double *xt = malloc(sizeof(double) * T * 4), *yt = malloc(sizeof(double) * T * 2);
+    double *pt = malloc(sizeof(double) * T * 2);
+    tn_rng *r = tn_rng_new(ctx, "data", 10);
+    sample(&s, r, N, x, y);
+    sample(&s, r, T, xt, yt);
+    tn_rng_free(r);
+    double rmse[2][2];
+    for (int run = 0; run < 2; run++) {
+        const char *kv[] = { "max_epochs", "400", "precision", run ? "single" : "double", NULL };
+        tn_surr *sur = NULL;
+        ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
+        tn_fit_report rep;
+        ck_assert_msg(tn_surr_fit(sur, ctx, N, x, y, 2, outnames, 1, &rep) == 0, "%s",
+                      tn_errmsg(ctx));
+        ck_assert_int_eq(tn_surr_predict(sur, ctx, T, xt, pt, NULL, NULL), 0);
+        for (int o = 0; o < 2; o++) {
+            double se = 0;
+            for (int i = 0; i < T; i++)
+                se += (pt[i * 2 + o] - yt[i * 2 + o]) * (pt[i * 2 + o] - yt[i * 2 + o]);
+            rmse[run][o] = sqrt(se / T);
+        }
+        printf("mlp %s: %d epochs (best %d), held-out RMSE %.4g %.4g\n", run ? "single" : "double",
+               rep.epochs, rep.best_epoch, rmse[run][0], rmse[run][1]);
+        ck_assert(rep.final_val_loss == rep.val_loss[rep.best_epoch - 1]);
+        tn_surr_free(sur);
+    }
+    for (int o = 0; o < 2; o++) {
+        ck_assert_msg(rmse[1][o] < 0.03, "single: held-out RMSE %g", rmse[1][o]);
+        ck_assert_msg(fabs(rmse[1][o] - rmse[0][o]) < 0.1 * rmse[0][o],
+                      "single %g against double %g", rmse[1][o], rmse[0][o]);
+    }
+    free(x);
+    free(y);
+    free(xt);
+    free(yt);
+    free(pt);
+}
+END_TEST
+
+/* The float fit has kernels of its own and one thread: the other settings are refused. */
+START_TEST(single_refuses_blas_and_threads)
+{
+    tn_space s = space4();
+    const char *kv1[] = { "precision", "single", "kernels", "blas", NULL };
+    const char *kv2[] = { "precision", "single", "threads", "2", NULL };
+    tn_surr *sur = NULL;
+    ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv1, &s, &sur), TN_ERR_INVALID);
+    ck_assert_ptr_nonnull(strstr(tn_errmsg(ctx), "mlp: precision = single has kernels of its "
+                                 "own; kernels = blas applies to precision = double"));
+    ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv2, &s, &sur), TN_ERR_INVALID);
+    ck_assert_ptr_nonnull(strstr(tn_errmsg(ctx), "mlp: precision = single fits on one thread; "
+                                 "threads = 2 applies to precision = double"));
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("mlp");
@@ -328,6 +473,9 @@ static Suite *suite(void)
     tcase_add_test(tc, save_load_bit_exact);
     tcase_add_loop_test(tc, fused_kernels_match_blas, 0, 6);
     tcase_add_loop_test(tc, threads_same_bits, 0, 6);
+    tcase_add_loop_test(tc, single_tracks_double, 0, 6);
+    tcase_add_test(tc, single_learns_smooth_function);
+    tcase_add_test(tc, single_refuses_blas_and_threads);
     suite_add_tcase(s, tc);
     return s;
 }

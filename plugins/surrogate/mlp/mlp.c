@@ -28,6 +28,7 @@ typedef struct mlp {
     int kernels;
     int threads;
     int warm_start;
+    int precision;
     /* the fitted network and the last fit's losses */
     mlp_net net;
     double *train_loss, *val_loss;
@@ -35,6 +36,8 @@ typedef struct mlp {
 
 static const char *const mlp_kernel_names[] = { "fused", "blas", NULL };
 enum { MLP_KERNELS_FUSED = 0, MLP_KERNELS_BLAS = 1 };
+static const char *const mlp_precision_names[] = { "double", "single", NULL };
+enum { MLP_DOUBLE = 0, MLP_SINGLE = 1 };
 
 static const tn_option mlp_options[] = {
     TN_OPT_DLIST_(mlp, hidden, "hidden", "64 64", 1, 4096, 1, MLP_MAX_HIDDEN, NULL,
@@ -64,6 +67,10 @@ static const tn_option mlp_options[] = {
                  "start each fit from the last fit's weights (or the model file's) when the "
                  "layout is the same, rather than from seeded random ones; a study keeps each "
                  "iteration's weights in its store, so that --resume continues exactly"),
+    TN_OPT_ENUM_(mlp, precision, "precision", "double", mlp_precision_names,
+                 "the training's arithmetic: double (the paper's, the same bits as CBLAS), or "
+                 "single (float32 on one thread, AVX-512 tiles and libmvec's tanh: faster, other "
+                 "bits); the fitted model predicts in double either way"),
     TN_OPT_END
 };
 
@@ -76,8 +83,7 @@ static void mlp_fini(void *state)
     m->train_loss = m->val_loss = NULL;
 }
 
-/* Fisher-Yates shuffle from the rng. */
-static void shuffle(int *v, int n, tn_rng *rng)
+void mlp_shuffle(int *v, int n, tn_rng *rng)
 {
     for (int i = n - 1; i > 0; i--) {
         int j = (int)tn_rng_uniform_int(rng, (unsigned long)i + 1);
@@ -211,7 +217,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     /* The seeded split, then the initial weights, both from the rng. */
     for (int i = 0; i < n; i++)
         b->idx[i] = i;
-    shuffle(b->idx, n, rng);
+    mlp_shuffle(b->idx, n, rng);
     int *val = b->idx + ntrain, *train = b->idx;
     /* The initial weights are drawn in any case, so that the shuffles draw the same numbers
      * whether the fit starts warm or not. */
@@ -219,6 +225,23 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     if (warm)
         memcpy(net->p, prev->p, sizeof(double) * (size_t)np);
     memcpy(b->best, net->p, sizeof(double) * (size_t)np);
+    if (m->precision == MLP_SINGLE) {
+        mlp_recipe r = { m->learning_rate, m->beta1, m->beta2, m->epsilon,
+                         m->batch_size, m->patience, m->max_epochs };
+        mlp_trained o;
+        int rc = mlp_train_single(net, &r, ctx, ntrain, nval, train, val, x, y, rng,
+                                  m->train_loss, m->val_loss, &o);
+        if (rc)
+            return rc;
+        report->epochs = o.epochs;
+        report->best_epoch = o.best_epoch;
+        report->train_loss = m->train_loss;
+        report->val_loss = m->val_loss;
+        report->final_train_loss = o.best_train;
+        report->final_val_loss = o.best_val;
+        report->log_likelihood = NAN;
+        return 0;
+    }
 
     double best = INFINITY, best_train = NAN;
     int best_epoch = 0, bad = 0, epoch = 0;
@@ -227,7 +250,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     for (epoch = 0; epoch < m->max_epochs; epoch++) {
         if (tn_interrupted())
             return tn_error(ctx, TN_ERR_INTERRUPTED, "mlp: fit interrupted at epoch %d", epoch);
-        shuffle(train, ntrain, rng);
+        mlp_shuffle(train, ntrain, rng);
         double sum = 0;
         for (int start = 0; start < ntrain; start += bs) {
             int B = ntrain - start < bs ? ntrain - start : bs;
@@ -424,6 +447,19 @@ static int mlp_dims(const void *self, int *din, int *dout)
     return 0;
 }
 
+/* The options' combinations: the float fit has its own kernels and one thread. */
+static int mlp_init(void *state, tn_context *ctx)
+{
+    const mlp *m = state;
+    if (m->precision == MLP_SINGLE && m->kernels == MLP_KERNELS_BLAS)
+        return tn_error(ctx, TN_ERR_INVALID, "mlp: precision = single has kernels of its own; "
+                        "kernels = blas applies to precision = double");
+    if (m->precision == MLP_SINGLE && m->threads != 1)
+        return tn_error(ctx, TN_ERR_INVALID, "mlp: precision = single fits on one thread; "
+                        "threads = %d applies to precision = double", m->threads);
+    return 0;
+}
+
 static const tn_surrogate_ops mlp_ops = {
     .struct_size = sizeof(tn_surrogate_ops),
     .fit = mlp_fit,
@@ -441,7 +477,7 @@ static const tn_plugin_desc mlp_desc = {
     .summary = "multi-layer perceptron (Adam, MSE, early stopping); means and input gradients",
     .options = mlp_options,
     .state_size = sizeof(mlp),
-    .init = NULL,
+    .init = mlp_init,
     .fini = mlp_fini,
     .ops = &mlp_ops,
 };

@@ -159,4 +159,29 @@ void mlp_par_rows(mlp_par *s, mlp_pool *pool, int B, const int *idx, const doubl
 void mlp_par_update(mlp_par *s, mlp_pool *pool, double *g, double *m1, double *m2,
                     const mlp_adam *adam);
 
+/* Fisher-Yates shuffle of v from the rng (the fit's split and each epoch's order). */
+void mlp_shuffle(int *v, int n, tn_rng *rng);
+
+/* A fit's recipe, and what its training loop ended with. */
+typedef struct mlp_recipe {
+    double learning_rate, beta1, beta2, epsilon;
+    int batch_size, patience, max_epochs;
+} mlp_recipe;
+typedef struct mlp_trained {
+    int epochs, best_epoch;
+    double best_val, best_train;
+} mlp_trained;
+
+/* The training loop in float32 (mlp_single.c, precision = single): net laid out and holding
+ * its initial weights (double), trained on the rows train[0..ntrain) with early stopping on
+ * val[0..nval) (train is reshuffled each epoch from rng); on return net->p holds the kept
+ * weights, each a float's exact value, train_loss and val_loss one entry per epoch run. 0 or a
+ * negative code with the reason in ctx (net->p still holds weights of that fit). */
+int mlp_train_single(mlp_net *net, const mlp_recipe *r, tn_context *ctx, int ntrain, int nval,
+                     int *train, const int *val, const double *x, const double *y, tn_rng *rng,
+                     double *train_loss, double *val_loss, mlp_trained *out);
+
+/* What the float fit's products and activations run on: "avx512, libmvec" and the like. */
+const char *mlp_single_kernel(void);
+
 #endif
