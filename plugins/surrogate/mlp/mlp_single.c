@@ -116,42 +116,43 @@ static sgemm_fn *sgemm = sgemm_plain;
 __m512 _ZGVeN16v_tanhf(__m512);
 __m512 _ZGVeN16v_expf(__m512);
 
-AVX512 static void vtanh_avx512(long n, float *v)
+AVX512 static void vtanh_avx512(long n, const float *x, float *y)
 {
     long i = 0;
     for (; i + 16 <= n; i += 16)
-        _mm512_storeu_ps(v + i, _ZGVeN16v_tanhf(_mm512_loadu_ps(v + i)));
+        _mm512_storeu_ps(y + i, _ZGVeN16v_tanhf(_mm512_loadu_ps(x + i)));
     if (i < n) {
         __mmask16 m = (__mmask16)((1u << (n - i)) - 1u);
-        _mm512_mask_storeu_ps(v + i, m, _ZGVeN16v_tanhf(_mm512_maskz_loadu_ps(m, v + i)));
+        _mm512_mask_storeu_ps(y + i, m, _ZGVeN16v_tanhf(_mm512_maskz_loadu_ps(m, x + i)));
     }
 }
 
-AVX512 static void vexp_avx512(long n, float *v)
+AVX512 static void vexp_avx512(long n, const float *x, float *y)
 {
     long i = 0;
     for (; i + 16 <= n; i += 16)
-        _mm512_storeu_ps(v + i, _ZGVeN16v_expf(_mm512_loadu_ps(v + i)));
+        _mm512_storeu_ps(y + i, _ZGVeN16v_expf(_mm512_loadu_ps(x + i)));
     if (i < n) {
         __mmask16 m = (__mmask16)((1u << (n - i)) - 1u);
-        _mm512_mask_storeu_ps(v + i, m, _ZGVeN16v_expf(_mm512_maskz_loadu_ps(m, v + i)));
+        _mm512_mask_storeu_ps(y + i, m, _ZGVeN16v_expf(_mm512_maskz_loadu_ps(m, x + i)));
     }
 }
 #endif
 
-static void vtanh_plain(long n, float *v)
+/* y = tanh(x), y = exp(x) for n elements (y may be x). */
+static void vtanh_plain(long n, const float *x, float *y)
 {
     for (long i = 0; i < n; i++)
-        v[i] = tanhf(v[i]);
+        y[i] = tanhf(x[i]);
 }
 
-static void vexp_plain(long n, float *v)
+static void vexp_plain(long n, const float *x, float *y)
 {
     for (long i = 0; i < n; i++)
-        v[i] = expf(v[i]);
+        y[i] = expf(x[i]);
 }
 
-typedef void vfn(long, float *);
+typedef void vfn(long, const float *, float *);
 static vfn *vtanh = vtanh_plain, *vexp = vexp_plain;
 
 __attribute__((constructor)) static void single_select(void)
@@ -280,13 +281,12 @@ WIDE static void bias_act(int act, int B, int m, const float *b, float *z, float
     case MLP_SILU:
         for (long i = 0; i < n; i++)
             a[i] = -z[i];
-        vexp(n, a);
+        vexp(n, a, a);
         for (long i = 0; i < n; i++)
             a[i] = z[i] / (1.0f + a[i]);
         break;
     default:
-        memcpy(a, z, sizeof(float) * (size_t)n);
-        vtanh(n, a);
+        vtanh(n, z, a);
         break;
     }
 }
@@ -303,7 +303,7 @@ WIDE static void act_grad(int act, long n, const float *z, const float *a, float
     case MLP_SILU:
         for (long i = 0; i < n; i++)
             t[i] = -z[i];
-        vexp(n, t);
+        vexp(n, t, t);
         for (long i = 0; i < n; i++) {
             float sg = 1.0f / (1.0f + t[i]);
             d[i] *= sg * (1.0f + z[i] * (1.0f - sg));
