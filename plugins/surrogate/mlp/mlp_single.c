@@ -357,7 +357,14 @@ static void backward(snet *s, int B)
         const int m = L->size[l], k = L->size[l - 1];
         const float *in = l > 1 ? s->a[l - 1] : s->bx;
         float *gw = s->g + L->woff[l], *gb = s->g + L->boff[l];
-        sgemm(m, k, B, dz, 1, m, in, k, gw, k, 0);
+        if (k < 16 && m >= 16) {
+            /* a narrow input (the first layer's few variables): g^T (k x m) = in^T dz, whole
+             * vectors of units rather than a few lanes of inputs */
+            sgemm(k, m, B, in, 1, k, dz, m, s->wt, m, 0);
+            transpose(k, m, s->wt, gw);
+        } else {
+            sgemm(m, k, B, dz, 1, m, in, k, gw, k, 0);
+        }
         col_sums(B, m, dz, gb);
         if (l == 1)
             break;
