@@ -155,29 +155,6 @@ static void vexp_plain(long n, const float *x, float *y)
 typedef void vfn(long, const float *, float *);
 static vfn *vtanh = vtanh_plain, *vexp = vexp_plain;
 
-__attribute__((constructor)) static void single_select(void)
-{
-#ifdef SGL_X86
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512f")) {
-        sgemm = sgemm_avx512;
-#ifdef MLP_HAVE_MVEC
-        vtanh = vtanh_avx512;
-        vexp = vexp_avx512;
-#endif
-    }
-#endif
-}
-
-const char *mlp_single_kernel(void)
-{
-#ifdef SGL_X86
-    if (sgemm == sgemm_avx512)
-        return vtanh == vtanh_plain ? "avx512, libm's tanhf" : "avx512, libmvec";
-#endif
-    return "plain loops, libm's tanhf";
-}
-
 /* The element-wise loops in AVX-512 or AVX2 too, chosen at load time. */
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 #define WIDE __attribute__((target_clones("avx512f", "avx2", "default")))
@@ -316,13 +293,77 @@ WIDE static void act_grad(int act, long n, const float *z, const float *a, float
     }
 }
 
-/* wt (k x m) = W (m x k) transposed. */
-WIDE static void transpose(int m, int k, const float *W, float *wt)
+/* wt (k x m) = W (m x k) transposed: the plain loops. */
+static void transpose_plain(int m, int k, const float *W, float *wt)
 {
     for (int c = 0; c < k; c++)
         for (int j = 0; j < m; j++)
             wt[(long)c * m + j] = W[(long)j * k + c];
 }
+
+#ifdef SGL_X86
+/* The same by blocks of 8 x 8 in AVX registers (unpacks, shuffles, lane swaps), the edges by
+ * the plain loops. */
+__attribute__((target("avx2"))) static void transpose_avx2(int m, int k, const float *W,
+                                                           float *wt)
+{
+    const int m8 = m & ~7, k8 = k & ~7;
+    for (int j = 0; j < m8; j += 8)
+        for (int c = 0; c < k8; c += 8) {
+            __m256 r[8], t[8];
+            for (int i = 0; i < 8; i++)
+                r[i] = _mm256_loadu_ps(W + (long)(j + i) * k + c);
+            for (int i = 0; i < 8; i += 2) {
+                t[i] = _mm256_unpacklo_ps(r[i], r[i + 1]);
+                t[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
+            }
+            for (int i = 0; i < 8; i += 4) {
+                r[i] = _mm256_shuffle_ps(t[i], t[i + 2], 0x44);
+                r[i + 1] = _mm256_shuffle_ps(t[i], t[i + 2], 0xee);
+                r[i + 2] = _mm256_shuffle_ps(t[i + 1], t[i + 3], 0x44);
+                r[i + 3] = _mm256_shuffle_ps(t[i + 1], t[i + 3], 0xee);
+            }
+            for (int i = 0; i < 4; i++) {
+                t[i] = _mm256_permute2f128_ps(r[i], r[i + 4], 0x20);
+                t[i + 4] = _mm256_permute2f128_ps(r[i], r[i + 4], 0x31);
+            }
+            for (int i = 0; i < 8; i++)
+                _mm256_storeu_ps(wt + (long)(c + i) * m + j, t[i]);
+        }
+    for (int c = 0; c < k; c++)
+        for (int j = c < k8 ? m8 : 0; j < m; j++)
+            wt[(long)c * m + j] = W[(long)j * k + c];
+}
+#endif
+
+typedef void transpose_fn(int, int, const float *, float *);
+static transpose_fn *transpose = transpose_plain;
+
+__attribute__((constructor)) static void single_select(void)
+{
+#ifdef SGL_X86
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2"))
+        transpose = transpose_avx2;
+    if (__builtin_cpu_supports("avx512f")) {
+        sgemm = sgemm_avx512;
+#ifdef MLP_HAVE_MVEC
+        vtanh = vtanh_avx512;
+        vexp = vexp_avx512;
+#endif
+    }
+#endif
+}
+
+const char *mlp_single_kernel(void)
+{
+#ifdef SGL_X86
+    if (sgemm == sgemm_avx512)
+        return vtanh == vtanh_plain ? "avx512, libm's tanhf" : "avx512, libmvec";
+#endif
+    return "plain loops, libm's tanhf";
+}
+
 
 /* db = the column sums of dz (B x m), row after row. */
 WIDE static void col_sums(int B, int m, const float *dz, float *db)
