@@ -181,6 +181,15 @@ int mlp_train_single(mlp_net *net, const mlp_recipe *r, tn_context *ctx, int ntr
                      int *train, const int *val, const double *x, const double *y, tn_rng *rng,
                      double *train_loss, double *val_loss, mlp_trained *out);
 
+/* The float fit's kernels (mlp_single_kern.c): C (M x N, rows ldc apart) = [C +] A B with
+ * A(i,k) = A[i ars + k acs] and B(k,j) = B[k ldb + j]; wt (k x m) = W (m x k) transposed;
+ * y = tanh(x) and y = exp(x) for n floats (y may be x). */
+void mlp_sgemm(int M, int N, int K, const float *A, long ars, long acs, const float *B, long ldb,
+               float *C, long ldc, int add);
+void mlp_stranspose(int m, int k, const float *W, float *wt);
+void mlp_vtanhf(long n, const float *x, float *y);
+void mlp_vexpf(long n, const float *x, float *y);
+
 /* What the float fit's products and activations run on: "avx512, libmvec" and the like. */
 const char *mlp_single_kernel(void);
 
