@@ -294,8 +294,8 @@ static int model_shape(void *self, double t, const double *y, int max_points, do
     return tent_joints(n, L, y, max_points, xy);
 }
 
-/* A surrogate's features of a design: the phases of l and c within their segments (the outputs
- * step where either wraps). */
+/* A surrogate's features of a design (tent_features): the phase of l within its segments and
+ * the stiff fraction as built (the outputs step where either changes). */
 static int model_features(const void *self, const double *vars, int max, double *u) {
     const model *m = self;
     return vars ? tent_features(m->p.segment, vars[0], vars[1], max, u) : 2;
