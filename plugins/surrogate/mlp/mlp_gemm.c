@@ -3,7 +3,10 @@
  * multiply-add a term, then added to C (or to zero). The same bits as cblas_dgemm with
  * alpha = 1 on a processor where OpenBLAS picks that kernel (tests/test_mlp.c compares both),
  * without its per-call packing. AVX-512 or AVX2 register tiles where the processor has them
- * (chosen at load time), else the same sums one element at a time through fma().
+ * (chosen at load time), else the same sums one element at a time through fma(). With
+ * AVX-512 the columns that do not fill a tile of 16 (the narrow products: 2 or 4 columns) are
+ * summed eight rows a vector, A's columns loaded as they lie or transposed by blocks of 8 x 8,
+ * so that 16 sums advance together rather than 4.
  * OpenBLAS sums the last column of an odd-width (column-major) product in another order, and
  * splits sums of more than 256 terms (its GEMM_Q): the network's three products leave that
  * one row, and products of such depth, to CBLAS. */
@@ -177,59 +180,204 @@ AVX2 static void gemm_avx2(int M, int N, int K, const double *A, long ars, long 
         row1(i, N, K, A, ars, acs, B, ldb, C, ldc, add);
 }
 
-/* Rows i..i+R (R = 8 or 4) of C, columns j0.. by tiles of 16 (AVX-512); returns the first
- * column left. */
-#define TILE16(R)                                                                              \
-    AVX512 static int rows##R##x16(int i, int N, int K, const double *A, long ars, long acs,   \
-                                   const double *B, long ldb, double *C, long ldc, int add)     \
+/* Rows i..i+R of C, columns j0..N by tiles of W = 8 NB (AVX-512), R NB sums at once; returns
+ * the first column left. */
+#define TILE(R, NB, W)                                                                         \
+    AVX512 static int rows##R##x##W(int i, int j0, int N, int K, const double *A, long ars,    \
+                                    long acs, const double *B, long ldb, double *C, long ldc,  \
+                                    int add)                                                   \
     {                                                                                          \
-        int j = 0;                                                                             \
-        for (; j + 16 <= N; j += 16) {                                                         \
-            __m512d c0[R], c1[R];                                                              \
+        int j = j0;                                                                            \
+        for (; j + W <= N; j += W) {                                                           \
+            __m512d c[R][NB];                                                                  \
             for (int r = 0; r < R; r++)                                                        \
-                c0[r] = c1[r] = _mm512_setzero_pd();                                           \
+                for (int q = 0; q < NB; q++)                                                   \
+                    c[r][q] = _mm512_setzero_pd();                                             \
             const double *b = B + j;                                                           \
             const double *a = A + i * ars;                                                     \
             for (int k = 0; k < K; k++, b += ldb, a += acs) {                                  \
-                __m512d b0 = _mm512_loadu_pd(b), b1 = _mm512_loadu_pd(b + 8);                  \
+                __m512d bv[NB];                                                                \
+                for (int q = 0; q < NB; q++)                                                   \
+                    bv[q] = _mm512_loadu_pd(b + 8 * q);                                        \
                 for (int r = 0; r < R; r++) {                                                  \
                     __m512d x = _mm512_set1_pd(a[r * ars]);                                    \
-                    c0[r] = _mm512_fmadd_pd(x, b0, c0[r]);                                     \
-                    c1[r] = _mm512_fmadd_pd(x, b1, c1[r]);                                     \
+                    for (int q = 0; q < NB; q++)                                               \
+                        c[r][q] = _mm512_fmadd_pd(x, bv[q], c[r][q]);                          \
                 }                                                                              \
             }                                                                                  \
-            for (int r = 0; r < R; r++) {                                                      \
-                double *c = C + (i + r) * ldc + j;                                             \
-                __m512d z = _mm512_setzero_pd();                                               \
-                _mm512_storeu_pd(c, _mm512_add_pd(c0[r], add ? _mm512_loadu_pd(c) : z));       \
-                _mm512_storeu_pd(c + 8, _mm512_add_pd(c1[r], add ? _mm512_loadu_pd(c + 8) : z)); \
-            }                                                                                  \
+            for (int r = 0; r < R; r++)                                                        \
+                for (int q = 0; q < NB; q++) {                                                 \
+                    double *cp = C + (i + r) * ldc + j + 8 * q;                                \
+                    __m512d z = add ? _mm512_loadu_pd(cp) : _mm512_setzero_pd();               \
+                    _mm512_storeu_pd(cp, _mm512_add_pd(c[r][q], z));                           \
+                }                                                                              \
         }                                                                                      \
         return j;                                                                              \
     }
-TILE16(8)
-TILE16(4)
+TILE(8, 2, 16)
+TILE(4, 2, 16)
+TILE(2, 8, 64)
+TILE(2, 2, 16)
+TILE(1, 8, 64)
+TILE(1, 2, 16)
 
-/* The AVX-512 kernel: tiles of 8 x 16 and 4 x 16, the rest by the AVX2 kernel's tiles (the
- * same sums either way). */
+/* The eight rows r[0..8) transposed in place (r[c][l] becomes the old r[l][c]). */
+AVX512 static inline void transpose8(__m512d r[8])
+{
+    const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+    const __m512i hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    __m512d t[8], u[8];
+    for (int p = 0; p < 4; p++) {
+        t[2 * p] = _mm512_unpacklo_pd(r[2 * p], r[2 * p + 1]);
+        t[2 * p + 1] = _mm512_unpackhi_pd(r[2 * p], r[2 * p + 1]);
+    }
+    /* u[0] u[4]: columns 0 and 4 of rows 0-3 and 4-7; u[1] u[5]: 2, 6; u[2] u[6]: 1, 5;
+     * u[3] u[7]: 3, 7 */
+    for (int h = 0; h < 2; h++) {
+        __m512d *v = t + 4 * h, *w = u + 4 * h;
+        w[0] = _mm512_permutex2var_pd(v[0], lo, v[2]);
+        w[1] = _mm512_permutex2var_pd(v[0], hi, v[2]);
+        w[2] = _mm512_permutex2var_pd(v[1], lo, v[3]);
+        w[3] = _mm512_permutex2var_pd(v[1], hi, v[3]);
+    }
+    static const int col[4][2] = { { 0, 4 }, { 2, 6 }, { 1, 5 }, { 3, 7 } };
+    for (int q = 0; q < 4; q++) {
+        r[col[q][0]] = _mm512_shuffle_f64x2(u[q], u[q + 4], 0x44);
+        r[col[q][1]] = _mm512_shuffle_f64x2(u[q], u[q + 4], 0xee);
+    }
+}
+
+/* Columns kb..kb+kn (kn <= 8) of A's rows i..i+8G, transposed into t: t[8 (kk G + g) + l] =
+ * A(i + 8g + l, kb + kk); rows from nr on read as zero. */
+AVX512 static inline void panel_t(int G, int nr, int kn, const double *A, long ars, int i,
+                                  int kb, double *t)
+{
+    const __mmask8 km = (__mmask8)((1u << kn) - 1);
+    for (int g = 0; g < G; g++) {
+        __m512d r[8];
+        for (int l = 0; l < 8; l++)
+            r[l] = 8 * g + l < nr ? _mm512_maskz_loadu_pd(km, A + (i + 8 * g + l) * ars + kb)
+                                  : _mm512_setzero_pd();
+        transpose8(r);
+        for (int kk = 0; kk < 8; kk++)
+            _mm512_store_pd(t + 8 * (kk * G + g), r[kk]);
+    }
+}
+
+/* Rows i..i+nr (nr <= 8G) of C's columns j0..j0+NC, eight rows a vector (the lanes are rows):
+ * G NC sums at once, each the same sum over k as a tile's. A's eight rows at one k are loaded
+ * as they lie (ars = 1) or, if tr (acs = 1), transposed from blocks of 8 x 8 (panel_t). */
+/* c[g][j] += x[g] b[j] for the G vectors x and the NC numbers at b. */
+#define LANES_FMA(NC, G, b)                                                                    \
+    for (int j = 0; j < NC; j++) {                                                             \
+        __m512d y = _mm512_set1_pd((b)[j]);                                                    \
+        for (int g = 0; g < G; g++)                                                            \
+            c[g][j] = _mm512_fmadd_pd(x[g], y, c[g][j]);                                       \
+    }
+
+#define LANES(NC, G, TR, NAME)                                                                 \
+    AVX512 static void NAME(int i, int nr, int j0, int K, const double *A, long ars, long acs,  \
+                            const double *B, long ldb, double *C, long ldc, int add)           \
+    {                                                                                          \
+        __m512d c[G][NC];                                                                      \
+        for (int g = 0; g < G; g++)                                                            \
+            for (int j = 0; j < NC; j++)                                                       \
+                c[g][j] = _mm512_setzero_pd();                                                 \
+        __mmask8 mk[G];                                                                        \
+        for (int g = 0; g < G; g++) {                                                          \
+            int n = nr - 8 * g;                                                                \
+            mk[g] = n >= 8 ? 0xff : n > 0 ? (__mmask8)((1u << n) - 1) : 0;                     \
+        }                                                                                      \
+        if (TR) {                                                                              \
+            double t[64 * G] __attribute__((aligned(64)));                                     \
+            for (int kb = 0; kb < K; kb += 8) {                                                \
+                const int kn = K - kb < 8 ? K - kb : 8;                                        \
+                panel_t(G, nr, kn, A, ars, i, kb, t);                                          \
+                for (int kk = 0; kk < kn; kk++) {                                              \
+                    __m512d x[G];                                                              \
+                    for (int g = 0; g < G; g++)                                                \
+                        x[g] = _mm512_load_pd(t + 8 * (kk * G + g));                           \
+                    LANES_FMA(NC, G, B + (kb + kk) * ldb + j0);                                \
+                }                                                                              \
+            }                                                                                  \
+        } else {                                                                               \
+            for (int k = 0; k < K; k++) {                                                      \
+                __m512d x[G];                                                                  \
+                for (int g = 0; g < G; g++)                                                    \
+                    x[g] = _mm512_maskz_loadu_pd(mk[g], A + k * acs + i + 8 * g);              \
+                LANES_FMA(NC, G, B + k * ldb + j0);                                            \
+            }                                                                                  \
+        }                                                                                      \
+        const __m512i ix = _mm512_set_epi64(7 * ldc, 6 * ldc, 5 * ldc, 4 * ldc, 3 * ldc,      \
+                                            2 * ldc, ldc, 0);                                  \
+        _Pragma("GCC unroll 8") for (int g = 0; g < G; g++)                                    \
+            _Pragma("GCC unroll 4") for (int j = 0; j < NC; j++) {                             \
+                double *cp = C + (i + 8 * g) * ldc + j0 + j;                                   \
+                __m512d z = add ? _mm512_mask_i64gather_pd(_mm512_setzero_pd(), mk[g], ix, cp, 8) \
+                                : _mm512_setzero_pd();                                         \
+                _mm512_mask_i64scatter_pd(cp, mk[g], ix, _mm512_add_pd(c[g][j], z), 8);        \
+            }                                                                                  \
+    }
+#define LANES2(NC, G)                                                                          \
+    LANES(NC, G, 0, lanes##NC##x##G)                                                           \
+    LANES(NC, G, 1, lanes##NC##x##G##t)
+LANES2(1, 8)
+LANES2(2, 8)
+LANES2(3, 4)
+LANES2(4, 4)
+LANES2(1, 1)
+LANES2(2, 1)
+LANES2(3, 1)
+LANES2(4, 1)
+
+typedef void lanes_fn(int, int, int, int, const double *, long, long, const double *, long,
+                      double *, long, int);
+
+/* Columns j0..N of C (fewer than 16), all rows, by LANES passes of up to four columns: blocks
+ * of 8G rows, then of 8; A neither with ars = 1 nor with acs = 1 goes to the AVX2 kernel. */
+AVX512 static void narrow_cols(int M, int j0, int N, int K, const double *A, long ars, long acs,
+                               const double *B, long ldb, double *C, long ldc, int add)
+{
+    static lanes_fn *const wide[2][5] = { { NULL, lanes1x8, lanes2x8, lanes3x4, lanes4x4 },
+                                          { NULL, lanes1x8t, lanes2x8t, lanes3x4t, lanes4x4t } };
+    static lanes_fn *const one[2][5] = { { NULL, lanes1x1, lanes2x1, lanes3x1, lanes4x1 },
+                                         { NULL, lanes1x1t, lanes2x1t, lanes3x1t, lanes4x1t } };
+    static const int rows[5] = { 0, 64, 64, 32, 32 };
+    const int tr = ars != 1;
+    if (tr && acs != 1) {
+        gemm_avx2(M, N - j0, K, A, ars, acs, B + j0, ldb, C + j0, ldc, add);
+        return;
+    }
+    for (int j = j0; j < N; j += 4) {
+        const int nc = N - j < 4 ? N - j : 4, R = rows[nc];
+        int i = 0;
+        for (; i + R <= M; i += R)
+            wide[tr][nc](i, R, j, K, A, ars, acs, B, ldb, C, ldc, add);
+        for (; i < M; i += 8)
+            one[tr][nc](i, M - i < 8 ? M - i : 8, j, K, A, ars, acs, B, ldb, C, ldc, add);
+    }
+}
+
+/* The AVX-512 kernel: the columns that fill tiles of 16 by tiles of 8 x 16 and 4 x 16, then
+ * 2 x 64 (or 1 x 64) and 2 x 16 (1 x 16); the last N mod 16 columns by narrow_cols (the same
+ * sums either way). */
 AVX512 static void gemm_avx512(int M, int N, int K, const double *A, long ars, long acs,
                                const double *B, long ldb, double *C, long ldc, int add)
 {
+    const int n16 = N & ~15;
     int i = 0;
-    for (; i + 8 <= M; i += 8) {
-        int j = rows8x16(i, N, K, A, ars, acs, B, ldb, C, ldc, add);
-        if (j < N)
-            gemm_avx2(8, N - j, K, A + i * ars, ars, acs, B + j, ldb, C + i * ldc + j, ldc,
-                      add);
-    }
-    for (; i + 4 <= M; i += 4) {
-        int j = rows4x16(i, N, K, A, ars, acs, B, ldb, C, ldc, add);
-        if (j < N)
-            gemm_avx2(4, N - j, K, A + i * ars, ars, acs, B + j, ldb, C + i * ldc + j, ldc,
-                      add);
-    }
+    for (; i + 8 <= M; i += 8)
+        rows8x16(i, 0, n16, K, A, ars, acs, B, ldb, C, ldc, add);
+    for (; i + 4 <= M; i += 4)
+        rows4x16(i, 0, n16, K, A, ars, acs, B, ldb, C, ldc, add);
+    for (; i + 2 <= M; i += 2)
+        rows2x16(i, rows2x64(i, 0, n16, K, A, ars, acs, B, ldb, C, ldc, add), n16, K, A, ars,
+                 acs, B, ldb, C, ldc, add);
     if (i < M)
-        gemm_avx2(M - i, N, K, A + i * ars, ars, acs, B, ldb, C + i * ldc, ldc, add);
+        rows1x16(i, rows1x64(i, 0, n16, K, A, ars, acs, B, ldb, C, ldc, add), n16, K, A, ars,
+                 acs, B, ldb, C, ldc, add);
+    if (n16 < N)
+        narrow_cols(M, n16, N, K, A, ars, acs, B, ldb, C, ldc, add);
 }
 
 typedef void gemm_fn(int, int, int, const double *, long, long, const double *, long, double *,
