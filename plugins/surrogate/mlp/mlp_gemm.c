@@ -6,7 +6,8 @@
  * (chosen at load time), else the same sums one element at a time through fma(). With
  * AVX-512 the columns that do not fill a tile of 16 (the narrow products: 2 or 4 columns) are
  * summed eight rows a vector, A's columns loaded as they lie or transposed by blocks of 8 x 8,
- * so that 16 sums advance together rather than 4.
+ * so that 16 sums advance together rather than 4. The forward product's transposed weights
+ * are copied by blocks of 8 x 8 through AVX-512 registers too.
  * OpenBLAS sums the last column of an odd-width (column-major) product in another order, and
  * splits sums of more than 256 terms (its GEMM_Q): the network's three products leave that
  * one row, and products of such depth, to CBLAS. */
@@ -39,6 +40,14 @@ static void gemm_scalar(int M, int N, int K, const double *A, long ars, long acs
             c[j] = add ? s + c[j] : s + 0.0;
         }
     }
+}
+
+/* wt (k x m) = W^T, W (m x k) row-major, one element at a time. */
+static void transpose_scalar(int m, int k, const double *W, double *wt)
+{
+    for (int c = 0; c < k; c++)
+        for (int j = 0; j < m; j++)
+            wt[(long)c * m + j] = W[(long)j * k + c];
 }
 
 #ifdef MLP_HAVE_AVX2
@@ -330,6 +339,27 @@ LANES2(2, 1)
 LANES2(3, 1)
 LANES2(4, 1)
 
+/* transpose_scalar by blocks of 8 x 8 through registers (a last block of fewer columns
+ * masked), the rows past the last multiple of 8 one element at a time. */
+AVX512 static void transpose_avx512(int m, int k, const double *W, double *wt)
+{
+    int j = 0;
+    for (; j + 8 <= m; j += 8)
+        for (int c = 0; c < k; c += 8) {
+            const int kn = k - c < 8 ? k - c : 8;
+            const __mmask8 km = (__mmask8)((1u << kn) - 1);
+            __m512d r[8];
+            for (int l = 0; l < 8; l++)
+                r[l] = _mm512_maskz_loadu_pd(km, W + (long)(j + l) * k + c);
+            transpose8(r);
+            for (int l = 0; l < kn; l++)
+                _mm512_storeu_pd(wt + (long)(c + l) * m + j, r[l]);
+        }
+    for (; j < m; j++)
+        for (int c = 0; c < k; c++)
+            wt[(long)c * m + j] = W[(long)j * k + c];
+}
+
 typedef void lanes_fn(int, int, int, int, const double *, long, long, const double *, long,
                       double *, long, int);
 
@@ -383,14 +413,18 @@ AVX512 static void gemm_avx512(int M, int N, int K, const double *A, long ars, l
 typedef void gemm_fn(int, int, int, const double *, long, long, const double *, long, double *,
                      long, int);
 static gemm_fn *gemm_impl = gemm_scalar;
+typedef void transpose_fn(int, int, const double *, double *);
+static transpose_fn *transpose_impl = transpose_scalar;
 
 __attribute__((constructor)) static void gemm_select(void)
 {
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))
         gemm_impl = gemm_avx2;
-    if (gemm_impl == gemm_avx2 && __builtin_cpu_supports("avx512f"))
+    if (gemm_impl == gemm_avx2 && __builtin_cpu_supports("avx512f")) {
         gemm_impl = gemm_avx512;
+        transpose_impl = transpose_avx512;
+    }
 }
 
 #endif
@@ -419,9 +453,11 @@ void mlp_prod_forward(int blas, int B, int m, int k, const double *in, const dou
 {
     int fused = blas || k > MLP_GEMM_MAX_K ? 0 : B & ~1;
     if (fused) {
-        for (int c = 0; c < k; c++)
-            for (int j = 0; j < m; j++)
-                wt[(long)c * m + j] = W[(long)j * k + c];
+#ifdef MLP_HAVE_AVX2
+        transpose_impl(m, k, W, wt);
+#else
+        transpose_scalar(m, k, W, wt);
+#endif
         mlp_gemm(fused, m, k, in, k, 1, wt, m, z, m, 0);
     }
     if (fused < B)
