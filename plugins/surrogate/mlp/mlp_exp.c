@@ -3,7 +3,8 @@
  * parts, a polynomial of degree 5 in r and a table of 2^(i/128) (mlp_exp_table.h, computed by
  * exp_table.py); its FMA build, the one glibc picks on a processor with AVX2 and FMA, rounds
  * after each of the fused multiply-adds below. The same operations four or eight lanes wide
- * give the same bits; the other arguments go to libm. At load the vector code is checked
+ * give the same bits (the table read by gathers four lanes wide, by 128-bit pairs eight lanes
+ * wide); the other arguments go to libm. At load the vector code is checked
  * against libm's exp on arguments that reach every table entry, and libm's exp is used alone
  * if a single bit differs (another libm, another processor). */
 #include <math.h>
@@ -35,7 +36,7 @@ void mlp_exp_libm(long n, const double *x, double *y)
 #define EXP_LO 0x3c9
 #define EXP_SPAN 0x3f
 
-#define EXP_BODY(V, W, SET1, FMA, ADD, MUL, SUB, CAST_I, CAST_D, AND, SLLI, ADDI, GATHER)      \
+#define EXP_BODY(V, W, SET1, FMA, ADD, MUL, SUB, CAST_I, CAST_D, AND, SLLI, ADDI, LOOKUP)      \
     V kd = FMA(xv, SET1(InvLn2N), SET1(Shift));                                               \
     W ki = CAST_I(kd);                                                                         \
     kd = SUB(kd, SET1(Shift));                                                                 \
@@ -44,8 +45,10 @@ void mlp_exp_libm(long n, const double *x, double *y)
     V p23 = FMA(r, SET1(C3), SET1(C2));                                                        \
     W idx = SLLI(AND(ki, 127), 1);                                                             \
     W top = SLLI(ki, 45);                                                                      \
-    V tail = CAST_D(GATHER(idx, 0));                                                           \
-    W sbits = ADDI(GATHER(idx, 1), top);                                                       \
+    V tail;                                                                                    \
+    W sbits;                                                                                   \
+    LOOKUP(idx, tail, sbits);                                                                  \
+    sbits = ADDI(sbits, top);                                                                  \
     V t = ADD(r, tail);                                                                        \
     V r2 = MUL(r, r);                                                                          \
     V p45 = FMA(r, SET1(C5), SET1(C4));                                                        \
@@ -58,7 +61,33 @@ void mlp_exp_libm(long n, const double *x, double *y)
 #define AND4(v, c) _mm256_and_si256(v, _mm256_set1_epi64x(c))
 #define AND8(v, c) _mm512_and_si512(v, _mm512_set1_epi64(c))
 #define G4(idx, o) _mm256_i64gather_epi64((const long long *)(mlp_exp_table + (o)), idx, 8)
-#define G8(idx, o) _mm512_i64gather_epi64(idx, (const long long *)(mlp_exp_table + (o)), 8)
+/* The table's tail and scale bits at the four indices idx (even: entry 2i) by two gathers. */
+#define LOOKUP4(idx, tail, sbits)                                                              \
+    do {                                                                                       \
+        tail = _mm256_castsi256_pd(G4(idx, 0));                                                \
+        sbits = G4(idx, 1);                                                                    \
+    } while (0)
+/* The same at eight indices, the pairs (tail, scale bits) loaded 128 bits at a time through
+ * the indices in memory and split by two permutations (faster than two gathers). */
+#define PAIR(ix, l) _mm_castsi128_ps(_mm_loadu_si128((const __m128i *)(mlp_exp_table + (ix)[l])))
+#define LOOKUP8(idx, tail, sbits)                                                              \
+    do {                                                                                       \
+        long long ix[8] __attribute__((aligned(64)));                                          \
+        _mm512_store_si512(ix, idx);                                                           \
+        __m512 q0 = _mm512_castps128_ps512(PAIR(ix, 0));                                       \
+        __m512 q1 = _mm512_castps128_ps512(PAIR(ix, 4));                                       \
+        q0 = _mm512_insertf32x4(q0, PAIR(ix, 1), 1);                                           \
+        q1 = _mm512_insertf32x4(q1, PAIR(ix, 5), 1);                                           \
+        q0 = _mm512_insertf32x4(q0, PAIR(ix, 2), 2);                                           \
+        q1 = _mm512_insertf32x4(q1, PAIR(ix, 6), 2);                                           \
+        q0 = _mm512_insertf32x4(q0, PAIR(ix, 3), 3);                                           \
+        q1 = _mm512_insertf32x4(q1, PAIR(ix, 7), 3);                                           \
+        const __m512i even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0);                      \
+        tail = _mm512_permutex2var_pd(_mm512_castps_pd(q0), even, _mm512_castps_pd(q1));       \
+        sbits = _mm512_permutex2var_epi64(_mm512_castps_si512(q0),                             \
+                                          _mm512_add_epi64(even, _mm512_set1_epi64(1)),        \
+                                          _mm512_castps_si512(q1));                            \
+    } while (0)
 
 /* 1 where the top 12 bits of x (sign off) are outside the fast path's range. */
 static int exp_slow(double x)
@@ -75,7 +104,7 @@ __attribute__((target("avx2,fma"))) static void exp_avx2(long n, const double *x
         __m256d xv = _mm256_loadu_pd(x + i);
         EXP_BODY(__m256d, __m256i, _mm256_set1_pd, _mm256_fmadd_pd, _mm256_add_pd,
                  _mm256_mul_pd, _mm256_sub_pd, _mm256_castpd_si256, _mm256_castsi256_pd,
-                 AND4, _mm256_slli_epi64, _mm256_add_epi64, G4)
+                 AND4, _mm256_slli_epi64, _mm256_add_epi64, LOOKUP4)
         double xs[4];
         _mm256_storeu_pd(xs, xv);
         _mm256_storeu_pd(y + i, res);
@@ -95,7 +124,7 @@ __attribute__((target("avx512f,avx2,fma"))) static void exp_avx512(long n, const
         __m512d xv = _mm512_loadu_pd(x + i);
         EXP_BODY(__m512d, __m512i, _mm512_set1_pd, _mm512_fmadd_pd, _mm512_add_pd,
                  _mm512_mul_pd, _mm512_sub_pd, _mm512_castpd_si512, _mm512_castsi512_pd,
-                 AND8, _mm512_slli_epi64, _mm512_add_epi64, G8)
+                 AND8, _mm512_slli_epi64, _mm512_add_epi64, LOOKUP8)
         __m512i top12 = _mm512_and_si512(_mm512_srli_epi64(_mm512_castpd_si512(xv), 52),
                                          _mm512_set1_epi64(0x7ff));
         __mmask8 slow = _mm512_cmp_epu64_mask(_mm512_sub_epi64(top12, _mm512_set1_epi64(EXP_LO)),
