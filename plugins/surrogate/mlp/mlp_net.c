@@ -148,22 +148,29 @@ WIDE void mlp_activate_grad(int act, long n, const double *z, const double *a, d
     }
 }
 
+#define MLP_DB_BLOCK 64 /* columns of the bias gradient summed in registers at once */
+
+/* Blocks of MLP_DB_BLOCK columns are summed in a local array over all the rows (registers:
+ * the sums do not wait for stores and loads of db), then the last columns. */
 WIDE void mlp_bias_grad_cols(int B, int m, int j0, int j1, const double *dz, double *db)
 {
-    for (int i = 0; i < B; i++) {
-        const double *row = dz + (long)i * m;
-        for (int j = j0; j < j1; j++)
-            db[j] += row[j];
+    int j = j0;
+    for (; j + MLP_DB_BLOCK <= j1; j += MLP_DB_BLOCK) {
+        double s[MLP_DB_BLOCK];
+        for (int c = 0; c < MLP_DB_BLOCK; c++)
+            s[c] = db[j + c];
+        for (int i = 0; i < B; i++) {
+            const double *row = dz + (long)i * m + j;
+            for (int c = 0; c < MLP_DB_BLOCK; c++)
+                s[c] += row[c];
+        }
+        for (int c = 0; c < MLP_DB_BLOCK; c++)
+            db[j + c] = s[c];
     }
-}
-
-/* db += the column sums of dz (B x m), row after row. */
-WIDE static void bias_grad(int B, int m, const double *dz, double *db)
-{
     for (int i = 0; i < B; i++) {
         const double *row = dz + (long)i * m;
-        for (int j = 0; j < m; j++)
-            db[j] += row[j];
+        for (int c = j; c < j1; c++)
+            db[c] += row[c];
     }
 }
 
@@ -191,7 +198,7 @@ void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, doubl
         if (g) {
             /* dW (m x k) += dz^T (m x B) in (B x k); db += the column sums of dz */
             mlp_prod_wgrad(w->blas, m, k, B, dz, in, g + net->woff[l]);
-            bias_grad(B, m, dz, g + net->boff[l]);
+            mlp_bias_grad_cols(B, m, 0, m, dz, g + net->boff[l]);
         }
         if (l == 1 && !dx)
             break;
