@@ -140,13 +140,14 @@ START_TEST(same_seed_same_fit)
 }
 END_TEST
 
-/* The paper's recipe (64 64 tanh, Adam 1e-3, batch 64, early stopping on 10%) learns the
- * function from 2,000 samples to a held-out RMSE below 0.03 (the output's sd is about 0.8). */
-START_TEST(learns_smooth_function)
+/* Fits the paper's recipe (64 64 tanh, Adam 1e-3, batch 64, early stopping on 10%) in the
+ * given precision to 2,000 samples of the function; the held-out RMSE of each output over
+ * 1,000 others into rmse. */
+static void smooth_fit(const char *precision, double rmse[2])
 {
     tn_space s = space4();
     tn_surr *sur = NULL;
-    const char *kv[] = { "max_epochs", "400", NULL };
+    const char *kv[] = { "max_epochs", "400", "precision", precision, NULL };
     ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
     enum { N = 2000, T = 1000 };
     double *x = malloc(sizeof(double) * N * 4), *y = malloc(sizeof(double) * N * 2);
@@ -166,12 +167,11 @@ START_TEST(learns_smooth_function)
     for (int i = 0; i < T; i++)
         for (int o = 0; o < 2; o++)
             se[o] += (pt[i * 2 + o] - yt[i * 2 + o]) * (pt[i * 2 + o] - yt[i * 2 + o]);
-    double rmse0 = sqrt(se[0] / T), rmse1 = sqrt(se[1] / T);
-    printf("mlp smooth function: %d epochs (best %d), val loss %.3g, held-out RMSE %.4g %.4g, "
-           "fit %.2f s\n", rep.epochs, rep.best_epoch, rep.final_val_loss, rmse0, rmse1,
-           t1 - t0);
-    ck_assert_msg(rmse0 < 0.03, "held-out RMSE %g", rmse0);
-    ck_assert_msg(rmse1 < 0.03, "held-out RMSE %g", rmse1);
+    rmse[0] = sqrt(se[0] / T);
+    rmse[1] = sqrt(se[1] / T);
+    printf("mlp smooth function, %s: %d epochs (best %d), val loss %.3g, held-out RMSE %.4g "
+           "%.4g, fit %.2f s\n", precision, rep.epochs, rep.best_epoch, rep.final_val_loss,
+           rmse[0], rmse[1], t1 - t0);
     ck_assert(rep.best_epoch >= 1 && rep.best_epoch <= rep.epochs);
     ck_assert(rep.final_val_loss == rep.val_loss[rep.best_epoch - 1]);
     free(x);
@@ -180,6 +180,16 @@ START_TEST(learns_smooth_function)
     free(yt);
     free(pt);
     tn_surr_free(sur);
+}
+
+/* The paper's recipe learns the function to a held-out RMSE below 0.03 (the output's sd is
+ * about 0.8). */
+START_TEST(learns_smooth_function)
+{
+    double rmse[2];
+    smooth_fit("double", rmse);
+    ck_assert_msg(rmse[0] < 0.03, "held-out RMSE %g", rmse[0]);
+    ck_assert_msg(rmse[1] < 0.03, "held-out RMSE %g", rmse[1]);
 }
 END_TEST
 
@@ -213,13 +223,14 @@ END_TEST
 /* Fits n samples with the given layout and kernels; writes the model file's text to *model
  * and the predictions and input gradients of 131 points (a chunk of 128 and an odd rest) to
  * mean and grad. */
-static void fit_threads(const char *kernels, const char *threads, const char *hidden,
-                        const char *batch, const char *activation, int n, char **model,
-                        double *mean, double *grad)
+static void fit_prec(const char *precision, const char *kernels, const char *threads,
+                     const char *hidden, const char *batch, const char *activation, int n,
+                     char **model, double *mean, double *grad)
 {
     tn_space s = space4();
     const char *kv[] = { "kernels", kernels, "hidden", hidden, "batch_size", batch,
-                         "activation", activation, "max_epochs", "4", "threads", threads, NULL };
+                         "activation", activation, "max_epochs", "4", "threads", threads,
+                         "precision", precision, NULL };
     tn_surr *sur = NULL;
     ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
     double *x = malloc(sizeof(double) * (size_t)n * 4), *y = malloc(sizeof(double) * (size_t)n * 2);
@@ -236,13 +247,21 @@ static void fit_threads(const char *kernels, const char *threads, const char *hi
     tn_rng_free(r);
     ck_assert_int_eq(tn_surr_predict(sur, ctx, 131, px, mean, NULL, grad), 0);
     char path[1024];
-    snprintf(path, sizeof path, "%s/%s-%s.model", tt_tmpdir("mlp_kernels"), kernels, threads);
+    snprintf(path, sizeof path, "%s/%s-%s-%s.model", tt_tmpdir("mlp_kernels"), precision, kernels,
+             threads);
     ck_assert_msg(tn_surr_save(sur, ctx, path) == 0, "%s", tn_errmsg(ctx));
     *model = tt_read_file(path);
     ck_assert_ptr_nonnull(*model);
     free(x);
     free(y);
     tn_surr_free(sur);
+}
+
+static void fit_threads(const char *kernels, const char *threads, const char *hidden,
+                        const char *batch, const char *activation, int n, char **model,
+                        double *mean, double *grad)
+{
+    fit_prec("double", kernels, threads, hidden, batch, activation, n, model, mean, grad);
 }
 
 static void fit_with(const char *kernels, const char *hidden, const char *batch,
@@ -263,16 +282,21 @@ static const char *openblas_core(void)
     return name;
 }
 
+/* Six layouts: wide, narrow and odd layers, batches that leave an odd remainder, a batch of
+ * more than 256 rows (OpenBLAS splits such sums), each activation. */
+static const char *const lay_hidden[] = { "64 64", "16 12", "5 33 7", "1", "64 64", "3 65" };
+static const char *const lay_batch[] = { "64", "64", "17", "64", "333", "8" };
+static const int lay_n[] = { 378, 250, 199, 101, 500, 61 };
+static const char *const lay_act[] = { "tanh", "tanh", "silu", "relu", "tanh", "silu" };
+
 /* kernels = fused (the default: the plugin's products and vector exp) and kernels = blas
  * (CBLAS and libm's exp) give the same model file, predictions and gradients to the last bit,
  * for layouts of wide, narrow and odd layers, batches that leave an odd remainder, a batch of
  * more than 256 rows (OpenBLAS splits such sums), and each activation. */
 START_TEST(fused_kernels_match_blas)
 {
-    static const char *const hidden[] = { "64 64", "16 12", "5 33 7", "1", "64 64", "3 65" };
-    static const char *const batch[] = { "64", "64", "17", "64", "333", "8" };
-    static const int n[] = { 378, 250, 199, 101, 500, 61 };
-    static const char *const act[] = { "tanh", "tanh", "silu", "relu", "tanh", "silu" };
+    const char *const *hidden = lay_hidden, *const *batch = lay_batch, *const *act = lay_act;
+    const int *n = lay_n;
     char *ma = NULL, *mb = NULL;
     double mean_a[131 * 2], mean_b[131 * 2], grad_a[131 * 8], grad_b[131 * 8];
     fit_with("blas", hidden[_i], batch[_i], act[_i], n[_i], &ma, mean_a, grad_a);
@@ -342,42 +366,14 @@ static int model_params(const char *text, double *v, int max)
  * activation. */
 START_TEST(single_tracks_double)
 {
-    static const char *const hidden[] = { "64 64", "16 12", "5 33 7", "1", "64 64", "3 65" };
-    static const char *const batch[] = { "64", "64", "17", "64", "333", "8" };
-    static const int n[] = { 378, 250, 199, 101, 500, 61 };
-    static const char *const act[] = { "tanh", "relu", "silu", "relu", "tanh", "silu" };
-    tn_space s = space4();
+    const char *const *hidden = lay_hidden, *const *batch = lay_batch, *const *act = lay_act;
+    const int *n = lay_n;
+    static const char *const prec[] = { "double", "single", "single" };
     char *model[3];
-    double mean[3][131 * 2];
-    for (int run = 0; run < 3; run++) {
-        const char *kv[] = { "precision", run ? "single" : "double", "hidden", hidden[_i],
-                             "batch_size", batch[_i], "activation", act[_i], "max_epochs", "4",
-                             NULL };
-        tn_surr *sur = NULL;
-        ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
-        double *x = malloc(sizeof(double) * (size_t)n[_i] * 4);
-        double *y = malloc(sizeof(double) * (size_t)n[_i] * 2);
-        tn_rng *r = tn_rng_new(ctx, "data", 4);
-        sample(&s, r, n[_i], x, y);
-        tn_rng_free(r);
-        tn_fit_report rep;
-        ck_assert_msg(tn_surr_fit(sur, ctx, n[_i], x, y, 2, outnames, 5, &rep) == 0, "%s",
-                      tn_errmsg(ctx));
-        ck_assert_int_eq(rep.epochs, 4);
-        double px[131 * 4], py[131 * 2];
-        r = tn_rng_new(ctx, "points", 5);
-        sample(&s, r, 131, px, py);
-        tn_rng_free(r);
-        ck_assert_int_eq(tn_surr_predict(sur, ctx, 131, px, mean[run], NULL, NULL), 0);
-        char path[1024];
-        snprintf(path, sizeof path, "%s/p%d.model", tt_tmpdir("mlp_single"), run);
-        ck_assert_msg(tn_surr_save(sur, ctx, path) == 0, "%s", tn_errmsg(ctx));
-        model[run] = tt_read_file(path);
-        ck_assert_ptr_nonnull(model[run]);
-        free(x);
-        free(y);
-        tn_surr_free(sur);
-    }
+    double mean[3][131 * 2], grad[131 * 8];
+    for (int run = 0; run < 3; run++)
+        fit_prec(prec[run], "fused", "1", hidden[_i], batch[_i], act[_i], n[_i], &model[run],
+                 mean[run], grad);
     double worst = 0;
     for (int i = 0; i < 131 * 2; i++) {
         double e = fabs(mean[1][i] - mean[0][i]) / (1 + fabs(mean[0][i]));
@@ -402,45 +398,14 @@ END_TEST
  * RMSE below 0.03, within 10 % of the double fit's). */
 START_TEST(single_learns_smooth_function)
 {
-    tn_space s = space4();
-    enum { N = 2000, T = 1000 };
-    double *x = malloc(sizeof(double) * N * 4), *y = malloc(sizeof(double) * N * 2);
-    double *xt = malloc(sizeof(double) * T * 4), *yt = malloc(sizeof(double) * T * 2);
-    double *pt = malloc(sizeof(double) * T * 2);
-    tn_rng *r = tn_rng_new(ctx, "data", 10);
-    sample(&s, r, N, x, y);
-    sample(&s, r, T, xt, yt);
-    tn_rng_free(r);
-    double rmse[2][2];
-    for (int run = 0; run < 2; run++) {
-        const char *kv[] = { "max_epochs", "400", "precision", run ? "single" : "double", NULL };
-        tn_surr *sur = NULL;
-        ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
-        tn_fit_report rep;
-        ck_assert_msg(tn_surr_fit(sur, ctx, N, x, y, 2, outnames, 1, &rep) == 0, "%s",
-                      tn_errmsg(ctx));
-        ck_assert_int_eq(tn_surr_predict(sur, ctx, T, xt, pt, NULL, NULL), 0);
-        for (int o = 0; o < 2; o++) {
-            double se = 0;
-            for (int i = 0; i < T; i++)
-                se += (pt[i * 2 + o] - yt[i * 2 + o]) * (pt[i * 2 + o] - yt[i * 2 + o]);
-            rmse[run][o] = sqrt(se / T);
-        }
-        printf("mlp %s: %d epochs (best %d), held-out RMSE %.4g %.4g\n", run ? "single" : "double",
-               rep.epochs, rep.best_epoch, rmse[run][0], rmse[run][1]);
-        ck_assert(rep.final_val_loss == rep.val_loss[rep.best_epoch - 1]);
-        tn_surr_free(sur);
-    }
+    double rd[2], rs[2];
+    smooth_fit("double", rd);
+    smooth_fit("single", rs);
     for (int o = 0; o < 2; o++) {
-        ck_assert_msg(rmse[1][o] < 0.03, "single: held-out RMSE %g", rmse[1][o]);
-        ck_assert_msg(fabs(rmse[1][o] - rmse[0][o]) < 0.1 * rmse[0][o],
-                      "single %g against double %g", rmse[1][o], rmse[0][o]);
+        ck_assert_msg(rs[o] < 0.03, "single: held-out RMSE %g", rs[o]);
+        ck_assert_msg(fabs(rs[o] - rd[o]) < 0.1 * rd[o], "single %g against double %g", rs[o],
+                      rd[o]);
     }
-    free(x);
-    free(y);
-    free(xt);
-    free(yt);
-    free(pt);
 }
 END_TEST
 

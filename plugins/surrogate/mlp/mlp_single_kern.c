@@ -75,28 +75,26 @@ STILE(4, 1)
 STILE(1, 2)
 STILE(1, 1)
 
+typedef void stile_fn(int, int, __mmask16, int, const float *, long, long, const float *, long,
+                      float *, long, int);
+/* The tiles of 8, 4 and 1 rows, one vector of columns wide and two. */
+static stile_fn *const tiles[2][3] = { { stile8_1, stile4_1, stile1_1 },
+                                       { stile8_2, stile4_2, stile1_2 } };
+
 AVX512 static void sgemm_avx512(int M, int N, int K, const float *A, long ars, long acs,
                                 const float *B, long ldb, float *C, long ldc, int add)
 {
     for (int j = 0; j < N; j += 32) {
         int rest = N - j, w = rest > 16 ? 2 : 1, last = rest - 16 * (w - 1);
         __mmask16 ml = last >= 16 ? (__mmask16)0xffff : (__mmask16)((1u << last) - 1u);
+        stile_fn *const *t = tiles[w - 1];
         int i = 0;
-        if (w == 2) {
-            for (; i + 8 <= M; i += 8)
-                stile8_2(i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
-            for (; i + 4 <= M; i += 4)
-                stile4_2(i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
-            for (; i < M; i++)
-                stile1_2(i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
-        } else {
-            for (; i + 8 <= M; i += 8)
-                stile8_1(i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
-            for (; i + 4 <= M; i += 4)
-                stile4_1(i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
-            for (; i < M; i++)
-                stile1_1(i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
-        }
+        for (; i + 8 <= M; i += 8)
+            t[0](i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
+        for (; i + 4 <= M; i += 4)
+            t[1](i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
+        for (; i < M; i++)
+            t[2](i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
     }
 }
 #endif
@@ -111,26 +109,26 @@ static sgemm_fn *sgemm = sgemm_plain;
 __m512 _ZGVeN16v_tanhf(__m512);
 __m512 _ZGVeN16v_expf(__m512);
 
-AVX512 static void vtanh_avx512(long n, const float *x, float *y)
+/* y = f(x) for n floats, sixteen at a time (the last ones masked). */
+AVX512 static void vmap_avx512(__m512 (*f)(__m512), long n, const float *x, float *y)
 {
     long i = 0;
     for (; i + 16 <= n; i += 16)
-        _mm512_storeu_ps(y + i, _ZGVeN16v_tanhf(_mm512_loadu_ps(x + i)));
+        _mm512_storeu_ps(y + i, f(_mm512_loadu_ps(x + i)));
     if (i < n) {
         __mmask16 m = (__mmask16)((1u << (n - i)) - 1u);
-        _mm512_mask_storeu_ps(y + i, m, _ZGVeN16v_tanhf(_mm512_maskz_loadu_ps(m, x + i)));
+        _mm512_mask_storeu_ps(y + i, m, f(_mm512_maskz_loadu_ps(m, x + i)));
     }
+}
+
+AVX512 static void vtanh_avx512(long n, const float *x, float *y)
+{
+    vmap_avx512(_ZGVeN16v_tanhf, n, x, y);
 }
 
 AVX512 static void vexp_avx512(long n, const float *x, float *y)
 {
-    long i = 0;
-    for (; i + 16 <= n; i += 16)
-        _mm512_storeu_ps(y + i, _ZGVeN16v_expf(_mm512_loadu_ps(x + i)));
-    if (i < n) {
-        __mmask16 m = (__mmask16)((1u << (n - i)) - 1u);
-        _mm512_mask_storeu_ps(y + i, m, _ZGVeN16v_expf(_mm512_maskz_loadu_ps(m, x + i)));
-    }
+    vmap_avx512(_ZGVeN16v_expf, n, x, y);
 }
 #endif
 
