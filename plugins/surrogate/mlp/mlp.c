@@ -83,16 +83,6 @@ static void mlp_fini(void *state)
     m->train_loss = m->val_loss = NULL;
 }
 
-void mlp_shuffle(int *v, int n, tn_rng *rng)
-{
-    for (int i = n - 1; i > 0; i--) {
-        int j = (int)tn_rng_uniform_int(rng, (unsigned long)i + 1);
-        int t = v[i];
-        v[i] = v[j];
-        v[j] = t;
-    }
-}
-
 /* Mean squared error of the network over rows idx of the data, in chunks of w->cap. */
 static double eval_mse(const mlp_net *net, mlp_work *w, int n, const int *idx, const double *x,
                        const double *y, double *bx, double *by)

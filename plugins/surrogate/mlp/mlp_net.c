@@ -226,3 +226,13 @@ void mlp_net_init(mlp_net *net, tn_rng *rng)
         memset(net->p + net->boff[l], 0, sizeof(double) * (size_t)m);
     }
 }
+
+void mlp_shuffle(int *v, int n, tn_rng *rng)
+{
+    for (int i = n - 1; i > 0; i--) {
+        int j = (int)tn_rng_uniform_int(rng, (unsigned long)i + 1);
+        int t = v[i];
+        v[i] = v[j];
+        v[j] = t;
+    }
+}

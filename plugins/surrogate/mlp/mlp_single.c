@@ -216,8 +216,9 @@ WIDE static double out_deltas(long n, const float *out, const float *y, float sc
     return sum;
 }
 
-WIDE static void adam(long np, const float *g, float *m1, float *m2, float *p, float lr, float b1,
-                 float b2, float eps, float c1, float c2)
+/* One Adam update of np parameters in float (the double fit's formula). */
+WIDE static void adam_step(long np, const float *g, float *m1, float *m2, float *p, float lr,
+                           float b1, float b2, float eps, float c1, float c2)
 {
     for (long k = 0; k < np; k++) {
         float gk = g[k];
@@ -277,7 +278,7 @@ int mlp_train_single(mlp_net *net, const mlp_recipe *r, tn_context *ctx, int ntr
                               s.d0);
             backward(&s, B);
             t++;
-            adam(np, s.g, s.m1, s.m2, s.p, (float)r->learning_rate, (float)r->beta1,
+            adam_step(np, s.g, s.m1, s.m2, s.p, (float)r->learning_rate, (float)r->beta1,
                  (float)r->beta2, (float)r->epsilon, (float)(1.0 / (1.0 - pow(r->beta1, (double)t))),
                  (float)(1.0 / (1.0 - pow(r->beta2, (double)t))));
         }
