@@ -145,12 +145,34 @@ START_TEST(kill_and_resume_warm_start) {
 }
 END_TEST
 
+/* The float32 fit (precision = single) with warm starts: a resumed study ends as the
+ * uninterrupted one too, and the fits are not the double ones (the histories differ). */
+START_TEST(kill_and_resume_single) {
+    char single[1200], dbl[1200];
+    const char *warm = "--set surrogate.warm_start=true --set surrogate.patience=5";
+    char extra[512];
+    snprintf(extra, sizeof extra, "%s --set surrogate.mlp.precision=single", warm);
+    kill_and_resume_with("torture_single", extra, 8, single, sizeof single);
+    kill_and_resume_with("torture_single_dbl", warm, 0, dbl, sizeof dbl);
+    char *hs = NULL, *hd = NULL, p[1300];
+    snprintf(p, sizeof p, "%s.history", single);
+    hs = tt_read_file(p);
+    snprintf(p, sizeof p, "%s.history", dbl);
+    hd = tt_read_file(p);
+    ck_assert(hs && hd);
+    ck_assert_msg(strcmp(hs, hd) != 0, "precision = single: the double fits' history:\n%s", hs);
+    free(hs);
+    free(hd);
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("torture");
     TCase *tc = tcase_create("torture");
     tcase_set_timeout(tc, 600);
     tcase_add_test(tc, kill_and_resume);
     tcase_add_test(tc, kill_and_resume_warm_start);
+    tcase_add_test(tc, kill_and_resume_single);
     suite_add_tcase(s, tc);
     return s;
 }
