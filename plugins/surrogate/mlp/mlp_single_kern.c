@@ -1,7 +1,8 @@
 /* mlp: the float32 fit's kernels (precision = single, mlp_single.c): the products in AVX-512
- * register tiles of up to 8 x 32 floats (narrow ones through masked lanes), tanh and exp from
- * glibc's libmvec sixteen lanes wide where the build found it, the weights' transposes by 8 x 8
- * blocks in AVX registers; portable loops elsewhere, chosen at load time. */
+ * register tiles of up to 8 x 32 floats, or AVX2 tiles of 4 x 16 (narrow ones through masked
+ * lanes); tanh and exp from glibc's libmvec sixteen or eight lanes wide where the build found
+ * it; the weights' transposes by 8 x 8 blocks in AVX registers; portable loops elsewhere; all
+ * chosen at load time. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,6 +13,7 @@
 #include <immintrin.h>
 #define SGL_X86 1
 #define AVX512 __attribute__((target("avx512f,avx2,fma")))
+#define AVX2 __attribute__((target("avx2,fma")))
 #endif
 
 /* ---- the products ---- */
@@ -97,6 +99,66 @@ AVX512 static void sgemm_avx512(int M, int N, int K, const float *A, long ars, l
             t[2](i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
     }
 }
+
+/* The AVX2 tiles: R rows of C from row i, columns j .. j + 8 W (W = 1 or 2 vectors of 8; the
+ * last one's lanes masked by ml, -1 in a lane kept). */
+#define STILE2(R, W)                                                                           \
+    AVX2 static void s2tile##R##_##W(int i, int j, __m256i ml, int K, const float *A, long ars, \
+                                     long acs, const float *B, long ldb, float *C, long ldc,  \
+                                     int add)                                                 \
+    {                                                                                          \
+        __m256 c[R][W];                                                                        \
+        __m256i mk[W];                                                                         \
+        _Pragma("GCC unroll 2") for (int v = 0; v < W; v++)                                    \
+            mk[v] = v == W - 1 ? ml : _mm256_set1_epi32(-1);                                   \
+        _Pragma("GCC unroll 8") for (int r = 0; r < R; r++)                                    \
+            _Pragma("GCC unroll 2") for (int v = 0; v < W; v++)                                \
+                c[r][v] = _mm256_setzero_ps();                                                 \
+        const float *b = B + j, *a = A + i * ars;                                              \
+        for (int k = 0; k < K; k++, b += ldb, a += acs) {                                      \
+            __m256 bv[W];                                                                      \
+            _Pragma("GCC unroll 2") for (int v = 0; v < W; v++)                                \
+                bv[v] = _mm256_maskload_ps(b + 8 * v, mk[v]);                                  \
+            _Pragma("GCC unroll 8") for (int r = 0; r < R; r++) {                              \
+                __m256 x = _mm256_set1_ps(a[r * ars]);                                         \
+                _Pragma("GCC unroll 2") for (int v = 0; v < W; v++)                            \
+                    c[r][v] = _mm256_fmadd_ps(x, bv[v], c[r][v]);                              \
+            }                                                                                  \
+        }                                                                                      \
+        _Pragma("GCC unroll 8") for (int r = 0; r < R; r++)                                    \
+            _Pragma("GCC unroll 2") for (int v = 0; v < W; v++) {                              \
+                float *cp = C + (i + r) * ldc + j + 8 * v;                                     \
+                __m256 o = c[r][v];                                                            \
+                if (add)                                                                       \
+                    o = _mm256_add_ps(o, _mm256_maskload_ps(cp, mk[v]));                       \
+                _mm256_maskstore_ps(cp, mk[v], o);                                             \
+            }                                                                                  \
+    }
+STILE2(4, 2)
+STILE2(4, 1)
+STILE2(1, 2)
+STILE2(1, 1)
+
+typedef void s2tile_fn(int, int, __m256i, int, const float *, long, long, const float *, long,
+                       float *, long, int);
+/* The tiles of 4 and 1 rows, one vector of columns wide and two. */
+static s2tile_fn *const tiles2[2][2] = { { s2tile4_1, s2tile1_1 }, { s2tile4_2, s2tile1_2 } };
+
+AVX2 static void sgemm_avx2(int M, int N, int K, const float *A, long ars, long acs,
+                            const float *B, long ldb, float *C, long ldc, int add)
+{
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    for (int j = 0; j < N; j += 16) {
+        int rest = N - j, w = rest > 8 ? 2 : 1, last = rest - 8 * (w - 1);
+        __m256i ml = _mm256_cmpgt_epi32(_mm256_set1_epi32(last), lane);
+        s2tile_fn *const *t = tiles2[w - 1];
+        int i = 0;
+        for (; i + 4 <= M; i += 4)
+            t[0](i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
+        for (; i < M; i++)
+            t[1](i, j, ml, K, A, ars, acs, B, ldb, C, ldc, add);
+    }
+}
 #endif
 
 typedef void sgemm_fn(int, int, int, const float *, long, long, const float *, long, float *,
@@ -129,6 +191,32 @@ AVX512 static void vtanh_avx512(long n, const float *x, float *y)
 AVX512 static void vexp_avx512(long n, const float *x, float *y)
 {
     vmap_avx512(_ZGVeN16v_expf, n, x, y);
+}
+
+__m256 _ZGVdN8v_tanhf(__m256);
+__m256 _ZGVdN8v_expf(__m256);
+
+/* y = f(x) for n floats, eight at a time (the last ones masked). */
+AVX2 static void vmap_avx2(__m256 (*f)(__m256), long n, const float *x, float *y)
+{
+    long i = 0;
+    for (; i + 8 <= n; i += 8)
+        _mm256_storeu_ps(y + i, f(_mm256_loadu_ps(x + i)));
+    if (i < n) {
+        __m256i m = _mm256_cmpgt_epi32(_mm256_set1_epi32((int)(n - i)),
+                                       _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        _mm256_maskstore_ps(y + i, m, f(_mm256_maskload_ps(x + i, m)));
+    }
+}
+
+AVX2 static void vtanh_avx2(long n, const float *x, float *y)
+{
+    vmap_avx2(_ZGVdN8v_tanhf, n, x, y);
+}
+
+AVX2 static void vexp_avx2(long n, const float *x, float *y)
+{
+    vmap_avx2(_ZGVdN8v_expf, n, x, y);
 }
 #endif
 
@@ -199,6 +287,13 @@ __attribute__((constructor)) static void single_select(void)
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx2"))
         transpose = transpose_avx2;
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+        sgemm = sgemm_avx2;
+#ifdef MLP_HAVE_MVEC
+        vtanh = vtanh_avx2;
+        vexp = vexp_avx2;
+#endif
+    }
     if (__builtin_cpu_supports("avx512f")) {
         sgemm = sgemm_avx512;
 #ifdef MLP_HAVE_MVEC
@@ -214,6 +309,8 @@ const char *mlp_single_kernel(void)
 #ifdef SGL_X86
     if (sgemm == sgemm_avx512)
         return vtanh == vtanh_plain ? "avx512, libm's tanhf" : "avx512, libmvec";
+    if (sgemm == sgemm_avx2)
+        return vtanh == vtanh_plain ? "avx2, libm's tanhf" : "avx2, libmvec";
 #endif
     return "plain loops, libm's tanhf";
 }
