@@ -108,6 +108,20 @@ static void kill_and_resume_with(const char *tmp, const char *extra, int nkill, 
     ck_assert_int_ge(killed, nkill / 2);
 }
 
+/* Asserts that the uninterrupted runs A and B (kill_and_resume_with's refout) wrote different
+ * histories: WHAT changed the fits. */
+static void histories_differ(const char *a, const char *b, const char *what) {
+    char p[1300];
+    snprintf(p, sizeof p, "%s.history", a);
+    char *ha = tt_read_file(p);
+    snprintf(p, sizeof p, "%s.history", b);
+    char *hb = tt_read_file(p);
+    ck_assert(ha && hb);
+    ck_assert_msg(strcmp(ha, hb) != 0, "%s: the same history as without it:\n%s", what, ha);
+    free(ha);
+    free(hb);
+}
+
 START_TEST(kill_and_resume) {
     kill_and_resume_with("torture", "", 20, NULL, 0);
 }
@@ -120,15 +134,8 @@ START_TEST(kill_and_resume_warm_start) {
     char warm[1200], cold[1200];
     kill_and_resume_with("torture_warm", "--set surrogate.warm_start=true --set surrogate.patience=5", 12, warm, sizeof warm);
     kill_and_resume_with("torture_cold", "--set surrogate.patience=5", 0, cold, sizeof cold);
-    char *hw = NULL, *hc = NULL, p[1300];
-    snprintf(p, sizeof p, "%s.history", warm);
-    hw = tt_read_file(p);
-    snprintf(p, sizeof p, "%s.history", cold);
-    hc = tt_read_file(p);
-    ck_assert(hw && hc);
-    ck_assert_msg(strcmp(hw, hc) != 0, "warm_start: the same history as the cold fits:\n%s", hw);
-    free(hw);
-    free(hc);
+    histories_differ(warm, cold, "warm_start");
+    char p[1300];
     /* the store keeps the models of the last two iterations, one of each parity */
     snprintf(p, sizeof p, "%s/samples.db", warm);
     sqlite3 *h;
@@ -154,15 +161,7 @@ START_TEST(kill_and_resume_single) {
     snprintf(extra, sizeof extra, "%s --set surrogate.mlp.precision=single", warm);
     kill_and_resume_with("torture_single", extra, 8, single, sizeof single);
     kill_and_resume_with("torture_single_dbl", warm, 0, dbl, sizeof dbl);
-    char *hs = NULL, *hd = NULL, p[1300];
-    snprintf(p, sizeof p, "%s.history", single);
-    hs = tt_read_file(p);
-    snprintf(p, sizeof p, "%s.history", dbl);
-    hd = tt_read_file(p);
-    ck_assert(hs && hd);
-    ck_assert_msg(strcmp(hs, hd) != 0, "precision = single: the double fits' history:\n%s", hs);
-    free(hs);
-    free(hd);
+    histories_differ(single, dbl, "precision = single");
 }
 END_TEST
 
