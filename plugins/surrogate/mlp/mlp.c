@@ -153,6 +153,18 @@ static double eval_mse_par(fit_buf *b, int n, const int *idx, const double *x, c
     return s / ((double)n * dout);
 }
 
+/* The fit's report from what its training loop ended with. */
+static void fill_report(const mlp *m, const mlp_trained *o, tn_fit_report *report)
+{
+    report->epochs = o->epochs;
+    report->best_epoch = o->best_epoch;
+    report->train_loss = m->train_loss;
+    report->val_loss = m->val_loss;
+    report->final_train_loss = o->best_train;
+    report->final_val_loss = o->best_val;
+    report->log_likelihood = NAN;
+}
+
 static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const double *x,
                    const double *y, tn_rng *rng, tn_fit_report *report, fit_buf *b)
 {
@@ -215,26 +227,21 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     if (warm)
         memcpy(net->p, prev->p, sizeof(double) * (size_t)np);
     memcpy(b->best, net->p, sizeof(double) * (size_t)np);
+    mlp_trained o;
     if (m->precision == MLP_SINGLE) {
         mlp_recipe r = { m->learning_rate, m->beta1, m->beta2, m->epsilon,
                          m->batch_size, m->patience, m->max_epochs };
-        mlp_trained o;
         int rc = mlp_train_single(net, &r, ctx, ntrain, nval, train, val, x, y, rng,
                                   m->train_loss, m->val_loss, &o);
         if (rc)
             return rc;
-        report->epochs = o.epochs;
-        report->best_epoch = o.best_epoch;
-        report->train_loss = m->train_loss;
-        report->val_loss = m->val_loss;
-        report->final_train_loss = o.best_train;
-        report->final_val_loss = o.best_val;
-        report->log_likelihood = NAN;
+        fill_report(m, &o, report);
         return 0;
     }
 
-    double best = INFINITY, best_train = NAN;
-    int best_epoch = 0, bad = 0, epoch = 0;
+    mlp_stop st;
+    mlp_stop_init(&st);
+    int epoch = 0;
     long t = 0;
     const double lr = m->learning_rate, b1 = m->beta1, b2 = m->beta2, eps = m->epsilon;
     for (epoch = 0; epoch < m->max_epochs; epoch++) {
@@ -273,39 +280,29 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
             mlp_adam_step(np, b->g, b->m1, b->m2, net->p, &ad);
         }
         double tl = sum / ((double)ntrain * dout);
-        if (!isfinite(tl))
-            return tn_error(ctx, TN_ERR_NONFINITE, "mlp: the training loss is %g at epoch %d; "
-                            "try a smaller learning_rate than %g", tl, epoch + 1, lr);
+        double vl = NAN;
+        if (nval > 0 && isfinite(tl))
+            vl = b->pool ? eval_mse_par(b, nval, val, x, y)
+                         : eval_mse(net, &b->w, nval, val, x, y, b->bx, b->by);
+        int go = mlp_stop_epoch(&st, ctx, epoch, tl, nval > 0, vl, m->patience, lr);
+        if (go < 0)
+            return go;
         m->train_loss[epoch] = tl;
-        if (nval > 0) {
-            double vl = b->pool ? eval_mse_par(b, nval, val, x, y)
-                                : eval_mse(net, &b->w, nval, val, x, y, b->bx, b->by);
-            m->val_loss[epoch] = vl;
-            if (vl < best) {
-                best = vl;
-                best_train = tl;
-                best_epoch = epoch + 1;
-                bad = 0;
-                memcpy(b->best, net->p, sizeof(double) * (size_t)np);
-            } else if (++bad >= m->patience) {
-                epoch++;
-                break;
-            }
-        } else {
-            m->val_loss[epoch] = NAN;
-            best_train = tl;
-            best_epoch = epoch + 1;
+        m->val_loss[epoch] = vl;
+        if (go == MLP_STOP_BETTER)
+            memcpy(b->best, net->p, sizeof(double) * (size_t)np);
+        else if (go == MLP_STOP_DONE) {
+            epoch++;
+            break;
         }
     }
     if (nval > 0)
         memcpy(net->p, b->best, sizeof(double) * (size_t)np);
-    report->epochs = epoch;
-    report->best_epoch = best_epoch;
-    report->train_loss = m->train_loss;
-    report->val_loss = m->val_loss;
-    report->final_train_loss = best_train;
-    report->final_val_loss = nval > 0 ? best : NAN;
-    report->log_likelihood = NAN;
+    o.epochs = epoch;
+    o.best_epoch = st.best_epoch;
+    o.best_val = nval > 0 ? st.best : NAN;
+    o.best_train = st.best_train;
+    fill_report(m, &o, report);
     return 0;
 }
 

@@ -162,6 +162,24 @@ void mlp_par_update(mlp_par *s, mlp_pool *pool, double *g, double *m1, double *m
 /* Fisher-Yates shuffle of v from the rng (the fit's split and each epoch's order). */
 void mlp_shuffle(int *v, int n, tn_rng *rng);
 
+/* Early stopping's bookkeeping, shared by the double and the float fit: the best validation
+ * loss so far, the training loss and the epoch (1-based) it was seen at, and the epochs since. */
+typedef struct mlp_stop {
+    double best, best_train;
+    int best_epoch, bad;
+} mlp_stop;
+enum { MLP_STOP_GO = 0, MLP_STOP_BETTER = 1, MLP_STOP_DONE = 2 };
+
+/* Starts the bookkeeping of a fit. */
+void mlp_stop_init(mlp_stop *s);
+
+/* Records epoch (0-based) with training loss tl and, if has_val, validation loss vl:
+ * MLP_STOP_BETTER (a new best: keep these weights), MLP_STOP_DONE (patience epochs without
+ * one), else MLP_STOP_GO; a non-finite tl is refused with its reason (TN_ERR_NONFINITE, naming
+ * the learning rate lr). Without validation each epoch is the best and nothing stops. */
+int mlp_stop_epoch(mlp_stop *s, tn_context *ctx, int epoch, double tl, int has_val, double vl,
+                   int patience, double lr);
+
 /* A fit's recipe, and what its training loop ended with. */
 typedef struct mlp_recipe {
     double learning_rate, beta1, beta2, epsilon;
@@ -190,7 +208,5 @@ void mlp_stranspose(int m, int k, const float *W, float *wt);
 void mlp_vtanhf(long n, const float *x, float *y);
 void mlp_vexpf(long n, const float *x, float *y);
 
-/* What the float fit's products and activations run on: "avx512, libmvec" and the like. */
-const char *mlp_single_kernel(void);
 
 #endif

@@ -236,3 +236,28 @@ void mlp_shuffle(int *v, int n, tn_rng *rng)
         v[j] = t;
     }
 }
+
+void mlp_stop_init(mlp_stop *s)
+{
+    s->best = INFINITY;
+    s->best_train = NAN;
+    s->best_epoch = 0;
+    s->bad = 0;
+}
+
+int mlp_stop_epoch(mlp_stop *s, tn_context *ctx, int epoch, double tl, int has_val, double vl,
+                   int patience, double lr)
+{
+    if (!isfinite(tl))
+        return tn_error(ctx, TN_ERR_NONFINITE, "mlp: the training loss is %g at epoch %d; "
+                        "try a smaller learning_rate than %g", tl, epoch + 1, lr);
+    if (!has_val || vl < s->best) {
+        if (has_val)
+            s->best = vl;
+        s->best_train = tl;
+        s->best_epoch = epoch + 1;
+        s->bad = 0;
+        return has_val ? MLP_STOP_BETTER : MLP_STOP_GO;
+    }
+    return ++s->bad >= patience ? MLP_STOP_DONE : MLP_STOP_GO;
+}

@@ -260,8 +260,9 @@ int mlp_train_single(mlp_net *net, const mlp_recipe *r, tn_context *ctx, int ntr
     for (long k = 0; k < np; k++)
         s.p[k] = (float)net->p[k];
     memcpy(s.best, s.p, sizeof(float) * (size_t)np);
-    double best = INFINITY, best_train = NAN;
-    int best_epoch = 0, bad = 0, epoch = 0, rc = 0;
+    mlp_stop st;
+    mlp_stop_init(&st);
+    int epoch = 0, rc = 0;
     long t = 0;
     for (epoch = 0; epoch < r->max_epochs; epoch++) {
         if (tn_interrupted()) {
@@ -279,42 +280,33 @@ int mlp_train_single(mlp_net *net, const mlp_recipe *r, tn_context *ctx, int ntr
             backward(&s, B);
             t++;
             adam_step(np, s.g, s.m1, s.m2, s.p, (float)r->learning_rate, (float)r->beta1,
-                 (float)r->beta2, (float)r->epsilon, (float)(1.0 / (1.0 - pow(r->beta1, (double)t))),
-                 (float)(1.0 / (1.0 - pow(r->beta2, (double)t))));
+                      (float)r->beta2, (float)r->epsilon,
+                      (float)(1.0 / (1.0 - pow(r->beta1, (double)t))),
+                      (float)(1.0 / (1.0 - pow(r->beta2, (double)t))));
         }
         double tl = sum / ((double)ntrain * dout);
-        if (!isfinite(tl)) {
-            rc = tn_error(ctx, TN_ERR_NONFINITE, "mlp: the training loss is %g at epoch %d; try a "
-                          "smaller learning_rate than %g", tl, epoch + 1, r->learning_rate);
+        double vl = nval > 0 && isfinite(tl) ? mse(&s, nval, val, x, y) : NAN;
+        int go = mlp_stop_epoch(&st, ctx, epoch, tl, nval > 0, vl, r->patience, r->learning_rate);
+        if (go < 0) {
+            rc = go;
             break;
         }
         train_loss[epoch] = tl;
-        if (nval > 0) {
-            double vl = mse(&s, nval, val, x, y);
-            val_loss[epoch] = vl;
-            if (vl < best) {
-                best = vl;
-                best_train = tl;
-                best_epoch = epoch + 1;
-                bad = 0;
-                memcpy(s.best, s.p, sizeof(float) * (size_t)np);
-            } else if (++bad >= r->patience) {
-                epoch++;
-                break;
-            }
-        } else {
-            val_loss[epoch] = NAN;
-            best_train = tl;
-            best_epoch = epoch + 1;
+        val_loss[epoch] = vl;
+        if (go == MLP_STOP_BETTER)
+            memcpy(s.best, s.p, sizeof(float) * (size_t)np);
+        else if (go == MLP_STOP_DONE) {
+            epoch++;
+            break;
         }
     }
     const float *keep = nval > 0 ? s.best : s.p;
     for (long k = 0; k < np; k++)
         net->p[k] = (double)keep[k];
     out->epochs = epoch;
-    out->best_epoch = best_epoch;
-    out->best_val = nval > 0 ? best : NAN;
-    out->best_train = best_train;
+    out->best_epoch = st.best_epoch;
+    out->best_val = nval > 0 ? st.best : NAN;
+    out->best_train = st.best_train;
     snet_free(&s);
     return rc;
 }

@@ -304,17 +304,6 @@ __attribute__((constructor)) static void single_select(void)
 #endif
 }
 
-const char *mlp_single_kernel(void)
-{
-#ifdef SGL_X86
-    if (sgemm == sgemm_avx512)
-        return vtanh == vtanh_plain ? "avx512, libm's tanhf" : "avx512, libmvec";
-    if (sgemm == sgemm_avx2)
-        return vtanh == vtanh_plain ? "avx2, libm's tanhf" : "avx2, libmvec";
-#endif
-    return "plain loops, libm's tanhf";
-}
-
 void mlp_sgemm(int M, int N, int K, const float *A, long ars, long acs, const float *B, long ldb,
                float *C, long ldc, int add)
 {
