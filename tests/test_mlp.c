@@ -425,6 +425,76 @@ START_TEST(single_refuses_blas_and_threads)
 }
 END_TEST
 
+/* A fit of 300 samples with lookahead on or off: its model file's text, epochs run, best epoch
+ * and loss curves (max_epochs entries, NaN past the end). */
+typedef struct look_fit {
+    char *model;
+    int epochs, best_epoch;
+    double train[80], val[80];
+} look_fit;
+
+static void fit_look(const char *precision, const char *lookahead, const char *validation,
+                     const char *patience, const char *epochs, look_fit *out)
+{
+    tn_space s = space4();
+    const char *kv[] = { "hidden", "16 12", "batch_size", "32", "max_epochs", epochs,
+                         "precision", precision, "lookahead", lookahead, "validation",
+                         validation, "patience", patience, "learning_rate", "0.02", NULL };
+    tn_surr *sur = NULL;
+    ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
+    const int n = 300;
+    double x[300 * 4], y[300 * 2];
+    tn_rng *r = tn_rng_new(ctx, "data", 6);
+    sample(&s, r, n, x, y);
+    tn_rng_free(r);
+    tn_fit_report rep;
+    ck_assert_msg(tn_surr_fit(sur, ctx, n, x, y, 2, outnames, 7, &rep) == 0, "%s",
+                  tn_errmsg(ctx));
+    out->epochs = rep.epochs;
+    out->best_epoch = rep.best_epoch;
+    ck_assert_int_le(rep.epochs, 80);
+    for (int e = 0; e < 80; e++) {
+        out->train[e] = e < rep.epochs ? rep.train_loss[e] : NAN;
+        out->val[e] = e < rep.epochs ? rep.val_loss[e] : NAN;
+    }
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s-%s.model", tt_tmpdir("mlp_lookahead"), precision,
+             lookahead);
+    ck_assert_msg(tn_surr_save(sur, ctx, path) == 0, "%s", tn_errmsg(ctx));
+    out->model = tt_read_file(path);
+    ck_assert_ptr_nonnull(out->model);
+    tn_surr_free(sur);
+}
+
+/* lookahead = true (the validation loss and the shuffles on a second thread, early stopping
+ * told one epoch late) gives the fit of lookahead = false to the last bit: the same model
+ * file, epochs, best epoch and loss curves, in double and in float, when early stopping ends
+ * the fit (patience 3 of up to 80 epochs), when the epochs run out first (patience 80), and
+ * without a validation split. */
+START_TEST(lookahead_same_bits)
+{
+    static const char *const prec[] = { "double", "single", "double", "single", "double", "single" };
+    static const char *const valid[] = { "0.1", "0.1", "0.1", "0.1", "0", "0" };
+    static const char *const pat[] = { "3", "3", "80", "80", "3", "3" };
+    look_fit a, b;
+    fit_look(prec[_i], "false", valid[_i], pat[_i], "80", &a);
+    fit_look(prec[_i], "true", valid[_i], pat[_i], "80", &b);
+    if (_i < 2) /* stopped early: the last 3 epochs brought no better loss */
+        ck_assert_msg(a.epochs < 80 && a.epochs == a.best_epoch + 3, "%s: %d epochs, best %d",
+                      prec[_i], a.epochs, a.best_epoch);
+    else
+        ck_assert_int_eq(a.epochs, 80);
+    ck_assert_int_eq(b.epochs, a.epochs);
+    ck_assert_int_eq(b.best_epoch, a.best_epoch);
+    ck_assert_msg(strcmp(a.model, b.model) == 0, "%s, validation %s: the model files differ",
+                  prec[_i], valid[_i]);
+    ck_assert(memcmp(a.train, b.train, sizeof a.train) == 0);
+    ck_assert(memcmp(a.val, b.val, sizeof a.val) == 0);
+    free(a.model);
+    free(b.model);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("mlp");
@@ -441,6 +511,7 @@ static Suite *suite(void)
     tcase_add_loop_test(tc, single_tracks_double, 0, 6);
     tcase_add_test(tc, single_learns_smooth_function);
     tcase_add_test(tc, single_refuses_blas_and_threads);
+    tcase_add_loop_test(tc, lookahead_same_bits, 0, 6);
     suite_add_tcase(s, tc);
     return s;
 }

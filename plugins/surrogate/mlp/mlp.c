@@ -29,6 +29,7 @@ typedef struct mlp {
     int threads;
     int warm_start;
     int precision;
+    int lookahead;
     /* the fitted network and the last fit's losses */
     mlp_net net;
     double *train_loss, *val_loss;
@@ -71,6 +72,10 @@ static const tn_option mlp_options[] = {
                  "the training's arithmetic: double (the paper's, the same bits as CBLAS), or "
                  "single (float32 on one thread, AVX-512 tiles and libmvec's tanh: faster, other "
                  "bits); the fitted model predicts in double either way"),
+    TN_OPT_BOOL_(mlp, lookahead, "lookahead", "true",
+                 "a second thread computes each epoch's validation loss and draws the next "
+                 "epoch's order of the rows while the fit trains on (the same bits; off: all on "
+                 "the fit's thread); with threads = 1 (threads > 1 share these among their own)"),
     TN_OPT_END
 };
 
@@ -102,6 +107,18 @@ static double eval_mse(const mlp_net *net, mlp_work *w, int n, const int *idx, c
     return s / ((double)n * dout);
 }
 
+/* The validation loss of a fit's weights: net.p on the buffers w, bx, by (the fit's own, or
+ * the lookahead thread's), or through the fit's pool. */
+typedef struct val_job {
+    struct fit_buf *b;
+    mlp_net net;
+    mlp_work *w;
+    double *bx, *by;
+    int n;
+    const int *idx;
+    const double *x, *y;
+} val_job;
+
 typedef struct fit_buf {
     int *idx;
     double *bx, *by, *g, *m1, *m2, *best;
@@ -109,10 +126,16 @@ typedef struct fit_buf {
     mlp_pool *pool;
     mlp_par par;
     mlp_net prev; /* the last fit's network, for warm_start */
+    mlp_ahead *ah;
+    mlp_work vw;  /* lookahead: the helper's buffers and its copy of the weights */
+    double *vbx, *vby, *snap;
+    val_job vj;
 } fit_buf;
 
 static void fit_buf_free(fit_buf *b)
 {
+    mlp_ahead_free(b->ah); /* first: its thread reads the buffers below */
+    b->ah = NULL;
     free(b->idx);
     free(b->bx);
     free(b->by);
@@ -124,6 +147,16 @@ static void fit_buf_free(fit_buf *b)
     mlp_pool_free(b->pool);
     mlp_par_free(&b->par);
     mlp_net_free(&b->prev);
+    mlp_work_free(&b->vw);
+    free(b->vbx);
+    free(b->vby);
+    free(b->snap);
+}
+
+/* Whether a fit's epochs run their other work on a second thread (mlp_ahead.c). */
+static int lookahead_on(const mlp *m)
+{
+    return m->lookahead && m->threads == 1;
 }
 
 /* The threads of a fit: the option, or one per core; at most one per 8 rows of a batch. */
@@ -151,6 +184,14 @@ static double eval_mse_par(fit_buf *b, int n, const int *idx, const double *x, c
             s += b->par.e[i] * b->par.e[i];
     }
     return s / ((double)n * dout);
+}
+
+static double val_loss_of(void *arg)
+{
+    val_job *v = arg;
+    if (v->b->pool)
+        return eval_mse_par(v->b, v->n, v->idx, v->x, v->y);
+    return eval_mse(&v->net, v->w, v->n, v->idx, v->x, v->y, v->bx, v->by);
 }
 
 /* The fit's report from what its training loop ended with. */
@@ -230,7 +271,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     mlp_trained o;
     if (m->precision == MLP_SINGLE) {
         mlp_recipe r = { m->learning_rate, m->beta1, m->beta2, m->epsilon,
-                         m->batch_size, m->patience, m->max_epochs };
+                         m->batch_size, m->patience, m->max_epochs, lookahead_on(m) };
         int rc = mlp_train_single(net, &r, ctx, ntrain, nval, train, val, x, y, rng,
                                   m->train_loss, m->val_loss, &o);
         if (rc)
@@ -241,19 +282,41 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
 
     mlp_stop st;
     mlp_stop_init(&st);
-    int epoch = 0;
+    const size_t bytes = sizeof(double) * (size_t)np;
+    /* lookahead: the validation loss on a copy of the weights and buffers of its own */
+    int async = lookahead_on(m) && !b->pool;
+    val_job vj = { b, *net, &b->w, b->bx, b->by, nval, val, x, y };
+    if (async) {
+        b->snap = malloc(bytes);
+        b->vbx = malloc(sizeof(double) * (size_t)cap * (size_t)din);
+        b->vby = malloc(sizeof(double) * (size_t)cap * (size_t)dout);
+        if (!b->snap || !b->vbx || !b->vby || mlp_work_alloc(&b->vw, net, cap))
+            return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for the fit's lookahead");
+        b->vw.blas = b->w.blas;
+        vj.net.p = b->snap;
+        vj.w = &b->vw;
+        vj.bx = b->vbx;
+        vj.by = b->vby;
+    }
+    b->vj = vj;
+    mlp_ahead_cfg ac = { async, ntrain, train, rng, m->max_epochs, val_loss_of, &b->vj,
+                         net->p, b->snap, b->best, bytes, &st, nval > 0, m->patience,
+                         m->learning_rate, m->train_loss, m->val_loss };
+    if (mlp_ahead_new(&b->ah, &ac))
+        return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for the fit's lookahead");
+    int epoch = 0, epochs = m->max_epochs;
     long t = 0;
     const double lr = m->learning_rate, b1 = m->beta1, b2 = m->beta2, eps = m->epsilon;
     for (epoch = 0; epoch < m->max_epochs; epoch++) {
         if (tn_interrupted())
             return tn_error(ctx, TN_ERR_INTERRUPTED, "mlp: fit interrupted at epoch %d", epoch);
-        mlp_shuffle(train, ntrain, rng);
+        const int *order = mlp_ahead_order(b->ah, epoch);
         double sum = 0;
         for (int start = 0; start < ntrain; start += bs) {
             int B = ntrain - start < bs ? ntrain - start : bs;
             if (b->pool) {
                 const double scale = 2.0 / ((double)B * dout);
-                mlp_par_rows(&b->par, b->pool, B, train + start, x, y, b->bx, b->by, 1, scale);
+                mlp_par_rows(&b->par, b->pool, B, order + start, x, y, b->bx, b->by, 1, scale);
                 for (long i = 0; i < (long)B * dout; i++)
                     sum += b->par.e[i] * b->par.e[i];
                 t++;
@@ -262,7 +325,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
                 mlp_par_update(&b->par, b->pool, b->g, b->m1, b->m2, &ad);
                 continue;
             }
-            mlp_gather(B, train + start, din, dout, x, y, b->bx, b->by);
+            mlp_gather(B, order + start, din, dout, x, y, b->bx, b->by);
             mlp_forward(net, &b->w, B, b->bx);
             const double *out = b->w.a[nl];
             const double scale = 2.0 / ((double)B * dout);
@@ -279,26 +342,18 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
             mlp_adam ad = { lr, b1, b2, eps, c1, c2 };
             mlp_adam_step(np, b->g, b->m1, b->m2, net->p, &ad);
         }
-        double tl = sum / ((double)ntrain * dout);
-        double vl = NAN;
-        if (nval > 0 && isfinite(tl))
-            vl = b->pool ? eval_mse_par(b, nval, val, x, y)
-                         : eval_mse(net, &b->w, nval, val, x, y, b->bx, b->by);
-        int go = mlp_stop_epoch(&st, ctx, epoch, tl, nval > 0, vl, m->patience, lr);
+        int go = mlp_ahead_epoch(b->ah, ctx, epoch, sum / ((double)ntrain * dout), &epochs);
         if (go < 0)
             return go;
-        m->train_loss[epoch] = tl;
-        m->val_loss[epoch] = vl;
-        if (go == MLP_STOP_BETTER)
-            memcpy(b->best, net->p, sizeof(double) * (size_t)np);
-        else if (go == MLP_STOP_DONE) {
-            epoch++;
+        if (go)
             break;
-        }
     }
+    int rc = mlp_ahead_finish(b->ah, ctx);
+    if (rc)
+        return rc;
     if (nval > 0)
-        memcpy(net->p, b->best, sizeof(double) * (size_t)np);
-    o.epochs = epoch;
+        memcpy(net->p, b->best, bytes);
+    o.epochs = epochs;
     o.best_epoch = st.best_epoch;
     o.best_val = nval > 0 ? st.best : NAN;
     o.best_train = st.best_train;

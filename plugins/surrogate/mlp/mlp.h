@@ -180,10 +180,54 @@ void mlp_stop_init(mlp_stop *s);
 int mlp_stop_epoch(mlp_stop *s, tn_context *ctx, int epoch, double tl, int has_val, double vl,
                    int patience, double lr);
 
+/* The epochs' work besides their steps, on a second thread or at once (mlp_ahead.c). */
+typedef double mlp_val_fn(void *arg); /* the validation loss of the weights at snap */
+typedef struct mlp_ahead_cfg {
+    int async;           /* on a second thread; 0: each call does its work at once */
+    int ntrain;
+    int *train;          /* the training rows, reshuffled each epoch from rng (in place if not
+                          * async; read once if async) */
+    tn_rng *rng;
+    int max_epochs;
+    mlp_val_fn *val;     /* called on the helper thread if async */
+    void *arg;
+    const void *live;    /* the weights being trained, bytes long */
+    void *snap;          /* async: receives live at each epoch's end, for val */
+    void *best;          /* receives a new best epoch's weights */
+    size_t bytes;
+    mlp_stop *stop;      /* early stopping, with */
+    int has_val, patience;
+    double lr;
+    double *train_loss, *val_loss; /* each settled epoch's losses */
+} mlp_ahead_cfg;
+typedef struct mlp_ahead mlp_ahead;
+
+/* Starts a fit's epochs (*out is set even on failure, for mlp_ahead_free); async falls back to
+ * at once if no thread can be started. */
+int mlp_ahead_new(mlp_ahead **out, const mlp_ahead_cfg *cfg);
+
+/* Whether the work runs on a second thread. */
+int mlp_ahead_async(const mlp_ahead *h);
+
+/* The order of the training rows for epoch e (0, 1, ... in turn). */
+const int *mlp_ahead_order(mlp_ahead *h, int e);
+
+/* Epoch e is trained with loss tl: settles the epoch due (e itself at once; else e - 1, whose
+ * loss the helper computed meanwhile, then hands e over). 1 when early stopping ends the fit,
+ * with *epochs the epochs it ran; 0 to go on; or mlp_stop_epoch's refusal. */
+int mlp_ahead_epoch(mlp_ahead *h, tn_context *ctx, int e, double tl, int *epochs);
+
+/* After the last epoch: settles the one still handed over; 0 or a refusal. */
+int mlp_ahead_finish(mlp_ahead *h, tn_context *ctx);
+
+/* Stops the thread and frees h (NULL is allowed). */
+void mlp_ahead_free(mlp_ahead *h);
+
 /* A fit's recipe, and what its training loop ended with. */
 typedef struct mlp_recipe {
     double learning_rate, beta1, beta2, epsilon;
     int batch_size, patience, max_epochs;
+    int lookahead; /* the epochs' other work on a second thread (mlp_ahead.c) */
 } mlp_recipe;
 typedef struct mlp_trained {
     int epochs, best_epoch;

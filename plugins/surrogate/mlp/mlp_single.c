@@ -246,6 +246,20 @@ static double mse(snet *s, int n, const int *idx, const double *x, const double 
     return sum / ((double)n * dout);
 }
 
+/* The validation loss of net's weights (mlp_ahead.c's callback). */
+typedef struct val_job {
+    snet *net;
+    int n;
+    const int *idx;
+    const double *x, *y;
+} val_job;
+
+static double val_loss_of(void *arg)
+{
+    val_job *j = arg;
+    return mse(j->net, j->n, j->idx, j->x, j->y);
+}
+
 int mlp_train_single(mlp_net *net, const mlp_recipe *r, tn_context *ctx, int ntrain, int nval,
                      int *train, const int *val, const double *x, const double *y, tn_rng *rng,
                      double *train_loss, double *val_loss, mlp_trained *out)
@@ -262,18 +276,33 @@ int mlp_train_single(mlp_net *net, const mlp_recipe *r, tn_context *ctx, int ntr
     memcpy(s.best, s.p, sizeof(float) * (size_t)np);
     mlp_stop st;
     mlp_stop_init(&st);
-    int epoch = 0, rc = 0;
+    /* lookahead: the validation loss on a network of its own, whose weights are the copy */
+    snet v;
+    memset(&v, 0, sizeof v);
+    int async = r->lookahead;
+    if (async && snet_alloc(&v, net, s.cap)) {
+        snet_free(&s);
+        return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for the fit's lookahead");
+    }
+    val_job vj = { async ? &v : &s, nval, val, x, y };
+    mlp_ahead_cfg ac = { async, ntrain, train, rng, r->max_epochs, val_loss_of, &vj, s.p,
+                         v.p, s.best, sizeof(float) * (size_t)np, &st, nval > 0, r->patience,
+                         r->learning_rate, train_loss, val_loss };
+    mlp_ahead *ah;
+    int rc = mlp_ahead_new(&ah, &ac) ? tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for the "
+                                                "fit's lookahead") : 0;
+    int epoch = 0, epochs = r->max_epochs;
     long t = 0;
-    for (epoch = 0; epoch < r->max_epochs; epoch++) {
+    for (epoch = 0; !rc && epoch < r->max_epochs; epoch++) {
         if (tn_interrupted()) {
             rc = tn_error(ctx, TN_ERR_INTERRUPTED, "mlp: fit interrupted at epoch %d", epoch);
             break;
         }
-        mlp_shuffle(train, ntrain, rng);
+        const int *order = mlp_ahead_order(ah, epoch);
         double sum = 0;
         for (int start = 0; start < ntrain; start += bs) {
             int B = ntrain - start < bs ? ntrain - start : bs;
-            gather(&s, B, train + start, x, y);
+            gather(&s, B, order + start, x, y);
             forward(&s, B);
             sum += out_deltas((long)B * dout, s.z[nl], s.by, (float)(2.0 / ((double)B * dout)),
                               s.d0);
@@ -284,26 +313,20 @@ int mlp_train_single(mlp_net *net, const mlp_recipe *r, tn_context *ctx, int ntr
                       (float)(1.0 / (1.0 - pow(r->beta1, (double)t))),
                       (float)(1.0 / (1.0 - pow(r->beta2, (double)t))));
         }
-        double tl = sum / ((double)ntrain * dout);
-        double vl = nval > 0 && isfinite(tl) ? mse(&s, nval, val, x, y) : NAN;
-        int go = mlp_stop_epoch(&st, ctx, epoch, tl, nval > 0, vl, r->patience, r->learning_rate);
-        if (go < 0) {
+        int go = mlp_ahead_epoch(ah, ctx, epoch, sum / ((double)ntrain * dout), &epochs);
+        if (go < 0)
             rc = go;
+        if (go)
             break;
-        }
-        train_loss[epoch] = tl;
-        val_loss[epoch] = vl;
-        if (go == MLP_STOP_BETTER)
-            memcpy(s.best, s.p, sizeof(float) * (size_t)np);
-        else if (go == MLP_STOP_DONE) {
-            epoch++;
-            break;
-        }
     }
+    if (!rc)
+        rc = mlp_ahead_finish(ah, ctx);
+    mlp_ahead_free(ah);
+    snet_free(&v);
     const float *keep = nval > 0 ? s.best : s.p;
     for (long k = 0; k < np; k++)
         net->p[k] = (double)keep[k];
-    out->epochs = epoch;
+    out->epochs = epochs;
     out->best_epoch = st.best_epoch;
     out->best_val = nval > 0 ? st.best : NAN;
     out->best_train = st.best_train;
