@@ -316,16 +316,22 @@ START_TEST(fused_kernels_match_blas)
 }
 END_TEST
 
-/* A fit on 2 or 3 threads (products split by output element) gives the model file, predictions
- * and gradients of the fit on one, to the last bit: wide, narrow and odd layers, odd batches
- * and remainders (17 rows; a last batch of 1 row; 9), each activation; one per core (0) too. */
+/* A fit on 2 or 3 threads gives the model file, predictions and gradients of the fit on one, to
+ * the last bit: wide, narrow and odd layers, odd batches and remainders (17 rows; a last batch
+ * of 1 row; 9), each activation; one per core (0) too. Two threads split each layer by its
+ * units where every layer is even (mlp_mp.c: two to four hidden layers, halves of one unit,
+ * a last batch of 33 or 51 rows on one thread); three split each product by output element
+ * (mlp_par.c), as do two for odd layers. */
 START_TEST(threads_same_bits)
 {
-    static const char *const hidden[] = { "64 64", "16 12", "5 33 7", "64 64", "64 64", "3 65" };
-    static const char *const batch[] = { "64", "64", "17", "64", "64", "24" };
-    static const int n[] = { 378, 250, 199, 72, 1000, 61 };
-    static const char *const act[] = { "tanh", "relu", "silu", "tanh", "tanh", "silu" };
-    static const char *const threads[] = { "2", "3", "2", "2", "0", "3" };
+    static const char *const hidden[] = { "64 64", "16 12", "5 33 7", "64 64", "64 64", "3 65",
+                                          "16 12", "8 6 10", "10 14 6 8", "2 2" };
+    static const char *const batch[] = { "64", "64", "17", "64", "64", "24",
+                                         "64", "64", "24", "16" };
+    static const int n[] = { 378, 250, 199, 72, 1000, 61, 250, 199, 300, 120 };
+    static const char *const act[] = { "tanh", "relu", "silu", "tanh", "tanh", "silu",
+                                       "relu", "silu", "tanh", "relu" };
+    static const char *const threads[] = { "2", "3", "2", "2", "0", "3", "2", "2", "2", "2" };
     char *ma = NULL, *mb = NULL;
     double mean_a[131 * 2], mean_b[131 * 2], grad_a[131 * 8], grad_b[131 * 8];
     fit_threads("fused", "1", hidden[_i], batch[_i], act[_i], n[_i], &ma, mean_a, grad_a);
@@ -507,7 +513,7 @@ static Suite *suite(void)
     tcase_add_test(tc, learns_smooth_function);
     tcase_add_test(tc, save_load_bit_exact);
     tcase_add_loop_test(tc, fused_kernels_match_blas, 0, 6);
-    tcase_add_loop_test(tc, threads_same_bits, 0, 6);
+    tcase_add_loop_test(tc, threads_same_bits, 0, 10);
     tcase_add_loop_test(tc, single_tracks_double, 0, 6);
     tcase_add_test(tc, single_learns_smooth_function);
     tcase_add_test(tc, single_refuses_blas_and_threads);

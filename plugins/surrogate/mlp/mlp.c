@@ -125,6 +125,7 @@ typedef struct fit_buf {
     mlp_work w;
     mlp_pool *pool;
     mlp_par par;
+    mlp_mp *mp;   /* threads = 2: each layer split by units */
     mlp_net prev; /* the last fit's network, for warm_start */
     mlp_ahead *ah;
     mlp_work vw;  /* lookahead: the helper's buffers and its copy of the weights */
@@ -146,6 +147,7 @@ static void fit_buf_free(fit_buf *b)
     mlp_work_free(&b->w);
     mlp_pool_free(b->pool);
     mlp_par_free(&b->par);
+    mlp_mp_free(b->mp);
     mlp_net_free(&b->prev);
     mlp_work_free(&b->vw);
     free(b->vbx);
@@ -255,6 +257,9 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
             return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for %d threads", T);
         if (b->pool && mlp_par_init(&b->par, net, &b->w, mlp_pool_threads(b->pool)))
             return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for %d threads", T);
+        if (b->pool && mlp_pool_threads(b->pool) == 2 && mlp_mp_eligible(net, b->w.blas, bs) &&
+            mlp_mp_new(&b->mp, net, &b->w))
+            return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for %d threads", T);
     }
 
     /* The seeded split, then the initial weights, both from the rng. */
@@ -312,7 +317,12 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
             return tn_error(ctx, TN_ERR_INTERRUPTED, "mlp: fit interrupted at epoch %d", epoch);
         const int *order = mlp_ahead_order(b->ah, epoch);
         double sum = 0;
-        for (int start = 0; start < ntrain; start += bs) {
+        if (b->mp) {
+            mlp_adam base = { lr, b1, b2, eps, 0, 0 };
+            sum = mlp_mp_epoch(b->mp, b->pool, ntrain, bs, order, x, y, b->g, b->m1, b->m2,
+                               &base, &t);
+        }
+        for (int start = 0; !b->mp && start < ntrain; start += bs) {
             int B = ntrain - start < bs ? ntrain - start : bs;
             if (b->pool) {
                 const double scale = 2.0 / ((double)B * dout);
@@ -325,22 +335,11 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
                 mlp_par_update(&b->par, b->pool, b->g, b->m1, b->m2, &ad);
                 continue;
             }
-            mlp_gather(B, order + start, din, dout, x, y, b->bx, b->by);
-            mlp_forward(net, &b->w, B, b->bx);
-            const double *out = b->w.a[nl];
-            const double scale = 2.0 / ((double)B * dout);
-            for (long i = 0; i < (long)B * dout; i++) {
-                double e = out[i] - b->by[i];
-                sum += e * e;
-                b->w.d0[i] = scale * e;
-            }
-            memset(b->g, 0, sizeof(double) * (size_t)np);
-            mlp_backward(net, &b->w, B, b->bx, b->g, NULL);
             t++;
-            const double c1 = 1.0 / (1.0 - pow(b1, (double)t));
-            const double c2 = 1.0 / (1.0 - pow(b2, (double)t));
-            mlp_adam ad = { lr, b1, b2, eps, c1, c2 };
-            mlp_adam_step(np, b->g, b->m1, b->m2, net->p, &ad);
+            mlp_adam ad = { lr, b1, b2, eps, 1.0 / (1.0 - pow(b1, (double)t)),
+                            1.0 / (1.0 - pow(b2, (double)t)) };
+            sum = mlp_step(net, &b->w, B, order + start, x, y, b->bx, b->by, b->g, b->m1, b->m2,
+                           &ad, sum);
         }
         int go = mlp_ahead_epoch(b->ah, ctx, epoch, sum / ((double)ntrain * dout), &epochs);
         if (go < 0)

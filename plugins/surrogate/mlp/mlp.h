@@ -58,6 +58,16 @@ void mlp_prod_back(int blas, int B, int k, int m, const double *dz, const double
 void mlp_prod_wgrad_rows(int m, int u0, int u1, int k, int B, const double *dz,
                          const double *in, double *g);
 
+/* wt (k x m) = W (m x k, row-major) transposed. */
+void mlp_transpose(int m, int k, const double *W, double *wt);
+
+/* C = the sums of mlp_gemm continued from C0 (M x N, rows ldc apart, may be C): each element's
+ * fused multiply-adds over k in ascending order start from C0's value rather than zero, so that
+ * a sum split over k in two calls, the first from zeros, has the bits of one; fin: the last
+ * part, stored plus 0.0 as mlp_gemm stores. */
+void mlp_gemm_from(int M, int N, int K, const double *A, long ars, long acs, const double *B,
+                   long ldb, const double *C0, double *C, long ldc, int fin);
+
 /* The kernel mlp_gemm uses on this processor: "avx512", "avx2" or "scalar". */
 const char *mlp_gemm_kernel(void);
 
@@ -86,11 +96,23 @@ void mlp_forward(const mlp_net *net, mlp_work *w, int B, const double *x);
 void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, double *g,
                   double *dx);
 
+/* z (B x m) += b (a row of m per point), then a = act(z) unless a is NULL. */
+void mlp_bias_activate(int act, int blas, int B, int m, const double *b, double *z, double *a);
+
 /* d *= act'(z) for n elements (a = act(z)). */
 void mlp_activate_grad(int act, long n, const double *z, const double *a, double *d);
 
 /* db[j] += the column sums of dz (B x m) for j in [j0, j1), row after row. */
 void mlp_bias_grad_cols(int B, int m, int j0, int j1, const double *dz, double *db);
+
+typedef struct mlp_adam mlp_adam;
+
+/* One training step on B rows idx of x and y (gathered into bx, by): the forward pass, the
+ * errors' squares added to sum (returned), the gradient into g and the Adam update of net's
+ * parameters with the moments m1, m2. */
+double mlp_step(const mlp_net *net, mlp_work *w, int B, const int *idx, const double *x,
+                const double *y, double *bx, double *by, double *g, double *m1, double *m2,
+                const mlp_adam *ad, double sum);
 
 /* Glorot (tanh, and the linear output layer) or He (relu, silu) uniform initial weights, zero
  * biases. */
@@ -106,9 +128,9 @@ void mlp_gather(int B, const int *idx, int din, int dout, const double *x, const
                 double *bx, double *by);
 
 /* Adam's step size, decays, denominator guard and bias corrections of one update. */
-typedef struct mlp_adam {
+struct mlp_adam {
     double lr, b1, b2, eps, c1, c2;
-} mlp_adam;
+};
 
 /* One Adam update of np parameters p from the gradient g and the moments m1, m2; element-wise,
  * so the same bits for any range it is applied to. */
@@ -158,6 +180,22 @@ void mlp_par_rows(mlp_par *s, mlp_pool *pool, int B, const int *idx, const doubl
  * network's parameters. */
 void mlp_par_update(mlp_par *s, mlp_pool *pool, double *g, double *m1, double *m2,
                     const mlp_adam *adam);
+
+/* A training epoch on two threads splitting each layer by its units (mlp_mp.c), with the bits
+ * of one: eligible for the plugin's kernels, at least two hidden layers, layers of an even
+ * number of units and no layer or batch over MLP_GEMM_MAX_K. */
+typedef struct mlp_mp mlp_mp;
+int mlp_mp_eligible(const mlp_net *net, int blas, int bs);
+/* Buffers for batches of up to w->cap rows; w is the one-thread step's (odd batches). *out is
+ * set even on failure, for mlp_mp_free. */
+int mlp_mp_new(mlp_mp **out, const mlp_net *net, mlp_work *w);
+void mlp_mp_free(mlp_mp *s);
+/* Trains one epoch over the rows order[0..ntrain) in batches of bs on the pool's two threads
+ * (Adam's step count *t advanced, base's c1 and c2 unused); returns the sum of the squared
+ * errors, in the one-thread order. */
+double mlp_mp_epoch(mlp_mp *s, mlp_pool *pool, int ntrain, int bs, const int *order,
+                    const double *x, const double *y, double *g, double *m1, double *m2,
+                    const mlp_adam *base, long *t);
 
 /* Fisher-Yates shuffle of v from the rng (the fit's split and each epoch's order). */
 void mlp_shuffle(int *v, int n, tn_rng *rng);

@@ -448,6 +448,80 @@ const char *mlp_gemm_kernel(void)
 #endif
 }
 
+void mlp_transpose(int m, int k, const double *W, double *wt)
+{
+#ifdef MLP_HAVE_AVX2
+    transpose_impl(m, k, W, wt);
+#else
+    transpose_scalar(m, k, W, wt);
+#endif
+}
+
+static inline void gemm_from_body(int M, int N, int K, const double *A, long ars, long acs,
+                                  const double *B, long ldb, const double *C0, double *C,
+                                  long ldc, int fin)
+{
+    int i = 0;
+    for (; i + 4 <= M; i += 4) {
+        const double *a = A + i * ars;
+        for (int j = 0; j < N; j++) {
+            const double *c0 = C0 + i * ldc + j;
+            double s0 = c0[0], s1 = c0[ldc], s2 = c0[2 * ldc], s3 = c0[3 * ldc];
+            for (int k = 0; k < K; k++) {
+                double b = B[k * ldb + j];
+                long o = k * acs;
+                s0 = fma(a[o], b, s0);
+                s1 = fma(a[o + ars], b, s1);
+                s2 = fma(a[o + 2 * ars], b, s2);
+                s3 = fma(a[o + 3 * ars], b, s3);
+            }
+            double *c = C + i * ldc + j;
+            c[0] = fin ? s0 + 0.0 : s0;
+            c[ldc] = fin ? s1 + 0.0 : s1;
+            c[2 * ldc] = fin ? s2 + 0.0 : s2;
+            c[3 * ldc] = fin ? s3 + 0.0 : s3;
+        }
+    }
+    for (; i < M; i++) {
+        const double *a = A + i * ars;
+        for (int j = 0; j < N; j++) {
+            double s = C0[i * ldc + j];
+            for (int k = 0; k < K; k++)
+                s = fma(a[k * acs], B[k * ldb + j], s);
+            C[i * ldc + j] = fin ? s + 0.0 : s;
+        }
+    }
+}
+
+static void gemm_from_portable(int M, int N, int K, const double *A, long ars, long acs,
+                               const double *B, long ldb, const double *C0, double *C, long ldc,
+                               int fin)
+{
+    gemm_from_body(M, N, K, A, ars, acs, B, ldb, C0, C, ldc, fin);
+}
+
+#ifdef MLP_HAVE_AVX2
+/* The same loops with fma() one instruction. */
+AVX2 static void gemm_from_fma(int M, int N, int K, const double *A, long ars, long acs,
+                               const double *B, long ldb, const double *C0, double *C, long ldc,
+                               int fin)
+{
+    gemm_from_body(M, N, K, A, ars, acs, B, ldb, C0, C, ldc, fin);
+}
+#endif
+
+void mlp_gemm_from(int M, int N, int K, const double *A, long ars, long acs, const double *B,
+                   long ldb, const double *C0, double *C, long ldc, int fin)
+{
+#ifdef MLP_HAVE_AVX2
+    if (gemm_impl != gemm_scalar) {
+        gemm_from_fma(M, N, K, A, ars, acs, B, ldb, C0, C, ldc, fin);
+        return;
+    }
+#endif
+    gemm_from_portable(M, N, K, A, ars, acs, B, ldb, C0, C, ldc, fin);
+}
+
 void mlp_prod_forward(int blas, int B, int m, int k, const double *in, const double *W,
                       double *wt, double *z)
 {

@@ -93,7 +93,7 @@ void mlp_work_free(mlp_work *w)
 /* z += b (a row of m per point), then a = act(z); a may be NULL (the linear output layer).
  * exp has a loop of its own (mlp_exp, libm's bits), so that the arithmetic around it
  * vectorises. */
-WIDE static void bias_activate(int act, int blas, int B, int m, const double *b, double *z,
+WIDE void mlp_bias_activate(int act, int blas, int B, int m, const double *b, double *z,
                                double *a)
 {
     for (int i = 0; i < B; i++) {
@@ -148,25 +148,30 @@ WIDE void mlp_activate_grad(int act, long n, const double *z, const double *a, d
     }
 }
 
-#define MLP_DB_BLOCK 64 /* columns of the bias gradient summed in registers at once */
+/* Columns j..j+W of the bias gradient summed in a local array over all the rows (registers:
+ * the sums do not wait for stores and loads of db); each column's sum in row order. */
+#define DB_BLOCK(W)                                                                            \
+    for (; j + (W) <= j1; j += (W)) {                                                          \
+        double s[W];                                                                           \
+        for (int c = 0; c < (W); c++)                                                          \
+            s[c] = db[j + c];                                                                  \
+        for (int i = 0; i < B; i++) {                                                          \
+            const double *row = dz + (long)i * m + j;                                          \
+            for (int c = 0; c < (W); c++)                                                      \
+                s[c] += row[c];                                                                \
+        }                                                                                      \
+        for (int c = 0; c < (W); c++)                                                          \
+            db[j + c] = s[c];                                                                  \
+    }
 
-/* Blocks of MLP_DB_BLOCK columns are summed in a local array over all the rows (registers:
- * the sums do not wait for stores and loads of db), then the last columns. */
+/* Blocks of 64, 32, 16 and 8 columns, then the last few. */
 WIDE void mlp_bias_grad_cols(int B, int m, int j0, int j1, const double *dz, double *db)
 {
     int j = j0;
-    for (; j + MLP_DB_BLOCK <= j1; j += MLP_DB_BLOCK) {
-        double s[MLP_DB_BLOCK];
-        for (int c = 0; c < MLP_DB_BLOCK; c++)
-            s[c] = db[j + c];
-        for (int i = 0; i < B; i++) {
-            const double *row = dz + (long)i * m + j;
-            for (int c = 0; c < MLP_DB_BLOCK; c++)
-                s[c] += row[c];
-        }
-        for (int c = 0; c < MLP_DB_BLOCK; c++)
-            db[j + c] = s[c];
-    }
+    DB_BLOCK(64)
+    DB_BLOCK(32)
+    DB_BLOCK(16)
+    DB_BLOCK(8)
     for (int i = 0; i < B; i++) {
         const double *row = dz + (long)i * m;
         for (int c = j; c < j1; c++)
@@ -183,7 +188,7 @@ void mlp_forward(const mlp_net *net, mlp_work *w, int B, const double *x)
         double *z = w->z[l];
         /* z (B x m) = in (B x k) W^T (k x m), then the bias and the activation */
         mlp_prod_forward(w->blas, B, m, k, in, W, w->wt, z);
-        bias_activate(net->act, w->blas, B, m, b, z, l < net->nl ? w->a[l] : NULL);
+        mlp_bias_activate(net->act, w->blas, B, m, b, z, l < net->nl ? w->a[l] : NULL);
         in = w->a[l];
     }
 }
@@ -212,6 +217,26 @@ void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, doubl
         dz = da;
         da = t;
     }
+}
+
+double mlp_step(const mlp_net *net, mlp_work *w, int B, const int *idx, const double *x,
+                const double *y, double *bx, double *by, double *g, double *m1, double *m2,
+                const mlp_adam *ad, double sum)
+{
+    const int nl = net->nl, din = net->size[0], dout = net->size[nl];
+    mlp_gather(B, idx, din, dout, x, y, bx, by);
+    mlp_forward(net, w, B, bx);
+    const double *out = w->a[nl];
+    const double scale = 2.0 / ((double)B * dout);
+    for (long i = 0; i < (long)B * dout; i++) {
+        double e = out[i] - by[i];
+        sum += e * e;
+        w->d0[i] = scale * e;
+    }
+    memset(g, 0, sizeof(double) * (size_t)net->np);
+    mlp_backward(net, w, B, bx, g, NULL);
+    mlp_adam_step(net->np, g, m1, m2, net->p, ad);
+    return sum;
 }
 
 void mlp_net_init(mlp_net *net, tn_rng *rng)

@@ -1,0 +1,320 @@
+/* mlp: a training epoch on two threads that split each layer by its units (threads = 2), with
+ * the bits of one thread. Every sum is one thread's whole sum in one thread's order, but for
+ * the output layer's, which the first thread starts over its units of the last hidden layer
+ * and the second continues from its partial sums (mlp_gemm_from). So that little crosses
+ * between the cores (on a virtual machine a cache line takes a quarter of a microsecond), the
+ * weights stay with the thread that updates them:
+ *  - layer 1 is computed whole by both threads (its products are small);
+ *  - every other hidden layer's units, weights, biases, deltas and Adam moments are split in
+ *    two; a layer's input is gathered whole from both halves where the next layer needs it;
+ *  - the output layer's weights are split by their input columns, its bias and loss are the
+ *    second thread's.
+ * Each batch exchanges the output's partial sums and deltas (a few hundred doubles), each
+ * hidden layer's deltas (half a batch of them) and half of the weights between hidden layers
+ * (read by the other thread for its deltas), with five handovers. A batch of an odd number of
+ * rows (whose last row the one-thread products leave to CBLAS) runs on the first thread
+ * alone. */
+#include <math.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mlp.h"
+
+typedef struct mp_count {
+    _Alignas(64) atomic_long v;
+    char pad[64 - sizeof(atomic_long)];
+} mp_count;
+
+struct mlp_mp {
+    const mlp_net *net;
+    mlp_work *w; /* the one-thread step's buffers (odd batches) */
+    int lo[2][MLP_MAX_LAYERS + 1], n[2][MLP_MAX_LAYERS + 1]; /* each thread's units */
+    double *bx[2], *by[2], *z1[2], *a1[2], *wt[2], *out[2], *dout[2], *dfull[2];
+    double *zo[2][MLP_MAX_LAYERS + 1], *ao[2][MLP_MAX_LAYERS + 1], *dz[2][MLP_MAX_LAYERS + 1];
+    double *full[2][MLP_MAX_LAYERS + 1]; /* a hidden layer's activations, gathered whole */
+    mp_count cnt[2];
+    long seen[2];
+    /* the epoch's arguments */
+    int ntrain, bs;
+    const int *order;
+    const double *x, *y;
+    double *g, *m1, *m2;
+    double lr, b1, b2, eps;
+    long t;
+    double sum;
+};
+
+int mlp_mp_eligible(const mlp_net *net, int blas, int bs)
+{
+    if (blas || bs > MLP_GEMM_MAX_K || net->nl < 3)
+        return 0;
+    for (int l = 0; l <= net->nl; l++)
+        if (net->size[l] > MLP_GEMM_MAX_K || (l > 0 && net->size[l] % 2))
+            return 0;
+    return 1;
+}
+
+static double *dbl(size_t n)
+{
+    return malloc(sizeof(double) * (n ? n : 1));
+}
+
+int mlp_mp_new(mlp_mp **out, const mlp_net *net, mlp_work *w)
+{
+    mlp_mp *s = calloc(1, sizeof *s);
+    *out = s;
+    if (!s)
+        return TN_ERR_NOMEM;
+    s->net = net;
+    s->w = w;
+    const int nl = net->nl, cap = w->cap;
+    size_t widest = 0;
+    for (int l = 0; l <= nl; l++)
+        if ((size_t)net->size[l] > widest)
+            widest = (size_t)net->size[l];
+    int bad = 0;
+    for (int t = 0; t < 2; t++) {
+        for (int l = 1; l < nl; l++) {
+            int m = net->size[l], h = m / 2;
+            s->lo[t][l] = t ? h : 0;
+            s->n[t][l] = t ? m - h : h;
+            size_t own = (size_t)cap * (size_t)s->n[t][l];
+            if (l >= 2) {
+                s->zo[t][l] = dbl(own);
+                s->ao[t][l] = dbl(own);
+                bad |= !s->zo[t][l] || !s->ao[t][l];
+            }
+            if (l >= 2 && l < nl - 1) {
+                s->full[t][l] = dbl((size_t)cap * (size_t)m);
+                bad |= !s->full[t][l];
+            }
+            s->dz[t][l] = dbl(own);
+            bad |= !s->dz[t][l];
+        }
+        s->bx[t] = dbl((size_t)cap * (size_t)net->size[0]);
+        s->by[t] = dbl((size_t)cap * (size_t)net->size[nl]);
+        s->z1[t] = dbl((size_t)cap * (size_t)net->size[1]);
+        s->a1[t] = dbl((size_t)cap * (size_t)net->size[1]);
+        s->wt[t] = dbl(widest * widest);
+        s->out[t] = dbl((size_t)cap * (size_t)net->size[nl]);
+        s->dout[t] = dbl((size_t)cap * (size_t)net->size[nl]);
+        s->dfull[t] = dbl((size_t)cap * widest);
+        bad |= !s->bx[t] || !s->by[t] || !s->z1[t] || !s->a1[t] || !s->wt[t] || !s->out[t] ||
+               !s->dout[t] || !s->dfull[t];
+        atomic_init(&s->cnt[t].v, 0);
+    }
+    return bad ? TN_ERR_NOMEM : 0;
+}
+
+void mlp_mp_free(mlp_mp *s)
+{
+    if (!s)
+        return;
+    for (int t = 0; t < 2; t++) {
+        for (int l = 0; l <= MLP_MAX_LAYERS; l++) {
+            free(s->zo[t][l]);
+            free(s->ao[t][l]);
+            free(s->dz[t][l]);
+            free(s->full[t][l]);
+        }
+        free(s->bx[t]);
+        free(s->by[t]);
+        free(s->z1[t]);
+        free(s->a1[t]);
+        free(s->wt[t]);
+        free(s->out[t]);
+        free(s->dout[t]);
+        free(s->dfull[t]);
+    }
+    free(s);
+}
+
+static inline void relax(void)
+{
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+    __builtin_ia32_pause();
+#endif
+}
+
+/* Thread t has reached its next handover point. */
+static inline void post(mlp_mp *s, int t)
+{
+    atomic_store_explicit(&s->cnt[t].v, ++s->seen[t], memory_order_release);
+}
+
+/* Thread t waits for the other to reach the point t last posted. */
+static inline void wait_other(mlp_mp *s, int t)
+{
+    while (atomic_load_explicit(&s->cnt[1 - t].v, memory_order_acquire) < s->seen[t])
+        relax();
+}
+
+static inline void barrier(mlp_mp *s, int t)
+{
+    post(s, t);
+    wait_other(s, t);
+}
+
+/* full (B x m) = the two threads' halves of a layer (B x n[t] each, at columns lo[t]). */
+static void gather_halves(const mlp_mp *s, int l, int B, double *const *part, double *full)
+{
+    const int m = s->net->size[l];
+    for (int i = 0; i < B; i++)
+        for (int t = 0; t < 2; t++)
+            memcpy(full + (long)i * m + s->lo[t][l], part[t] + (long)i * s->n[t][l],
+                   sizeof(double) * (size_t)s->n[t][l]);
+}
+
+static void adam_part(mlp_mp *s, long off, long n, const mlp_adam *ad)
+{
+    mlp_adam_step(n, s->g + off, s->m1 + off, s->m2 + off, (double *)s->net->p + off, ad);
+}
+
+/* One batch of B (even) rows idx on thread t. */
+static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const mlp_adam *ad)
+{
+    const mlp_net *net = s->net;
+    const int nl = net->nl, din = net->size[0], dout = net->size[nl], act = net->act;
+    const double *p = net->p;
+    double *g = s->g;
+    mlp_gather(B, idx, din, dout, s->x, s->y, s->bx[t], s->by[t]);
+    /* layer 1, whole */
+    const int m1 = net->size[1];
+    mlp_prod_forward(0, B, m1, din, s->bx[t], p + net->woff[1], s->wt[t], s->z1[t]);
+    mlp_bias_activate(act, 0, B, m1, p + net->boff[1], s->z1[t], s->a1[t]);
+    /* the other hidden layers, this thread's units */
+    const double *in = s->a1[t];
+    for (int l = 2; l < nl; l++) {
+        const int k = net->size[l - 1], lo = s->lo[t][l], n = s->n[t][l];
+        mlp_transpose(n, k, p + net->woff[l] + (long)lo * k, s->wt[t]);
+        mlp_gemm(B, n, k, in, k, 1, s->wt[t], n, s->zo[t][l], n, 0);
+        mlp_bias_activate(act, 0, B, n, p + net->boff[l] + lo, s->zo[t][l], s->ao[t][l]);
+        if (l < nl - 1) {
+            barrier(s, t);
+            double *part[2] = { s->ao[0][l], s->ao[1][l] };
+            gather_halves(s, l, B, part, s->full[t][l]);
+            in = s->full[t][l];
+        }
+    }
+    /* the output layer: thread 0's part of each sum, then thread 1's, its bias and the loss */
+    const int kh = net->size[nl - 1], klo = s->lo[t][nl - 1], kn = s->n[t][nl - 1];
+    const double *Wo = p + net->woff[nl];
+    for (int c = 0; c < kn; c++)
+        for (int o = 0; o < dout; o++)
+            s->wt[t][(long)c * dout + o] = Wo[(long)o * kh + klo + c];
+    const double *ah = s->ao[t][nl - 1];
+    if (t == 0) {
+        memset(s->out[0], 0, sizeof(double) * (size_t)B * dout);
+        mlp_gemm_from(B, dout, kn, ah, kn, 1, s->wt[0], dout, s->out[0], s->out[0], dout, 0);
+        post(s, 0);
+        post(s, 0);
+        wait_other(s, 0);
+        memcpy(s->dout[0], s->dout[1], sizeof(double) * (size_t)B * dout);
+    } else {
+        barrier(s, 1);
+        mlp_gemm_from(B, dout, kn, ah, kn, 1, s->wt[1], dout, s->out[0], s->out[1], dout, 1);
+        mlp_bias_activate(act, 0, B, dout, p + net->boff[nl], s->out[1], NULL);
+        double sum = s->sum;
+        for (long i = 0; i < (long)B * dout; i++) {
+            double e = s->out[1][i] - s->by[1][i];
+            sum += e * e;
+            s->dout[1][i] = scale * e;
+        }
+        s->sum = sum;
+        post(s, 1);
+    }
+    /* back through the output layer: its weights' columns of this thread's units */
+    double *gw = g + net->woff[nl];
+    for (int o = 0; o < dout; o++)
+        memset(gw + (long)o * kh + klo, 0, sizeof(double) * (size_t)kn);
+    mlp_gemm(dout, kn, B, s->dout[t], 1, dout, ah, kn, gw + klo, kh, 1);
+    if (t == 1) {
+        memset(g + net->boff[nl], 0, sizeof(double) * (size_t)dout);
+        mlp_bias_grad_cols(B, dout, 0, dout, s->dout[1], g + net->boff[nl]);
+    }
+    mlp_gemm(B, kn, dout, s->dout[t], dout, 1, Wo + klo, kh, s->dz[t][nl - 1], kn, 0);
+    mlp_activate_grad(act, (long)B * kn, s->zo[t][nl - 1], s->ao[t][nl - 1], s->dz[t][nl - 1]);
+    /* the hidden layers: their weights' rows of this thread's units, and the deltas below */
+    for (int l = nl - 1; l >= 1; l--) {
+        const int m = net->size[l], k = net->size[l - 1], lo = s->lo[t][l], n = s->n[t][l];
+        const double *lin = l == 1 ? s->bx[t] : l == 2 ? s->a1[t] : s->full[t][l - 1];
+        double *gl = g + net->woff[l] + (long)lo * k, *gb = g + net->boff[l] + lo;
+        memset(gl, 0, sizeof(double) * (size_t)n * k);
+        mlp_gemm(n, k, B, s->dz[t][l], 1, n, lin, k, gl, k, 1);
+        memset(gb, 0, sizeof(double) * (size_t)n);
+        mlp_bias_grad_cols(B, n, 0, n, s->dz[t][l], gb);
+        if (l == 1)
+            break;
+        barrier(s, t); /* both halves of the deltas */
+        double *part[2] = { s->dz[0][l], s->dz[1][l] };
+        gather_halves(s, l, B, part, s->dfull[t]);
+        const int blo = s->lo[t][l - 1], bn = s->n[t][l - 1];
+        double *d = s->dz[t][l - 1];
+        mlp_gemm(B, bn, m, s->dfull[t], m, 1, p + net->woff[l] + blo, k, d, bn, 0);
+        if (l - 1 >= 2)
+            mlp_activate_grad(act, (long)B * bn, s->zo[t][l - 1], s->ao[t][l - 1], d);
+        else
+            for (int i = 0; i < B; i++)
+                mlp_activate_grad(act, bn, s->z1[t] + (long)i * k + blo,
+                                  s->a1[t] + (long)i * k + blo, d + (long)i * bn);
+    }
+    barrier(s, t); /* the other thread has read the weights it needed of this one's */
+    for (int l = 1; l < nl; l++) {
+        const int k = net->size[l - 1], lo = s->lo[t][l], n = s->n[t][l];
+        adam_part(s, net->woff[l] + (long)lo * k, (long)n * k, ad);
+        adam_part(s, net->boff[l] + lo, n, ad);
+    }
+    for (int o = 0; o < dout; o++)
+        adam_part(s, net->woff[nl] + (long)o * kh + klo, kn, ad);
+    if (t == 1)
+        adam_part(s, net->boff[nl], dout, ad);
+    barrier(s, t); /* the whole of layer 1 for the next batch */
+}
+
+static void epoch_task(void *arg, int t, int T)
+{
+    mlp_mp *s = arg;
+    (void)T;
+    const mlp_net *net = s->net;
+    const int dout = net->size[net->nl];
+    long step = s->t;
+    for (int start = 0; start < s->ntrain; start += s->bs) {
+        int B = s->ntrain - start < s->bs ? s->ntrain - start : s->bs;
+        step++;
+        mlp_adam ad = { s->lr, s->b1, s->b2, s->eps, 1.0 / (1.0 - pow(s->b1, (double)step)),
+                        1.0 / (1.0 - pow(s->b2, (double)step)) };
+        const double scale = 2.0 / ((double)B * dout);
+        if (B % 2) {
+            if (t == 0)
+                s->sum = mlp_step(net, s->w, B, s->order + start, s->x, s->y, s->bx[0], s->by[0],
+                                  s->g, s->m1, s->m2, &ad, s->sum);
+            barrier(s, t);
+            continue;
+        }
+        batch(s, t, B, s->order + start, scale, &ad);
+    }
+}
+
+double mlp_mp_epoch(mlp_mp *s, mlp_pool *pool, int ntrain, int bs, const int *order,
+                    const double *x, const double *y, double *g, double *m1, double *m2,
+                    const mlp_adam *base, long *t)
+{
+    s->ntrain = ntrain;
+    s->bs = bs;
+    s->order = order;
+    s->x = x;
+    s->y = y;
+    s->g = g;
+    s->m1 = m1;
+    s->m2 = m2;
+    s->lr = base->lr;
+    s->b1 = base->b1;
+    s->b2 = base->b2;
+    s->eps = base->eps;
+    s->t = *t;
+    s->sum = 0;
+    mlp_pool_run(pool, epoch_task, s);
+    *t += (ntrain + bs - 1) / bs;
+    return s->sum;
+}
