@@ -137,6 +137,10 @@ struct mlp_adam {
 void mlp_adam_step(long np, const double *g, double *m1, double *m2, double *p,
                    const mlp_adam *a);
 
+/* The same update written to `to` (may be p) rather than to p. */
+void mlp_adam_step_to(long np, const double *g, double *m1, double *m2, const double *p,
+                      double *to, const mlp_adam *a);
+
 /* A fit's threads (mlp_pool.c): mlp_pool_run(p, fn, arg) calls fn(arg, t, T) on each of the
  * T threads (t = 0 on the caller) and returns when all have returned; p NULL: fn(arg, 0, 1).
  * mlp_pool_new makes T - 1 workers (*out NULL for T < 2, or if none could be started). */

@@ -14,7 +14,9 @@
  * (read by the other thread for its deltas), with five handovers. A batch of an odd number of
  * rows (whose last row the one-thread products leave to CBLAS) runs on the first thread
  * alone. */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
+#include <sched.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,8 +35,13 @@ struct mlp_mp {
     double *bx[2], *by[2], *z1[2], *a1[2], *wt[2], *out[2], *dout[2], *dfull[2];
     double *zo[2][MLP_MAX_LAYERS + 1], *ao[2][MLP_MAX_LAYERS + 1], *dz[2][MLP_MAX_LAYERS + 1];
     double *full[2][MLP_MAX_LAYERS + 1]; /* a hidden layer's activations, gathered whole */
+    double *wb[MLP_MAX_LAYERS + 1][2];   /* layers 2 .. nl-1: the weights of even, odd batches */
+    double *l1[2], *l1m1, *l1m2;         /* layer 1's weights and biases: net's (thread 0), and
+                                          * thread 1's copy with its moments */
+    long n1;                             /* their count */
     mp_count cnt[2];
     long seen[2];
+    int q[2];                            /* each thread's parity of the batch */
     /* the epoch's arguments */
     int ntrain, bs;
     const int *order;
@@ -104,6 +111,16 @@ int mlp_mp_new(mlp_mp **out, const mlp_net *net, mlp_work *w)
                !s->dout[t] || !s->dfull[t];
         atomic_init(&s->cnt[t].v, 0);
     }
+    for (int l = 2; l < nl; l++)
+        for (int q = 0; q < 2; q++) {
+            s->wb[l][q] = dbl((size_t)net->size[l] * (size_t)net->size[l - 1]);
+            bad |= !s->wb[l][q];
+        }
+    s->n1 = (long)net->size[1] * (net->size[0] + 1);
+    s->l1[1] = dbl((size_t)s->n1);
+    s->l1m1 = dbl((size_t)s->n1);
+    s->l1m2 = dbl((size_t)s->n1);
+    bad |= !s->l1[1] || !s->l1m1 || !s->l1m2;
     return bad ? TN_ERR_NOMEM : 0;
 }
 
@@ -127,11 +144,21 @@ void mlp_mp_free(mlp_mp *s)
         free(s->dout[t]);
         free(s->dfull[t]);
     }
+    for (int l = 0; l <= MLP_MAX_LAYERS; l++) {
+        free(s->wb[l][0]);
+        free(s->wb[l][1]);
+    }
+    free(s->l1[1]);
+    free(s->l1m1);
+    free(s->l1m2);
     free(s);
 }
 
-static inline void relax(void)
+static inline void relax(long *spins)
 {
+    /* a partner that lost its core (more threads than cores) is let back on */
+    if (++*spins % 4096 == 0)
+        sched_yield();
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
     __builtin_ia32_pause();
 #endif
@@ -146,8 +173,9 @@ static inline void post(mlp_mp *s, int t)
 /* Thread t waits for the other to reach the point t last posted. */
 static inline void wait_other(mlp_mp *s, int t)
 {
+    long spins = 0;
     while (atomic_load_explicit(&s->cnt[1 - t].v, memory_order_acquire) < s->seen[t])
-        relax();
+        relax(&spins);
 }
 
 static inline void barrier(mlp_mp *s, int t)
@@ -166,28 +194,24 @@ static void gather_halves(const mlp_mp *s, int l, int B, double *const *part, do
                    sizeof(double) * (size_t)s->n[t][l]);
 }
 
-static void adam_part(mlp_mp *s, long off, long n, const mlp_adam *ad)
-{
-    mlp_adam_step(n, s->g + off, s->m1 + off, s->m2 + off, (double *)s->net->p + off, ad);
-}
-
 /* One batch of B (even) rows idx on thread t. */
 static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const mlp_adam *ad)
 {
     const mlp_net *net = s->net;
     const int nl = net->nl, din = net->size[0], dout = net->size[nl], act = net->act;
-    const double *p = net->p;
-    double *g = s->g;
+    double *p = net->p, *g = s->g;
+    const int q = s->q[t];
     mlp_gather(B, idx, din, dout, s->x, s->y, s->bx[t], s->by[t]);
-    /* layer 1, whole */
+    /* layer 1, whole, from this thread's copy */
     const int m1 = net->size[1];
-    mlp_prod_forward(0, B, m1, din, s->bx[t], p + net->woff[1], s->wt[t], s->z1[t]);
-    mlp_bias_activate(act, 0, B, m1, p + net->boff[1], s->z1[t], s->a1[t]);
+    const double *W1 = s->l1[t];
+    mlp_prod_forward(0, B, m1, din, s->bx[t], W1, s->wt[t], s->z1[t]);
+    mlp_bias_activate(act, 0, B, m1, W1 + (long)m1 * din, s->z1[t], s->a1[t]);
     /* the other hidden layers, this thread's units */
     const double *in = s->a1[t];
     for (int l = 2; l < nl; l++) {
         const int k = net->size[l - 1], lo = s->lo[t][l], n = s->n[t][l];
-        mlp_transpose(n, k, p + net->woff[l] + (long)lo * k, s->wt[t]);
+        mlp_transpose(n, k, s->wb[l][q] + (long)lo * k, s->wt[t]);
         mlp_gemm(B, n, k, in, k, 1, s->wt[t], n, s->zo[t][l], n, 0);
         mlp_bias_activate(act, 0, B, n, p + net->boff[l] + lo, s->zo[t][l], s->ao[t][l]);
         if (l < nl - 1) {
@@ -199,7 +223,7 @@ static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const m
     }
     /* the output layer: thread 0's part of each sum, then thread 1's, its bias and the loss */
     const int kh = net->size[nl - 1], klo = s->lo[t][nl - 1], kn = s->n[t][nl - 1];
-    const double *Wo = p + net->woff[nl];
+    double *Wo = p + net->woff[nl];
     for (int c = 0; c < kn; c++)
         for (int o = 0; o < dout; o++)
             s->wt[t][(long)c * dout + o] = Wo[(long)o * kh + klo + c];
@@ -251,7 +275,7 @@ static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const m
         gather_halves(s, l, B, part, s->dfull[t]);
         const int blo = s->lo[t][l - 1], bn = s->n[t][l - 1];
         double *d = s->dz[t][l - 1];
-        mlp_gemm(B, bn, m, s->dfull[t], m, 1, p + net->woff[l] + blo, k, d, bn, 0);
+        mlp_gemm(B, bn, m, s->dfull[t], m, 1, s->wb[l][q] + blo, k, d, bn, 0);
         if (l - 1 >= 2)
             mlp_activate_grad(act, (long)B * bn, s->zo[t][l - 1], s->ao[t][l - 1], d);
         else
@@ -259,17 +283,32 @@ static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const m
                 mlp_activate_grad(act, bn, s->z1[t] + (long)i * k + blo,
                                   s->a1[t] + (long)i * k + blo, d + (long)i * bn);
     }
-    barrier(s, t); /* the other thread has read the weights it needed of this one's */
-    for (int l = 1; l < nl; l++) {
+    post(s, t); /* this thread's rows of layer 1's gradient */
+    /* Adam: this thread's units of the hidden layers (the weights into the other batch
+     * parity's copy: the other thread may still read this one), its columns of the output */
+    for (int l = 2; l < nl; l++) {
         const int k = net->size[l - 1], lo = s->lo[t][l], n = s->n[t][l];
-        adam_part(s, net->woff[l] + (long)lo * k, (long)n * k, ad);
-        adam_part(s, net->boff[l] + lo, n, ad);
+        const long off = net->woff[l] + (long)lo * k, boff = net->boff[l] + lo;
+        mlp_adam_step_to((long)n * k, g + off, s->m1 + off, s->m2 + off,
+                         s->wb[l][q] + (long)lo * k, s->wb[l][!q] + (long)lo * k, ad);
+        mlp_adam_step(n, g + boff, s->m1 + boff, s->m2 + boff, p + boff, ad);
     }
-    for (int o = 0; o < dout; o++)
-        adam_part(s, net->woff[nl] + (long)o * kh + klo, kn, ad);
-    if (t == 1)
-        adam_part(s, net->boff[nl], dout, ad);
-    barrier(s, t); /* the whole of layer 1 for the next batch */
+    for (int o = 0; o < dout; o++) {
+        const long off = net->woff[nl] + (long)o * kh + klo;
+        mlp_adam_step(kn, g + off, s->m1 + off, s->m2 + off, p + off, ad);
+    }
+    if (t == 1) {
+        const long off = net->boff[nl];
+        mlp_adam_step(dout, g + off, s->m1 + off, s->m2 + off, p + off, ad);
+    }
+    /* layer 1 whole, on each thread's copy, once the other's rows of its gradient are in */
+    wait_other(s, t);
+    const long o1 = net->woff[1];
+    if (t == 0)
+        mlp_adam_step(s->n1, g + o1, s->m1 + o1, s->m2 + o1, p + o1, ad);
+    else
+        mlp_adam_step(s->n1, g + o1, s->l1m1, s->l1m2, s->l1[1], ad);
+    s->q[t] = !q;
 }
 
 static void epoch_task(void *arg, int t, int T)
@@ -277,7 +316,21 @@ static void epoch_task(void *arg, int t, int T)
     mlp_mp *s = arg;
     (void)T;
     const mlp_net *net = s->net;
-    const int dout = net->size[net->nl];
+    const int nl = net->nl, dout = net->size[nl];
+    /* the epoch starts from the network's parameters (and moments) */
+    s->q[t] = 0;
+    const long o1 = net->woff[1];
+    if (t == 0) {
+        s->l1[0] = net->p + o1;
+        for (int l = 2; l < nl; l++)
+            memcpy(s->wb[l][0], net->p + net->woff[l],
+                   sizeof(double) * (size_t)net->size[l] * net->size[l - 1]);
+    } else {
+        memcpy(s->l1[1], net->p + o1, sizeof(double) * (size_t)s->n1);
+        memcpy(s->l1m1, s->m1 + o1, sizeof(double) * (size_t)s->n1);
+        memcpy(s->l1m2, s->m2 + o1, sizeof(double) * (size_t)s->n1);
+    }
+    barrier(s, t);
     long step = s->t;
     for (int start = 0; start < s->ntrain; start += s->bs) {
         int B = s->ntrain - start < s->bs ? s->ntrain - start : s->bs;
@@ -285,15 +338,25 @@ static void epoch_task(void *arg, int t, int T)
         mlp_adam ad = { s->lr, s->b1, s->b2, s->eps, 1.0 / (1.0 - pow(s->b1, (double)step)),
                         1.0 / (1.0 - pow(s->b2, (double)step)) };
         const double scale = 2.0 / ((double)B * dout);
-        if (B % 2) {
-            if (t == 0)
-                s->sum = mlp_step(net, s->w, B, s->order + start, s->x, s->y, s->bx[0], s->by[0],
-                                  s->g, s->m1, s->m2, &ad, s->sum);
+        if (B % 2) { /* the last batch: the whole network on thread 0 */
             barrier(s, t);
-            continue;
+            if (t == 0) {
+                for (int l = 2; l < nl; l++)
+                    memcpy(net->p + net->woff[l], s->wb[l][s->q[0]],
+                           sizeof(double) * (size_t)net->size[l] * net->size[l - 1]);
+                s->sum = mlp_step(net, s->w, B, s->order + start, s->x, s->y, s->bx[0],
+                                  s->by[0], s->g, s->m1, s->m2, &ad, s->sum);
+            }
+            return;
         }
         batch(s, t, B, s->order + start, scale, &ad);
     }
+    /* the epoch's last weights back into the network */
+    barrier(s, t);
+    if (t == 0)
+        for (int l = 2; l < nl; l++)
+            memcpy(net->p + net->woff[l], s->wb[l][s->q[0]],
+                   sizeof(double) * (size_t)net->size[l] * net->size[l - 1]);
 }
 
 double mlp_mp_epoch(mlp_mp *s, mlp_pool *pool, int ntrain, int bs, const int *order,
