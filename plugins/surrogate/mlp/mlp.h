@@ -96,6 +96,11 @@ void mlp_forward(const mlp_net *net, mlp_work *w, int B, const double *x);
 void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, double *g,
                   double *dx);
 
+/* mlp_activate_grad in two steps, the same bits: f from z and a (its factors: for relu z
+ * itself), then d *= those factors (relu: d = 0 where !(z > 0)). */
+void mlp_activate_factor(int act, long n, const double *z, const double *a, double *f);
+void mlp_activate_apply(int act, long n, const double *f, double *d);
+
 /* z (B x m) += b (a row of m per point), then a = act(z) unless a is NULL. */
 void mlp_bias_activate(int act, int blas, int B, int m, const double *b, double *z, double *a);
 

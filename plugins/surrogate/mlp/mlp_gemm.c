@@ -461,25 +461,43 @@ static inline void gemm_from_body(int M, int N, int K, const double *A, long ars
                                   const double *B, long ldb, const double *C0, double *C,
                                   long ldc, int fin)
 {
+    /* blocks of 8 rows x 2 columns: 16 sums advance together */
     int i = 0;
-    for (; i + 4 <= M; i += 4) {
+    for (; i + 8 <= M; i += 8) {
         const double *a = A + i * ars;
-        for (int j = 0; j < N; j++) {
-            const double *c0 = C0 + i * ldc + j;
-            double s0 = c0[0], s1 = c0[ldc], s2 = c0[2 * ldc], s3 = c0[3 * ldc];
-            for (int k = 0; k < K; k++) {
-                double b = B[k * ldb + j];
-                long o = k * acs;
-                s0 = fma(a[o], b, s0);
-                s1 = fma(a[o + ars], b, s1);
-                s2 = fma(a[o + 2 * ars], b, s2);
-                s3 = fma(a[o + 3 * ars], b, s3);
+        int j = 0;
+        for (; j + 2 <= N; j += 2) {
+            double s[8][2];
+            for (int r = 0; r < 8; r++) {
+                s[r][0] = C0[(i + r) * ldc + j];
+                s[r][1] = C0[(i + r) * ldc + j + 1];
             }
-            double *c = C + i * ldc + j;
-            c[0] = fin ? s0 + 0.0 : s0;
-            c[ldc] = fin ? s1 + 0.0 : s1;
-            c[2 * ldc] = fin ? s2 + 0.0 : s2;
-            c[3 * ldc] = fin ? s3 + 0.0 : s3;
+            for (int k = 0; k < K; k++) {
+                const double b0 = B[k * ldb + j], b1 = B[k * ldb + j + 1];
+                const long o = k * acs;
+                for (int r = 0; r < 8; r++) {
+                    const double x = a[o + r * ars];
+                    s[r][0] = fma(x, b0, s[r][0]);
+                    s[r][1] = fma(x, b1, s[r][1]);
+                }
+            }
+            for (int r = 0; r < 8; r++) {
+                double *c = C + (i + r) * ldc + j;
+                c[0] = fin ? s[r][0] + 0.0 : s[r][0];
+                c[1] = fin ? s[r][1] + 0.0 : s[r][1];
+            }
+        }
+        for (; j < N; j++) {
+            double s[8];
+            for (int r = 0; r < 8; r++)
+                s[r] = C0[(i + r) * ldc + j];
+            for (int k = 0; k < K; k++) {
+                const double b = B[k * ldb + j];
+                for (int r = 0; r < 8; r++)
+                    s[r] = fma(a[k * acs + r * ars], b, s[r]);
+            }
+            for (int r = 0; r < 8; r++)
+                C[(i + r) * ldc + j] = fin ? s[r] + 0.0 : s[r];
         }
     }
     for (; i < M; i++) {

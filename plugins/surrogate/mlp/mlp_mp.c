@@ -34,6 +34,7 @@ struct mlp_mp {
     int lo[2][MLP_MAX_LAYERS + 1], n[2][MLP_MAX_LAYERS + 1]; /* each thread's units */
     double *bx[2], *by[2], *z1[2], *a1[2], *wt[2], *out[2], *dout[2], *dfull[2];
     double *zo[2][MLP_MAX_LAYERS + 1], *ao[2][MLP_MAX_LAYERS + 1], *dz[2][MLP_MAX_LAYERS + 1];
+    double *fo[2][MLP_MAX_LAYERS + 1]; /* the activations' derivative factors, own units */
     double *full[2][MLP_MAX_LAYERS + 1]; /* a hidden layer's activations, gathered whole */
     double *wb[MLP_MAX_LAYERS + 1][2];   /* layers 2 .. nl-1: the weights of even, odd batches */
     double *l1[2], *l1m1, *l1m2;         /* layer 1's weights and biases: net's (thread 0), and
@@ -97,7 +98,8 @@ int mlp_mp_new(mlp_mp **out, const mlp_net *net, mlp_work *w)
                 bad |= !s->full[t][l];
             }
             s->dz[t][l] = dbl(own);
-            bad |= !s->dz[t][l];
+            s->fo[t][l] = dbl(own);
+            bad |= !s->dz[t][l] || !s->fo[t][l];
         }
         s->bx[t] = dbl((size_t)cap * (size_t)net->size[0]);
         s->by[t] = dbl((size_t)cap * (size_t)net->size[nl]);
@@ -133,6 +135,7 @@ void mlp_mp_free(mlp_mp *s)
             free(s->zo[t][l]);
             free(s->ao[t][l]);
             free(s->dz[t][l]);
+            free(s->fo[t][l]);
             free(s->full[t][l]);
         }
         free(s->bx[t]);
@@ -194,6 +197,18 @@ static void gather_halves(const mlp_mp *s, int l, int B, double *const *part, do
                    sizeof(double) * (size_t)s->n[t][l]);
 }
 
+/* Thread t's derivative factors of every hidden layer's units (work for a wait). */
+static void factors(mlp_mp *s, int t, int B)
+{
+    const mlp_net *net = s->net;
+    const int act = net->act, m1 = net->size[1], lo = s->lo[t][1], n = s->n[t][1];
+    for (int i = 0; i < B; i++)
+        mlp_activate_factor(act, n, s->z1[t] + (long)i * m1 + lo, s->a1[t] + (long)i * m1 + lo,
+                            s->fo[t][1] + (long)i * n);
+    for (int l = 2; l < net->nl; l++)
+        mlp_activate_factor(act, (long)B * s->n[t][l], s->zo[t][l], s->ao[t][l], s->fo[t][l]);
+}
+
 /* One batch of B (even) rows idx on thread t. */
 static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const mlp_adam *ad)
 {
@@ -233,10 +248,13 @@ static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const m
         mlp_gemm_from(B, dout, kn, ah, kn, 1, s->wt[0], dout, s->out[0], s->out[0], dout, 0);
         post(s, 0);
         post(s, 0);
+        factors(s, 0, B);
         wait_other(s, 0);
         memcpy(s->dout[0], s->dout[1], sizeof(double) * (size_t)B * dout);
     } else {
-        barrier(s, 1);
+        post(s, 1);
+        factors(s, 1, B);
+        wait_other(s, 1);
         mlp_gemm_from(B, dout, kn, ah, kn, 1, s->wt[1], dout, s->out[0], s->out[1], dout, 1);
         mlp_bias_activate(act, 0, B, dout, p + net->boff[nl], s->out[1], NULL);
         double sum = s->sum;
@@ -258,7 +276,7 @@ static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const m
         mlp_bias_grad_cols(B, dout, 0, dout, s->dout[1], g + net->boff[nl]);
     }
     mlp_gemm(B, kn, dout, s->dout[t], dout, 1, Wo + klo, kh, s->dz[t][nl - 1], kn, 0);
-    mlp_activate_grad(act, (long)B * kn, s->zo[t][nl - 1], s->ao[t][nl - 1], s->dz[t][nl - 1]);
+    mlp_activate_apply(act, (long)B * kn, s->fo[t][nl - 1], s->dz[t][nl - 1]);
     /* the hidden layers: their weights' rows of this thread's units, and the deltas below */
     for (int l = nl - 1; l >= 1; l--) {
         const int m = net->size[l], k = net->size[l - 1], lo = s->lo[t][l], n = s->n[t][l];
@@ -276,12 +294,7 @@ static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const m
         const int blo = s->lo[t][l - 1], bn = s->n[t][l - 1];
         double *d = s->dz[t][l - 1];
         mlp_gemm(B, bn, m, s->dfull[t], m, 1, s->wb[l][q] + blo, k, d, bn, 0);
-        if (l - 1 >= 2)
-            mlp_activate_grad(act, (long)B * bn, s->zo[t][l - 1], s->ao[t][l - 1], d);
-        else
-            for (int i = 0; i < B; i++)
-                mlp_activate_grad(act, bn, s->z1[t] + (long)i * k + blo,
-                                  s->a1[t] + (long)i * k + blo, d + (long)i * bn);
+        mlp_activate_apply(act, (long)B * bn, s->fo[t][l - 1], d);
     }
     post(s, t); /* this thread's rows of layer 1's gradient */
     /* Adam: this thread's units of the hidden layers (the weights into the other batch

@@ -148,6 +148,38 @@ WIDE void mlp_activate_grad(int act, long n, const double *z, const double *a, d
     }
 }
 
+WIDE void mlp_activate_factor(int act, long n, const double *z, const double *a, double *f)
+{
+    switch (act) {
+    case MLP_RELU:
+        for (long i = 0; i < n; i++)
+            f[i] = z[i];
+        break;
+    case MLP_SILU:
+        for (long i = 0; i < n; i++) {
+            double s = 1.0 / (1.0 + exp(-z[i]));
+            f[i] = s * (1.0 + z[i] * (1.0 - s));
+        }
+        break;
+    default:
+        for (long i = 0; i < n; i++)
+            f[i] = 1.0 - a[i] * a[i];
+        break;
+    }
+}
+
+WIDE void mlp_activate_apply(int act, long n, const double *f, double *d)
+{
+    if (act == MLP_RELU) {
+        for (long i = 0; i < n; i++)
+            if (!(f[i] > 0))
+                d[i] = 0;
+        return;
+    }
+    for (long i = 0; i < n; i++)
+        d[i] *= f[i];
+}
+
 /* Columns j..j+W of the bias gradient summed in a local array over all the rows (registers:
  * the sums do not wait for stores and loads of db); each column's sum in row order. */
 #define DB_BLOCK(W)                                                                            \
