@@ -18,6 +18,7 @@ struct tn_context {
     tn_log_level level;
     int errcode;
     char errmsg[TN_ERRMSG_MAX];
+    int threads;
 };
 
 tn_context *tn_context_new(uint64_t seed) {
@@ -34,12 +35,17 @@ tn_context *tn_context_clone(const tn_context *ctx) {
     c->log_fn = ctx->log_fn;
     c->log_user = ctx->log_user;
     c->level = ctx->level;
+    c->threads = ctx->threads;
     return c;
 }
 
 void tn_context_free(tn_context *ctx) { free(ctx); }
 
 uint64_t tn_context_seed(const tn_context *ctx) { return ctx->seed; }
+
+void tn_context_set_threads(tn_context *ctx, int threads) { ctx->threads = threads > 0 ? threads : 0; }
+
+int tn_context_threads(const tn_context *ctx) { return ctx->threads; }
 
 void tn_context_set_seed(tn_context *ctx, uint64_t seed) { ctx->seed = seed; }
 

@@ -501,6 +501,54 @@ START_TEST(lookahead_same_bits)
 }
 END_TEST
 
+/* The log's lines at INFO, for threads_follow_the_grant. */
+static char logged[4096];
+
+static void keep_log(void *user, tn_log_level level, const char *message)
+{
+    (void)user;
+    (void)level;
+    size_t n = strlen(logged);
+    snprintf(logged + n, sizeof logged - n, "%s\n", message);
+}
+
+/* threads = 0 takes two threads (each layer split by its units) where the caller grants two
+ * (tn_context_set_threads) and the layers split, else one, with the lookahead's second thread
+ * only if two are granted; an explicit count is kept; the model file is the same either way. */
+START_TEST(threads_follow_the_grant)
+{
+    static const int grant[] = { 1, 2, 2, 1, 2, 2 };
+    static const char *const threads[] = { "0", "0", "0", "2", "3", "0" };
+    static const char *const hidden[] = { "64 64", "64 64", "5 33 7", "64 64", "64 64", "64 64" };
+    static const char *const prec[] = { "double", "double", "double", "double", "double", "single" };
+    static const char *const says[] = {
+        "mlp: fitting on 1 thread\n",
+        "mlp: fitting on 2 threads, each layer split by its units\n",
+        "mlp: fitting on 1 thread, the validation loss and the shuffles on a second\n",
+        "mlp: fitting on 2 threads, each layer split by its units\n",
+        "mlp: fitting on 3 threads, each product split by output element\n",
+        "mlp: fitting on 1 thread, the validation loss and the shuffles on a second\n",
+    };
+    char *ma = NULL, *mb = NULL;
+    double mean_a[131 * 2], mean_b[131 * 2], grad_a[131 * 8], grad_b[131 * 8];
+    fit_prec(prec[_i], "fused", "1", hidden[_i], "64", "tanh", 250, &ma, mean_a, grad_a);
+    logged[0] = 0;
+    tn_context_set_log(ctx, keep_log, NULL, TN_LOG_INFO);
+    tn_context_set_threads(ctx, grant[_i]);
+    ck_assert_int_eq(tn_context_threads(ctx), grant[_i]);
+    fit_prec(prec[_i], "fused", threads[_i], hidden[_i], "64", "tanh", 250, &mb, mean_b, grad_b);
+    tn_context_set_log(ctx, NULL, NULL, TN_LOG_WARN);
+    tn_context_set_threads(ctx, 0);
+    ck_assert_msg(strstr(logged, says[_i]), "grant %d, threads %s, hidden %s: logged \"%s\"",
+                  grant[_i], threads[_i], hidden[_i], logged);
+    ck_assert_msg(strcmp(ma, mb) == 0, "grant %d, threads %s: the model files differ", grant[_i],
+                  threads[_i]);
+    ck_assert(memcmp(mean_a, mean_b, sizeof mean_a) == 0);
+    free(ma);
+    free(mb);
+}
+END_TEST
+
 static Suite *suite(void)
 {
     Suite *s = suite_create("mlp");
@@ -518,6 +566,7 @@ static Suite *suite(void)
     tcase_add_test(tc, single_learns_smooth_function);
     tcase_add_test(tc, single_refuses_blas_and_threads);
     tcase_add_loop_test(tc, lookahead_same_bits, 0, 6);
+    tcase_add_loop_test(tc, threads_follow_the_grant, 0, 6);
     suite_add_tcase(s, tc);
     return s;
 }

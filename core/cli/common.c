@@ -146,6 +146,8 @@ int tn_cli_open(tn_cli *cli) {
         return rc;
     }
     tn_context_set_seed(cli->ctx, (uint64_t)tn_runtime_study(cli->rt)->seed);
+    /* a fit or an optimisation may use the command's threads */
+    tn_context_set_threads(cli->ctx, tn_runtime_threads(cli->rt));
     return 0;
 }
 

@@ -116,6 +116,7 @@ int fit_folds(tn_cli *cli, const fit_data *d, const int *perm, int folds, uint64
         long nc = sysconf(_SC_NPROCESSORS_ONLN);
         threads = nc > 0 ? (int)nc : 1;
     }
+    const int budget = threads;
     if (threads > folds)
         threads = folds;
     if (threads > FIT_MAX_THREADS)
@@ -129,6 +130,9 @@ int fit_folds(tn_cli *cli, const fit_data *d, const int *perm, int folds, uint64
         rc = tn_surr_new_kv(cli->rt, cli->ctx, d->plugin, d->kv, &p.job[f].s);
         if (!rc && !(p.job[f].ctx = tn_context_clone(cli->ctx)))
             rc = tn_error(cli->ctx, TN_ERR_NOMEM, "no memory");
+        /* the folds at once share the command's threads */
+        if (!rc)
+            tn_context_set_threads(p.job[f].ctx, budget / threads > 1 ? budget / threads : 1);
     }
     double t = tn_now(), c = fit_cpu_now();
     int started = 0;

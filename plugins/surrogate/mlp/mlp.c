@@ -3,12 +3,13 @@
  * weights restored. The products run through the plugin's kernels with CBLAS's bits
  * (mlp_gemm.c) or CBLAS itself (kernels = blas); fit and predict set OpenBLAS to one thread
  * and restore the caller's setting, so that the result depends only on the data, the options
- * and the seed. threads > 1 splits each step over a pool (mlp_par.c, mlp_pool.c) with the bits
- * of one thread; warm_start starts a fit from the last one's weights. */
+ * and the seed. threads = 2 splits each layer by its units (mlp_mp.c), other counts each
+ * product by output element (mlp_par.c), over a pool (mlp_pool.c), with the bits of one
+ * thread; on one thread, lookahead computes the validation loss and the shuffles beside it
+ * (mlp_ahead.c); warm_start starts a fit from the last one's weights. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
-#include <stdatomic.h>
 #include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,7 +67,7 @@ static const tn_option mlp_options[] = {
                 "threads of a fit, the same bits for any number: 2 split each layer by its "
                 "units where every layer is even and there are two hidden layers or more, else "
                 "each product by output element, as do 3 or more; 0: 2 where that split "
-                "applies and there are two cores, else 1"),
+                "applies and the caller grants two ([study] threads, or the cores), else 1"),
     TN_OPT_BOOL_(mlp, warm_start, "warm_start", "false",
                  "start each fit from the last fit's weights (or the model file's) when the "
                  "layout is the same, rather than from seeded random ones; a study keeps each "
@@ -78,7 +79,7 @@ static const tn_option mlp_options[] = {
     TN_OPT_BOOL_(mlp, lookahead, "lookahead", "true",
                  "a second thread computes each epoch's validation loss and draws the next "
                  "epoch's order of the rows while the fit trains on (the same bits; off: all on "
-                 "the fit's thread); with threads = 1 (threads > 1 share these among their own)"),
+                 "the fit's thread); where the fit runs on one thread and two are granted"),
     TN_OPT_END
 };
 
@@ -129,8 +130,6 @@ typedef struct fit_buf {
     mlp_pool *pool;
     mlp_par par;
     mlp_mp *mp;   /* threads = 2: each layer split by units */
-    int mp_auto;  /* threads = 0: mp only in the epochs no other fit runs beside */
-    int pooled;   /* this epoch (and its validation) on the pool */
     mlp_net prev; /* the last fit's network, for warm_start */
     mlp_ahead *ah;
     mlp_work vw;  /* lookahead: the helper's buffers and its copy of the weights */
@@ -160,28 +159,26 @@ static void fit_buf_free(fit_buf *b)
     free(b->snap);
 }
 
-/* The fits running in this process (fit --folds runs several at once): with threads = 0 a fit
- * takes the second core only while it is the only one. Process-wide, as the cores are. */
-static atomic_int mlp_running;
-
-static int core_free(void)
+/* The threads a fit's caller grants it (tn_context_set_threads), or the cores. */
+static long granted(tn_context *ctx)
 {
-    return atomic_load(&mlp_running) * 2 <= sysconf(_SC_NPROCESSORS_ONLN);
+    int n = tn_context_threads(ctx);
+    return n > 0 ? n : sysconf(_SC_NPROCESSORS_ONLN);
 }
 
 /* Whether a fit on T threads runs its epochs' other work on a second thread (mlp_ahead.c). */
-static int lookahead_on(const mlp *m, int T)
+static int lookahead_on(const mlp *m, tn_context *ctx, int T)
 {
-    return m->lookahead && T == 1;
+    return m->lookahead && T == 1 && granted(ctx) >= 2;
 }
 
-/* The threads of a fit: the option; 0: two where the machine has two cores and the layers
- * split by units (mlp_mp.c), else one; at most one per 8 rows of a batch. */
-static int fit_threads(const mlp *m, const mlp_net *net, int bs)
+/* The threads of a fit: the option; 0: two where two are granted and the layers split by
+ * units (mlp_mp.c), else one; at most one per 8 rows of a batch. */
+static int fit_threads(const mlp *m, tn_context *ctx, const mlp_net *net, int bs)
 {
     long T = m->threads;
     if (T <= 0)
-        T = sysconf(_SC_NPROCESSORS_ONLN) >= 2 && m->precision == MLP_DOUBLE &&
+        T = granted(ctx) >= 2 && m->precision == MLP_DOUBLE &&
                     mlp_mp_eligible(net, m->kernels == MLP_KERNELS_BLAS, bs) ? 2 : 1;
     if (T > bs / 8)
         T = bs / 8;
@@ -207,7 +204,7 @@ static double eval_mse_par(fit_buf *b, int n, const int *idx, const double *x, c
 static double val_loss_of(void *arg)
 {
     val_job *v = arg;
-    if (v->b->pooled)
+    if (v->b->pool)
         return eval_mse_par(v->b, v->n, v->idx, v->x, v->y);
     return eval_mse(&v->net, v->w, v->n, v->idx, v->x, v->y, v->bx, v->by);
 }
@@ -267,7 +264,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
         !b->m2 || !b->best || mlp_work_alloc(&b->w, net, cap))
         return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for %d samples", n);
     b->w.blas = m->kernels == MLP_KERNELS_BLAS;
-    int T = fit_threads(m, net, bs);
+    int T = fit_threads(m, ctx, net, bs);
     if (T > 1 && mlp_par_eligible(net, b->w.blas, bs)) {
         if (mlp_pool_new(T, &b->pool))
             return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for %d threads", T);
@@ -276,8 +273,16 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
         if (b->pool && mlp_pool_threads(b->pool) == 2 && mlp_mp_eligible(net, b->w.blas, bs) &&
             mlp_mp_new(&b->mp, net, &b->w))
             return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for %d threads", T);
-        b->mp_auto = b->mp && m->threads <= 0;
     }
+
+    if (b->mp)
+        tn_log(ctx, TN_LOG_INFO, "mlp: fitting on 2 threads, each layer split by its units");
+    else if (b->pool)
+        tn_log(ctx, TN_LOG_INFO, "mlp: fitting on %d threads, each product split by output "
+               "element", mlp_pool_threads(b->pool));
+    else
+        tn_log(ctx, TN_LOG_INFO, "mlp: fitting on 1 thread%s", lookahead_on(m, ctx, 1) ?
+               ", the validation loss and the shuffles on a second" : "");
 
     /* The seeded split, then the initial weights, both from the rng. */
     for (int i = 0; i < n; i++)
@@ -293,7 +298,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     mlp_trained o;
     if (m->precision == MLP_SINGLE) {
         mlp_recipe r = { m->learning_rate, m->beta1, m->beta2, m->epsilon,
-                         m->batch_size, m->patience, m->max_epochs, lookahead_on(m, 1) };
+                         m->batch_size, m->patience, m->max_epochs, lookahead_on(m, ctx, 1) };
         int rc = mlp_train_single(net, &r, ctx, ntrain, nval, train, val, x, y, rng,
                                   m->train_loss, m->val_loss, &o);
         if (rc)
@@ -306,7 +311,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     mlp_stop_init(&st);
     const size_t bytes = sizeof(double) * (size_t)np;
     /* lookahead: the validation loss on a copy of the weights and buffers of its own */
-    int async = lookahead_on(m, T) && !b->pool;
+    int async = lookahead_on(m, ctx, T) && !b->pool;
     val_job vj = { b, *net, &b->w, b->bx, b->by, nval, val, x, y };
     if (async) {
         b->snap = malloc(bytes);
@@ -334,16 +339,14 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
             return tn_error(ctx, TN_ERR_INTERRUPTED, "mlp: fit interrupted at epoch %d", epoch);
         const int *order = mlp_ahead_order(b->ah, epoch);
         double sum = 0;
-        /* the pool's threads, or this one alone (the same bits) */
-        b->pooled = b->pool && (!b->mp_auto || core_free());
-        if (b->mp && b->pooled) {
+        if (b->mp) {
             mlp_adam base = { lr, b1, b2, eps, 0, 0 };
             sum = mlp_mp_epoch(b->mp, b->pool, ntrain, bs, order, x, y, b->g, b->m1, b->m2,
                                &base, &t);
         }
-        for (int start = 0; !(b->mp && b->pooled) && start < ntrain; start += bs) {
+        for (int start = 0; !b->mp && start < ntrain; start += bs) {
             int B = ntrain - start < bs ? ntrain - start : bs;
-            if (b->pooled) {
+            if (b->pool) {
                 const double scale = 2.0 / ((double)B * dout);
                 mlp_par_rows(&b->par, b->pool, B, order + start, x, y, b->bx, b->by, 1, scale);
                 for (long i = 0; i < (long)B * dout; i++)
@@ -388,9 +391,7 @@ static int mlp_fit(void *self, tn_context *ctx, int n, int din, int dout, const 
     /* One OpenBLAS thread: small products gain nothing from threads, and the fit must not
      * depend on their number (blas_one.h: the caller's setting is restored). */
     tn_blas_one_begin();
-    atomic_fetch_add(&mlp_running, 1);
     int rc = fit_run(m, ctx, n, din, dout, x, y, rng, report, &b);
-    atomic_fetch_sub(&mlp_running, 1);
     tn_blas_one_end();
     fit_buf_free(&b);
     if (rc)
