@@ -4,16 +4,16 @@
  * and the second continues from its partial sums (mlp_gemm_from). So that little crosses
  * between the cores (on a virtual machine a cache line takes a quarter of a microsecond), the
  * weights stay with the thread that updates them:
- *  - layer 1 is computed whole by both threads (its products are small);
- *  - every other hidden layer's units, weights, biases, deltas and Adam moments are split in
- *    two; a layer's input is gathered whole from both halves where the next layer needs it;
+ *  - each hidden layer's units, weights, biases, deltas and Adam moments are split in two; a
+ *    layer's activations are gathered whole from both halves for the layer above, its deltas
+ *    for the layer below;
+ *  - the weights between hidden layers are kept in two copies by the batch's parity, so that
+ *    one thread's Adam update does not wait for the other to have read its rows;
  *  - the output layer's weights are split by their input columns, its bias and loss are the
  *    second thread's.
- * Each batch exchanges the output's partial sums and deltas (a few hundred doubles), each
- * hidden layer's deltas (half a batch of them) and half of the weights between hidden layers
- * (read by the other thread for its deltas), with five handovers. A batch of an odd number of
- * rows (whose last row the one-thread products leave to CBLAS) runs on the first thread
- * alone. */
+ * A batch of two hidden layers has four handovers: layer 1's activations, the output's
+ * partial sums, its deltas, and layer 2's deltas. A batch of an odd number of rows (whose last
+ * row the one-thread products leave to CBLAS) runs on the first thread alone. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <sched.h>
@@ -32,14 +32,11 @@ struct mlp_mp {
     const mlp_net *net;
     mlp_work *w; /* the one-thread step's buffers (odd batches) */
     int lo[2][MLP_MAX_LAYERS + 1], n[2][MLP_MAX_LAYERS + 1]; /* each thread's units */
-    double *bx[2], *by[2], *z1[2], *a1[2], *wt[2], *out[2], *dout[2], *dfull[2];
+    double *bx[2], *by[2], *wt[2], *out[2], *dout[2], *dfull[2];
     double *zo[2][MLP_MAX_LAYERS + 1], *ao[2][MLP_MAX_LAYERS + 1], *dz[2][MLP_MAX_LAYERS + 1];
     double *fo[2][MLP_MAX_LAYERS + 1]; /* the activations' derivative factors, own units */
     double *full[2][MLP_MAX_LAYERS + 1]; /* a hidden layer's activations, gathered whole */
     double *wb[MLP_MAX_LAYERS + 1][2];   /* layers 2 .. nl-1: the weights of even, odd batches */
-    double *l1[2], *l1m1, *l1m2;         /* layer 1's weights and biases: net's (thread 0), and
-                                          * thread 1's copy with its moments */
-    long n1;                             /* their count */
     mp_count cnt[2];
     long seen[2];
     int q[2];                            /* each thread's parity of the batch */
@@ -88,12 +85,10 @@ int mlp_mp_new(mlp_mp **out, const mlp_net *net, mlp_work *w)
             s->lo[t][l] = t ? h : 0;
             s->n[t][l] = t ? m - h : h;
             size_t own = (size_t)cap * (size_t)s->n[t][l];
-            if (l >= 2) {
-                s->zo[t][l] = dbl(own);
-                s->ao[t][l] = dbl(own);
-                bad |= !s->zo[t][l] || !s->ao[t][l];
-            }
-            if (l >= 2 && l < nl - 1) {
+            s->zo[t][l] = dbl(own);
+            s->ao[t][l] = dbl(own);
+            bad |= !s->zo[t][l] || !s->ao[t][l];
+            if (l < nl - 1) {
                 s->full[t][l] = dbl((size_t)cap * (size_t)m);
                 bad |= !s->full[t][l];
             }
@@ -103,13 +98,11 @@ int mlp_mp_new(mlp_mp **out, const mlp_net *net, mlp_work *w)
         }
         s->bx[t] = dbl((size_t)cap * (size_t)net->size[0]);
         s->by[t] = dbl((size_t)cap * (size_t)net->size[nl]);
-        s->z1[t] = dbl((size_t)cap * (size_t)net->size[1]);
-        s->a1[t] = dbl((size_t)cap * (size_t)net->size[1]);
         s->wt[t] = dbl(widest * widest);
         s->out[t] = dbl((size_t)cap * (size_t)net->size[nl]);
         s->dout[t] = dbl((size_t)cap * (size_t)net->size[nl]);
         s->dfull[t] = dbl((size_t)cap * widest);
-        bad |= !s->bx[t] || !s->by[t] || !s->z1[t] || !s->a1[t] || !s->wt[t] || !s->out[t] ||
+        bad |= !s->bx[t] || !s->by[t] || !s->wt[t] || !s->out[t] ||
                !s->dout[t] || !s->dfull[t];
         atomic_init(&s->cnt[t].v, 0);
     }
@@ -118,11 +111,6 @@ int mlp_mp_new(mlp_mp **out, const mlp_net *net, mlp_work *w)
             s->wb[l][q] = dbl((size_t)net->size[l] * (size_t)net->size[l - 1]);
             bad |= !s->wb[l][q];
         }
-    s->n1 = (long)net->size[1] * (net->size[0] + 1);
-    s->l1[1] = dbl((size_t)s->n1);
-    s->l1m1 = dbl((size_t)s->n1);
-    s->l1m2 = dbl((size_t)s->n1);
-    bad |= !s->l1[1] || !s->l1m1 || !s->l1m2;
     return bad ? TN_ERR_NOMEM : 0;
 }
 
@@ -140,8 +128,6 @@ void mlp_mp_free(mlp_mp *s)
         }
         free(s->bx[t]);
         free(s->by[t]);
-        free(s->z1[t]);
-        free(s->a1[t]);
         free(s->wt[t]);
         free(s->out[t]);
         free(s->dout[t]);
@@ -151,9 +137,6 @@ void mlp_mp_free(mlp_mp *s)
         free(s->wb[l][0]);
         free(s->wb[l][1]);
     }
-    free(s->l1[1]);
-    free(s->l1m1);
-    free(s->l1m2);
     free(s);
 }
 
@@ -200,13 +183,9 @@ static void gather_halves(const mlp_mp *s, int l, int B, double *const *part, do
 /* Thread t's derivative factors of every hidden layer's units (work for a wait). */
 static void factors(mlp_mp *s, int t, int B)
 {
-    const mlp_net *net = s->net;
-    const int act = net->act, m1 = net->size[1], lo = s->lo[t][1], n = s->n[t][1];
-    for (int i = 0; i < B; i++)
-        mlp_activate_factor(act, n, s->z1[t] + (long)i * m1 + lo, s->a1[t] + (long)i * m1 + lo,
-                            s->fo[t][1] + (long)i * n);
-    for (int l = 2; l < net->nl; l++)
-        mlp_activate_factor(act, (long)B * s->n[t][l], s->zo[t][l], s->ao[t][l], s->fo[t][l]);
+    for (int l = 1; l < s->net->nl; l++)
+        mlp_activate_factor(s->net->act, (long)B * s->n[t][l], s->zo[t][l], s->ao[t][l],
+                            s->fo[t][l]);
 }
 
 /* One batch of B (even) rows idx on thread t. */
@@ -217,16 +196,12 @@ static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const m
     double *p = net->p, *g = s->g;
     const int q = s->q[t];
     mlp_gather(B, idx, din, dout, s->x, s->y, s->bx[t], s->by[t]);
-    /* layer 1, whole, from this thread's copy */
-    const int m1 = net->size[1];
-    const double *W1 = s->l1[t];
-    mlp_prod_forward(0, B, m1, din, s->bx[t], W1, s->wt[t], s->z1[t]);
-    mlp_bias_activate(act, 0, B, m1, W1 + (long)m1 * din, s->z1[t], s->a1[t]);
-    /* the other hidden layers, this thread's units */
-    const double *in = s->a1[t];
-    for (int l = 2; l < nl; l++) {
+    /* the hidden layers, this thread's units, from the whole of the layer below */
+    const double *in = s->bx[t];
+    for (int l = 1; l < nl; l++) {
         const int k = net->size[l - 1], lo = s->lo[t][l], n = s->n[t][l];
-        mlp_transpose(n, k, s->wb[l][q] + (long)lo * k, s->wt[t]);
+        const double *W = l == 1 ? p + net->woff[1] : s->wb[l][q];
+        mlp_transpose(n, k, W + (long)lo * k, s->wt[t]);
         mlp_gemm(B, n, k, in, k, 1, s->wt[t], n, s->zo[t][l], n, 0);
         mlp_bias_activate(act, 0, B, n, p + net->boff[l] + lo, s->zo[t][l], s->ao[t][l]);
         if (l < nl - 1) {
@@ -280,7 +255,7 @@ static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const m
     /* the hidden layers: their weights' rows of this thread's units, and the deltas below */
     for (int l = nl - 1; l >= 1; l--) {
         const int m = net->size[l], k = net->size[l - 1], lo = s->lo[t][l], n = s->n[t][l];
-        const double *lin = l == 1 ? s->bx[t] : l == 2 ? s->a1[t] : s->full[t][l - 1];
+        const double *lin = l == 1 ? s->bx[t] : s->full[t][l - 1];
         double *gl = g + net->woff[l] + (long)lo * k, *gb = g + net->boff[l] + lo;
         memset(gl, 0, sizeof(double) * (size_t)n * k);
         mlp_gemm(n, k, B, s->dz[t][l], 1, n, lin, k, gl, k, 1);
@@ -296,14 +271,15 @@ static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const m
         mlp_gemm(B, bn, m, s->dfull[t], m, 1, s->wb[l][q] + blo, k, d, bn, 0);
         mlp_activate_apply(act, (long)B * bn, s->fo[t][l - 1], d);
     }
-    post(s, t); /* this thread's rows of layer 1's gradient */
-    /* Adam: this thread's units of the hidden layers (the weights into the other batch
-     * parity's copy: the other thread may still read this one), its columns of the output */
-    for (int l = 2; l < nl; l++) {
+    /* Adam: this thread's units of the hidden layers (above the first, the weights into the
+     * other batch parity's copy: the other thread may still read this one for its deltas),
+     * its columns of the output */
+    for (int l = 1; l < nl; l++) {
         const int k = net->size[l - 1], lo = s->lo[t][l], n = s->n[t][l];
         const long off = net->woff[l] + (long)lo * k, boff = net->boff[l] + lo;
-        mlp_adam_step_to((long)n * k, g + off, s->m1 + off, s->m2 + off,
-                         s->wb[l][q] + (long)lo * k, s->wb[l][!q] + (long)lo * k, ad);
+        const double *from = l == 1 ? p + off : s->wb[l][q] + (long)lo * k;
+        double *to = l == 1 ? p + off : s->wb[l][!q] + (long)lo * k;
+        mlp_adam_step_to((long)n * k, g + off, s->m1 + off, s->m2 + off, from, to, ad);
         mlp_adam_step(n, g + boff, s->m1 + boff, s->m2 + boff, p + boff, ad);
     }
     for (int o = 0; o < dout; o++) {
@@ -314,13 +290,6 @@ static void batch(mlp_mp *s, int t, int B, const int *idx, double scale, const m
         const long off = net->boff[nl];
         mlp_adam_step(dout, g + off, s->m1 + off, s->m2 + off, p + off, ad);
     }
-    /* layer 1 whole, on each thread's copy, once the other's rows of its gradient are in */
-    wait_other(s, t);
-    const long o1 = net->woff[1];
-    if (t == 0)
-        mlp_adam_step(s->n1, g + o1, s->m1 + o1, s->m2 + o1, p + o1, ad);
-    else
-        mlp_adam_step(s->n1, g + o1, s->l1m1, s->l1m2, s->l1[1], ad);
     s->q[t] = !q;
 }
 
@@ -332,17 +301,10 @@ static void epoch_task(void *arg, int t, int T)
     const int nl = net->nl, dout = net->size[nl];
     /* the epoch starts from the network's parameters (and moments) */
     s->q[t] = 0;
-    const long o1 = net->woff[1];
-    if (t == 0) {
-        s->l1[0] = net->p + o1;
+    if (t == 0)
         for (int l = 2; l < nl; l++)
             memcpy(s->wb[l][0], net->p + net->woff[l],
                    sizeof(double) * (size_t)net->size[l] * net->size[l - 1]);
-    } else {
-        memcpy(s->l1[1], net->p + o1, sizeof(double) * (size_t)s->n1);
-        memcpy(s->l1m1, s->m1 + o1, sizeof(double) * (size_t)s->n1);
-        memcpy(s->l1m2, s->m2 + o1, sizeof(double) * (size_t)s->n1);
-    }
     barrier(s, t);
     long step = s->t;
     for (int start = 0; start < s->ntrain; start += s->bs) {
