@@ -251,6 +251,37 @@ void mlp_backward(const mlp_net *net, mlp_work *w, int B, const double *x, doubl
     }
 }
 
+void mlp_gather(int B, const int *idx, int din, int dout, const double *x, const double *y,
+                double *bx, double *by)
+{
+    /* rows of a few numbers: loops rather than calls to memcpy */
+    for (int i = 0; i < B; i++) {
+        const double *xr = x + (long)idx[i] * din, *yr = y + (long)idx[i] * dout;
+        for (int d = 0; d < din; d++)
+            bx[(long)i * din + d] = xr[d];
+        for (int d = 0; d < dout; d++)
+            by[(long)i * dout + d] = yr[d];
+    }
+}
+
+WIDE void mlp_adam_step_to(long np, const double *g, double *m1, double *m2, const double *p,
+                           double *to, const mlp_adam *a)
+{
+    const double lr = a->lr, b1 = a->b1, b2 = a->b2, eps = a->eps, c1 = a->c1, c2 = a->c2;
+    for (long k = 0; k < np; k++) {
+        double gk = g[k];
+        m1[k] = b1 * m1[k] + (1.0 - b1) * gk;
+        m2[k] = b2 * m2[k] + (1.0 - b2) * gk * gk;
+        to[k] = p[k] - lr * (m1[k] * c1) / (sqrt(m2[k] * c2) + eps);
+    }
+}
+
+void mlp_adam_step(long np, const double *g, double *m1, double *m2, double *p,
+                   const mlp_adam *a)
+{
+    mlp_adam_step_to(np, g, m1, m2, p, p, a);
+}
+
 double mlp_step(const mlp_net *net, mlp_work *w, int B, const int *idx, const double *x,
                 const double *y, double *bx, double *by, double *g, double *m1, double *m2,
                 const mlp_adam *ad, double sum)

@@ -9,43 +9,6 @@
 
 #include "mlp.h"
 
-void mlp_gather(int B, const int *idx, int din, int dout, const double *x, const double *y,
-                double *bx, double *by)
-{
-    /* rows of a few numbers: loops rather than calls to memcpy */
-    for (int i = 0; i < B; i++) {
-        const double *xr = x + (long)idx[i] * din, *yr = y + (long)idx[i] * dout;
-        for (int d = 0; d < din; d++)
-            bx[(long)i * din + d] = xr[d];
-        for (int d = 0; d < dout; d++)
-            by[(long)i * dout + d] = yr[d];
-    }
-}
-
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define WIDE __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define WIDE
-#endif
-
-WIDE void mlp_adam_step_to(long np, const double *g, double *m1, double *m2, const double *p,
-                           double *to, const mlp_adam *a)
-{
-    const double lr = a->lr, b1 = a->b1, b2 = a->b2, eps = a->eps, c1 = a->c1, c2 = a->c2;
-    for (long k = 0; k < np; k++) {
-        double gk = g[k];
-        m1[k] = b1 * m1[k] + (1.0 - b1) * gk;
-        m2[k] = b2 * m2[k] + (1.0 - b2) * gk * gk;
-        to[k] = p[k] - lr * (m1[k] * c1) / (sqrt(m2[k] * c2) + eps);
-    }
-}
-
-void mlp_adam_step(long np, const double *g, double *m1, double *m2, double *p,
-                   const mlp_adam *a)
-{
-    mlp_adam_step_to(np, g, m1, m2, p, p, a);
-}
-
 int mlp_par_eligible(const mlp_net *net, int blas, int bs)
 {
     if (blas || bs > MLP_GEMM_MAX_K)
