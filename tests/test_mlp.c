@@ -512,9 +512,11 @@ static void keep_log(void *user, tn_log_level level, const char *message)
     snprintf(logged + n, sizeof logged - n, "%s\n", message);
 }
 
-/* threads = 0 takes two threads (each layer split by its units) where the caller grants two
- * (tn_context_set_threads) and the layers split, else one, with the lookahead's second thread
- * only if two are granted; an explicit count is kept; the model file is the same either way. */
+/* threads = 0 takes two threads (each layer split by its units, or one epoch by epoch,
+ * whichever has been faster) where the caller grants two (tn_context_set_threads) and the
+ * layers split, else one, with the lookahead's second thread only if two are granted; an
+ * explicit count is kept; the model file is the same either way (the 64 64 fits of 250 rows
+ * run 4 epochs: two of each way). */
 START_TEST(threads_follow_the_grant)
 {
     static const int grant[] = { 1, 2, 2, 1, 2, 2 };
@@ -523,7 +525,8 @@ START_TEST(threads_follow_the_grant)
     static const char *const prec[] = { "double", "double", "double", "double", "double", "single" };
     static const char *const says[] = {
         "mlp: fitting on 1 thread\n",
-        "mlp: fitting on 2 threads, each layer split by its units\n",
+        "mlp: fitting on 2 threads, each layer split by its units, or on 1, epoch by epoch, "
+        "whichever has been faster\n",
         "mlp: fitting on 1 thread, the validation loss and the shuffles on a second\n",
         "mlp: fitting on 2 threads, each layer split by its units\n",
         "mlp: fitting on 3 threads, each product split by output element\n",

@@ -10,6 +10,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
+#include <time.h>
 #include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
@@ -66,8 +67,9 @@ static const tn_option mlp_options[] = {
     TN_OPT_INT_(mlp, threads, "threads", "0", 0, MLP_POOL_MAX,
                 "threads of a fit, the same bits for any number: 2 split each layer by its "
                 "units where every layer is even and there are two hidden layers or more, else "
-                "each product by output element, as do 3 or more; 0: 2 where that split "
-                "applies and the caller grants two ([study] threads, or the cores), else 1"),
+                "each product by output element, as do 3 or more; 0: where that split applies "
+                "and the caller grants two ([study] threads, or the cores), each epoch on 2 "
+                "or 1, whichever has been faster lately, else 1"),
     TN_OPT_BOOL_(mlp, warm_start, "warm_start", "false",
                  "start each fit from the last fit's weights (or the model file's) when the "
                  "layout is the same, rather than from seeded random ones; a study keeps each "
@@ -130,6 +132,9 @@ typedef struct fit_buf {
     mlp_pool *pool;
     mlp_par par;
     mlp_mp *mp;   /* threads = 2: each layer split by units */
+    int pick;     /* threads = 0 with mp: each epoch on the faster of two threads or one */
+    int pooled;   /* this epoch (and its validation) on the pool */
+    double sec[2];    /* pick: the last seconds an epoch took on one thread, on two */
     mlp_net prev; /* the last fit's network, for warm_start */
     mlp_ahead *ah;
     mlp_work vw;  /* lookahead: the helper's buffers and its copy of the weights */
@@ -187,6 +192,27 @@ static int fit_threads(const mlp *m, tn_context *ctx, const mlp_net *net, int bs
     return T < 1 ? 1 : (int)T;
 }
 
+static double seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+#define MLP_PROBE 25 /* threads = 0: epochs between tries of the slower way */
+
+/* threads = 0, where the layers split by units: whether epoch e runs on two threads. The
+ * first epochs try both ways, then each epoch takes the one whose last epoch was faster, and
+ * every MLP_PROBE-th the other, as a virtual machine's cores drift in how fast they hand data
+ * to each other. The bits are the same either way; only the time depends on the choice. */
+static int two_threads(const fit_buf *b, int e)
+{
+    if (e < 4)
+        return e % 2 == 0;
+    int faster = b->sec[1] <= b->sec[0];
+    return e % MLP_PROBE == 0 ? !faster : faster;
+}
+
 /* eval_mse with each chunk's rows shared among the fit's threads: the same sum. */
 static double eval_mse_par(fit_buf *b, int n, const int *idx, const double *x, const double *y)
 {
@@ -204,7 +230,7 @@ static double eval_mse_par(fit_buf *b, int n, const int *idx, const double *x, c
 static double val_loss_of(void *arg)
 {
     val_job *v = arg;
-    if (v->b->pool)
+    if (v->b->pooled)
         return eval_mse_par(v->b, v->n, v->idx, v->x, v->y);
     return eval_mse(&v->net, v->w, v->n, v->idx, v->x, v->y, v->bx, v->by);
 }
@@ -273,10 +299,12 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
         if (b->pool && mlp_pool_threads(b->pool) == 2 && mlp_mp_eligible(net, b->w.blas, bs) &&
             mlp_mp_new(&b->mp, net, &b->w))
             return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for %d threads", T);
+        b->pick = b->mp && m->threads <= 0;
     }
 
     if (b->mp)
-        tn_log(ctx, TN_LOG_INFO, "mlp: fitting on 2 threads, each layer split by its units");
+        tn_log(ctx, TN_LOG_INFO, "mlp: fitting on 2 threads, each layer split by its units%s",
+               b->pick ? ", or on 1, epoch by epoch, whichever has been faster" : "");
     else if (b->pool)
         tn_log(ctx, TN_LOG_INFO, "mlp: fitting on %d threads, each product split by output "
                "element", mlp_pool_threads(b->pool));
@@ -339,14 +367,16 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
             return tn_error(ctx, TN_ERR_INTERRUPTED, "mlp: fit interrupted at epoch %d", epoch);
         const int *order = mlp_ahead_order(b->ah, epoch);
         double sum = 0;
-        if (b->mp) {
+        b->pooled = b->pool && (!b->pick || two_threads(b, epoch));
+        const double t0 = seconds();
+        if (b->mp && b->pooled) {
             mlp_adam base = { lr, b1, b2, eps, 0, 0 };
             sum = mlp_mp_epoch(b->mp, b->pool, ntrain, bs, order, x, y, b->g, b->m1, b->m2,
                                &base, &t);
         }
-        for (int start = 0; !b->mp && start < ntrain; start += bs) {
+        for (int start = 0; !(b->mp && b->pooled) && start < ntrain; start += bs) {
             int B = ntrain - start < bs ? ntrain - start : bs;
-            if (b->pool) {
+            if (b->pooled) {
                 const double scale = 2.0 / ((double)B * dout);
                 mlp_par_rows(&b->par, b->pool, B, order + start, x, y, b->bx, b->by, 1, scale);
                 for (long i = 0; i < (long)B * dout; i++)
@@ -364,6 +394,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
                            &ad, sum);
         }
         int go = mlp_ahead_epoch(b->ah, ctx, epoch, sum / ((double)ntrain * dout), &epochs);
+        b->sec[b->pooled] = seconds() - t0;
         if (go < 0)
             return go;
         if (go)
