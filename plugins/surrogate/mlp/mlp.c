@@ -139,7 +139,7 @@ typedef struct fit_buf {
     mlp_ahead *ah;
     mlp_work vw;  /* lookahead: the helper's buffers and its copy of the weights */
     double *vbx, *vby, *snap;
-    val_job vj;
+    val_job vj, vnow;
 } fit_buf;
 
 static void fit_buf_free(fit_buf *b)
@@ -174,7 +174,7 @@ static long granted(tn_context *ctx)
 /* Whether a fit on T threads runs its epochs' other work on a second thread (mlp_ahead.c). */
 static int lookahead_on(const mlp *m, tn_context *ctx, int T)
 {
-    return m->lookahead && T == 1 && granted(ctx) >= 2;
+    return m->lookahead && (T == 1 || m->threads <= 0) && granted(ctx) >= 2;
 }
 
 /* The threads of a fit: the option; 0: two where two are granted and the layers split by
@@ -227,12 +227,21 @@ static double eval_mse_par(fit_buf *b, int n, const int *idx, const double *x, c
     return s / ((double)n * dout);
 }
 
+/* The validation loss of the weights v->net.p on v's buffers (on the lookahead's thread: its
+ * copy of the weights). */
+static double val_loss_own(void *arg)
+{
+    val_job *v = arg;
+    return eval_mse(&v->net, v->w, v->n, v->idx, v->x, v->y, v->bx, v->by);
+}
+
+/* The same on the fit's thread: on the pool if this epoch's validation is pooled. */
 static double val_loss_of(void *arg)
 {
     val_job *v = arg;
     if (v->b->pooled)
         return eval_mse_par(v->b, v->n, v->idx, v->x, v->y);
-    return eval_mse(&v->net, v->w, v->n, v->idx, v->x, v->y, v->bx, v->by);
+    return val_loss_own(arg);
 }
 
 /* The fit's report from what its training loop ended with. */
@@ -339,8 +348,10 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     mlp_stop_init(&st);
     const size_t bytes = sizeof(double) * (size_t)np;
     /* lookahead: the validation loss on a copy of the weights and buffers of its own */
-    int async = lookahead_on(m, ctx, T) && !b->pool;
+    /* threads = 0 on two threads keeps the lookahead for the epochs on one */
+    int async = lookahead_on(m, ctx, T) && (!b->pool || b->pick);
     val_job vj = { b, *net, &b->w, b->bx, b->by, nval, val, x, y };
+    val_job now = vj; /* an epoch settled at once: the live weights, on the pool */
     if (async) {
         b->snap = malloc(bytes);
         b->vbx = malloc(sizeof(double) * (size_t)cap * (size_t)din);
@@ -354,7 +365,9 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
         vj.by = b->vby;
     }
     b->vj = vj;
-    mlp_ahead_cfg ac = { async, ntrain, train, rng, m->max_epochs, val_loss_of, &b->vj,
+    b->vnow = now;
+    mlp_ahead_cfg ac = { async, ntrain, train, rng, m->max_epochs,
+                         async ? val_loss_own : val_loss_of, &b->vj, val_loss_of, &b->vnow,
                          net->p, b->snap, b->best, bytes, &st, nval > 0, m->patience,
                          m->learning_rate, m->train_loss, m->val_loss };
     if (mlp_ahead_new(&b->ah, &ac))
@@ -393,8 +406,13 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
             sum = mlp_step(net, &b->w, B, order + start, x, y, b->bx, b->by, b->g, b->m1, b->m2,
                            &ad, sum);
         }
-        int go = mlp_ahead_epoch(b->ah, ctx, epoch, sum / ((double)ntrain * dout), &epochs);
         b->sec[b->pooled] = seconds() - t0;
+        /* the validation on the pool if the next epoch is on it (settled at once), else on
+         * the lookahead's thread or this one */
+        int next = b->pool && (!b->pick || two_threads(b, epoch + 1));
+        b->pooled = next;
+        int go = mlp_ahead_epoch(b->ah, ctx, epoch, sum / ((double)ntrain * dout), next,
+                                 &epochs);
         if (go < 0)
             return go;
         if (go)

@@ -238,6 +238,8 @@ typedef struct mlp_ahead_cfg {
     int max_epochs;
     mlp_val_fn *val;     /* called on the helper thread if async */
     void *arg;
+    mlp_val_fn *val_now; /* async: an epoch settled at once, on the caller (the weights live) */
+    void *arg_now;
     const void *live;    /* the weights being trained, bytes long */
     void *snap;          /* async: receives live at each epoch's end, for val */
     void *best;          /* receives a new best epoch's weights */
@@ -259,10 +261,11 @@ int mlp_ahead_async(const mlp_ahead *h);
 /* The order of the training rows for epoch e (0, 1, ... in turn). */
 const int *mlp_ahead_order(mlp_ahead *h, int e);
 
-/* Epoch e is trained with loss tl: settles the epoch due (e itself at once; else e - 1, whose
- * loss the helper computed meanwhile, then hands e over). 1 when early stopping ends the fit,
- * with *epochs the epochs it ran; 0 to go on; or mlp_stop_epoch's refusal. */
-int mlp_ahead_epoch(mlp_ahead *h, tn_context *ctx, int e, double tl, int *epochs);
+/* Epoch e is trained with loss tl: settles the epoch due (e - 1, whose loss the helper computed
+ * meanwhile, then e itself at once if not async or if now, else hands e over to the helper;
+ * now: the next epoch needs both cores). 1 when early stopping ends the fit, with *epochs the
+ * epochs it ran; 0 to go on; or mlp_stop_epoch's refusal. */
+int mlp_ahead_epoch(mlp_ahead *h, tn_context *ctx, int e, double tl, int now, int *epochs);
 
 /* After the last epoch: settles the one still handed over; 0 or a refusal. */
 int mlp_ahead_finish(mlp_ahead *h, tn_context *ctx);

@@ -110,8 +110,8 @@ const int *mlp_ahead_order(mlp_ahead *h, int e)
     return h->order[e & 1];
 }
 
-/* Epoch e's loss (waiting for the helper), the records and the stopping rule. */
-static int settle(mlp_ahead *h, tn_context *ctx, int e, double tl, double vl)
+/* Epoch e's loss, the records and the stopping rule; a new best's weights from w. */
+static int settle(mlp_ahead *h, tn_context *ctx, int e, double tl, double vl, const void *w)
 {
     const mlp_ahead_cfg *c = &h->c;
     int go = mlp_stop_epoch(c->stop, ctx, e, tl, c->has_val, vl, c->patience, c->lr);
@@ -120,7 +120,7 @@ static int settle(mlp_ahead *h, tn_context *ctx, int e, double tl, double vl)
     c->train_loss[e] = tl;
     c->val_loss[e] = vl;
     if (go == MLP_STOP_BETTER)
-        memcpy(c->best, c->async ? c->snap : c->live, c->bytes);
+        memcpy(c->best, w, c->bytes);
     return go;
 }
 
@@ -134,28 +134,35 @@ static double wait_job(mlp_ahead *h)
     return vl;
 }
 
-int mlp_ahead_epoch(mlp_ahead *h, tn_context *ctx, int e, double tl, int *epochs)
+int mlp_ahead_epoch(mlp_ahead *h, tn_context *ctx, int e, double tl, int now, int *epochs)
 {
     const mlp_ahead_cfg *c = &h->c;
     int want = c->has_val && isfinite(tl);
-    if (!c->async) {
-        double vl = want ? c->val(c->arg) : NAN;
-        int go = settle(h, ctx, e, tl, vl);
-        if (go == MLP_STOP_DONE)
-            *epochs = e + 1;
-        return go < 0 ? go : go == MLP_STOP_DONE;
-    }
     if (h->pending >= 0) {
         double vl = wait_job(h);
         int p = h->pending;
         h->pending = -1;
-        int go = settle(h, ctx, p, h->ptl, vl);
+        int go = settle(h, ctx, p, h->ptl, vl, c->snap);
         if (go < 0)
             return go;
         if (go == MLP_STOP_DONE) {
             *epochs = p + 1; /* epoch e is dropped */
             return 1;
         }
+    }
+    if (!c->async || now) {
+        double vl = want ? (c->async ? c->val_now : c->val)(c->async ? c->arg_now : c->arg)
+                         : NAN;
+        int go = settle(h, ctx, e, tl, vl, c->live);
+        if (c->async) { /* its order is free: the helper may draw on */
+            pthread_mutex_lock(&h->mu);
+            h->posted = e;
+            pthread_cond_signal(&h->go);
+            pthread_mutex_unlock(&h->mu);
+        }
+        if (go == MLP_STOP_DONE)
+            *epochs = e + 1;
+        return go < 0 ? go : go == MLP_STOP_DONE;
     }
     memcpy(c->snap, c->live, c->bytes);
     pthread_mutex_lock(&h->mu);
@@ -176,7 +183,7 @@ int mlp_ahead_finish(mlp_ahead *h, tn_context *ctx)
     double vl = wait_job(h);
     int p = h->pending;
     h->pending = -1;
-    int go = settle(h, ctx, p, h->ptl, vl);
+    int go = settle(h, ctx, p, h->ptl, vl, h->c.snap);
     return go < 0 ? go : 0;
 }
 

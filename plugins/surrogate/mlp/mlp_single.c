@@ -285,9 +285,9 @@ int mlp_train_single(mlp_net *net, const mlp_recipe *r, tn_context *ctx, int ntr
         return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for the fit's lookahead");
     }
     val_job vj = { async ? &v : &s, nval, val, x, y };
-    mlp_ahead_cfg ac = { async, ntrain, train, rng, r->max_epochs, val_loss_of, &vj, s.p,
-                         v.p, s.best, sizeof(float) * (size_t)np, &st, nval > 0, r->patience,
-                         r->learning_rate, train_loss, val_loss };
+    mlp_ahead_cfg ac = { async, ntrain, train, rng, r->max_epochs, val_loss_of, &vj, NULL, NULL,
+                         s.p, v.p, s.best, sizeof(float) * (size_t)np, &st, nval > 0,
+                         r->patience, r->learning_rate, train_loss, val_loss };
     mlp_ahead *ah;
     int rc = mlp_ahead_new(&ah, &ac) ? tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for the "
                                                 "fit's lookahead") : 0;
@@ -313,7 +313,7 @@ int mlp_train_single(mlp_net *net, const mlp_recipe *r, tn_context *ctx, int ntr
                       (float)(1.0 / (1.0 - pow(r->beta1, (double)t))),
                       (float)(1.0 / (1.0 - pow(r->beta2, (double)t))));
         }
-        int go = mlp_ahead_epoch(ah, ctx, epoch, sum / ((double)ntrain * dout), &epochs);
+        int go = mlp_ahead_epoch(ah, ctx, epoch, sum / ((double)ntrain * dout), 0, &epochs);
         if (go < 0)
             rc = go;
         if (go)
