@@ -31,12 +31,21 @@ struct tn_evaluator {
     void *qwork;
 };
 
+int tn_evaluator_threads_of(const tn_runtime *rt) {
+    int threads = tn_runtime_study(rt)->threads;
+    if (threads <= 0) {
+        long nc = sysconf(_SC_NPROCESSORS_ONLN);
+        threads = tn_mpi_size() > 1 ? 1 : (nc > 0 ? (int)nc : 1);
+    }
+    return threads;
+}
+
 int tn_evaluator_new(const tn_runtime *rt, tn_context *ctx, tn_evaluator **out) {
     *out = NULL;
     tn_evaluator *ev = calloc(1, sizeof *ev);
     if (!ev) return tn_error(ctx, TN_ERR_NOMEM, "out of memory");
     ev->rt = rt;
-    int threads = tn_runtime_threads(rt);
+    int threads = tn_evaluator_threads_of(rt);
     if (threads > TN_BACKEND_MAX_THREADS) threads = TN_BACKEND_MAX_THREADS;
     ev->nthreads = threads;
     for (int i = 0; i < threads; i++) {

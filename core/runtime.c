@@ -7,12 +7,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <unistd.h>
 
 #include <tentacle/optimizer.h>
 #include <tentacle/host/runtime.h>
 
-#include "mpi_world.h"
 #include "runtime_tables.h"
 
 typedef struct kind_sel {
@@ -46,15 +44,6 @@ const tn_config *tn_runtime_config(const tn_runtime *rt) { return rt->cfg; }
 const tn_space *tn_runtime_space(const tn_runtime *rt) { return &rt->space; }
 const tn_study_opts *tn_runtime_study(const tn_runtime *rt) { return &rt->study; }
 const tn_active_opts *tn_runtime_active(const tn_runtime *rt) { return &rt->active; }
-
-int tn_runtime_threads(const tn_runtime *rt) {
-    int threads = rt->study.threads;
-    if (threads <= 0) {
-        long nc = sysconf(_SC_NPROCESSORS_ONLN);
-        threads = tn_mpi_size() > 1 ? 1 : (nc > 0 ? (int)nc : 1);
-    }
-    return threads;
-}
 const tn_objectives *tn_runtime_objectives(const tn_runtime *rt) { return &rt->obj; }
 const tn_constraints *tn_runtime_constraints(const tn_runtime *rt) { return &rt->con; }
 const char *tn_runtime_plot_colour(const tn_runtime *rt) { return rt->plot.colour; }

@@ -147,7 +147,7 @@ int tn_cli_open(tn_cli *cli) {
     }
     tn_context_set_seed(cli->ctx, (uint64_t)tn_runtime_study(cli->rt)->seed);
     /* a fit or an optimisation may use the command's threads */
-    tn_context_set_threads(cli->ctx, tn_runtime_threads(cli->rt));
+    tn_context_set_threads(cli->ctx, tn_evaluator_threads_of(cli->rt));
     return 0;
 }
 

@@ -21,7 +21,11 @@ typedef struct tn_eval_stats {
     double wall_s;
 } tn_eval_stats;
 
-/** An evaluator with [study] threads simulators (0: one per core). */
+/** The threads a command runs its simulations (and grants its fits) on: [study] threads, or
+ * one per core if 0; one under an MPI launcher of several ranks (each rank a process). */
+TN_API int tn_evaluator_threads_of(const tn_runtime *rt);
+
+/** An evaluator with tn_evaluator_threads_of simulators. */
 TN_API int tn_evaluator_new(const tn_runtime *rt, tn_context *ctx, tn_evaluator **out);
 
 /** Frees an evaluator. NULL is allowed. */

@@ -105,10 +105,6 @@ TN_API const tn_space *tn_runtime_space(const tn_runtime *rt);
 TN_API const tn_study_opts *tn_runtime_study(const tn_runtime *rt);
 TN_API const tn_active_opts *tn_runtime_active(const tn_runtime *rt);
 
-/** The threads a command runs on: [study] threads, or one per core if 0; one under an MPI
- * launcher of several ranks (each rank is a process of its own). */
-TN_API int tn_runtime_threads(const tn_runtime *rt);
-
 /** The study's objectives, resolved from the model's outputs, [study] objectives and
  * [active] hv_reference: the one resolution every command reads. */
 TN_API const tn_objectives *tn_runtime_objectives(const tn_runtime *rt);
