@@ -220,6 +220,25 @@ START_TEST(save_load_bit_exact)
 }
 END_TEST
 
+/* A surrogate with the options kv fitted on n samples of the target drawn from stream "data",
+ * index data; the fit's seed is seed and its report *rep. */
+static tn_surr *fit_kv(const char *const *kv, int n, uint64_t data, uint64_t seed,
+                       tn_fit_report *rep)
+{
+    tn_space s = space4();
+    tn_surr *sur = NULL;
+    ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
+    double *x = malloc(sizeof(double) * (size_t)n * 4), *y = malloc(sizeof(double) * (size_t)n * 2);
+    tn_rng *r = tn_rng_new(ctx, "data", data);
+    sample(&s, r, n, x, y);
+    tn_rng_free(r);
+    ck_assert_msg(tn_surr_fit(sur, ctx, n, x, y, 2, outnames, seed, rep) == 0, "%s",
+                  tn_errmsg(ctx));
+    free(x);
+    free(y);
+    return sur;
+}
+
 /* Fits n samples with the given layout and kernels; writes the model file's text to *model
  * and the predictions and input gradients of 131 points (a chunk of 128 and an odd rest) to
  * mean and grad. */
@@ -231,18 +250,11 @@ static void fit_prec(const char *precision, const char *kernels, const char *thr
     const char *kv[] = { "kernels", kernels, "hidden", hidden, "batch_size", batch,
                          "activation", activation, "max_epochs", "4", "threads", threads,
                          "precision", precision, NULL };
-    tn_surr *sur = NULL;
-    ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
-    double *x = malloc(sizeof(double) * (size_t)n * 4), *y = malloc(sizeof(double) * (size_t)n * 2);
-    tn_rng *r = tn_rng_new(ctx, "data", 4);
-    sample(&s, r, n, x, y);
-    tn_rng_free(r);
     tn_fit_report rep;
-    ck_assert_msg(tn_surr_fit(sur, ctx, n, x, y, 2, outnames, 5, &rep) == 0, "%s",
-                  tn_errmsg(ctx));
+    tn_surr *sur = fit_kv(kv, n, 4, 5, &rep);
     ck_assert_int_eq(rep.epochs, 4);
     double px[131 * 4], py[131 * 2];
-    r = tn_rng_new(ctx, "points", 5);
+    tn_rng *r = tn_rng_new(ctx, "points", 5);
     sample(&s, r, 131, px, py);
     tn_rng_free(r);
     ck_assert_int_eq(tn_surr_predict(sur, ctx, 131, px, mean, NULL, grad), 0);
@@ -252,8 +264,6 @@ static void fit_prec(const char *precision, const char *kernels, const char *thr
     ck_assert_msg(tn_surr_save(sur, ctx, path) == 0, "%s", tn_errmsg(ctx));
     *model = tt_read_file(path);
     ck_assert_ptr_nonnull(*model);
-    free(x);
-    free(y);
     tn_surr_free(sur);
 }
 
@@ -442,20 +452,11 @@ typedef struct look_fit {
 static void fit_look(const char *precision, const char *lookahead, const char *validation,
                      const char *patience, const char *epochs, look_fit *out)
 {
-    tn_space s = space4();
     const char *kv[] = { "hidden", "16 12", "batch_size", "32", "max_epochs", epochs,
                          "precision", precision, "lookahead", lookahead, "validation",
                          validation, "patience", patience, "learning_rate", "0.02", NULL };
-    tn_surr *sur = NULL;
-    ck_assert_int_eq(tn_surr_new_desc(ctx, desc, kv, &s, &sur), 0);
-    const int n = 300;
-    double x[300 * 4], y[300 * 2];
-    tn_rng *r = tn_rng_new(ctx, "data", 6);
-    sample(&s, r, n, x, y);
-    tn_rng_free(r);
     tn_fit_report rep;
-    ck_assert_msg(tn_surr_fit(sur, ctx, n, x, y, 2, outnames, 7, &rep) == 0, "%s",
-                  tn_errmsg(ctx));
+    tn_surr *sur = fit_kv(kv, 300, 6, 7, &rep);
     out->epochs = rep.epochs;
     out->best_epoch = rep.best_epoch;
     ck_assert_int_le(rep.epochs, 80);
