@@ -213,6 +213,12 @@ static int two_threads(const fit_buf *b, int e)
     return e % MLP_PROBE == 0 ? !faster : faster;
 }
 
+/* Whether epoch e (and the validation after the epoch before it) runs on the pool. */
+static int on_pool(const fit_buf *b, int e)
+{
+    return b->pool && (!b->pick || two_threads(b, e));
+}
+
 /* eval_mse with each chunk's rows shared among the fit's threads: the same sum. */
 static double eval_mse_par(fit_buf *b, int n, const int *idx, const double *x, const double *y)
 {
@@ -347,8 +353,8 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     mlp_stop st;
     mlp_stop_init(&st);
     const size_t bytes = sizeof(double) * (size_t)np;
-    /* lookahead: the validation loss on a copy of the weights and buffers of its own */
-    /* threads = 0 on two threads keeps the lookahead for the epochs on one */
+    /* lookahead: the validation loss on a copy of the weights and buffers of its own (with
+     * threads = 0 on two threads, for the epochs run on one) */
     int async = lookahead_on(m, ctx, T) && (!b->pool || b->pick);
     val_job vj = { b, *net, &b->w, b->bx, b->by, nval, val, x, y };
     val_job now = vj; /* an epoch settled at once: the live weights, on the pool */
@@ -374,16 +380,15 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
         return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for the fit's lookahead");
     int epoch = 0, epochs = m->max_epochs;
     long t = 0;
-    const double lr = m->learning_rate, b1 = m->beta1, b2 = m->beta2, eps = m->epsilon;
+    const mlp_adam base = { m->learning_rate, m->beta1, m->beta2, m->epsilon, 0, 0 };
     for (epoch = 0; epoch < m->max_epochs; epoch++) {
         if (tn_interrupted())
             return tn_error(ctx, TN_ERR_INTERRUPTED, "mlp: fit interrupted at epoch %d", epoch);
         const int *order = mlp_ahead_order(b->ah, epoch);
         double sum = 0;
-        b->pooled = b->pool && (!b->pick || two_threads(b, epoch));
+        b->pooled = on_pool(b, epoch);
         const double t0 = seconds();
         if (b->mp && b->pooled) {
-            mlp_adam base = { lr, b1, b2, eps, 0, 0 };
             sum = mlp_mp_epoch(b->mp, b->pool, ntrain, bs, order, x, y, b->g, b->m1, b->m2,
                                &base, &t);
         }
@@ -394,22 +399,18 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
                 mlp_par_rows(&b->par, b->pool, B, order + start, x, y, b->bx, b->by, 1, scale);
                 for (long i = 0; i < (long)B * dout; i++)
                     sum += b->par.e[i] * b->par.e[i];
-                t++;
-                mlp_adam ad = { lr, b1, b2, eps, 1.0 / (1.0 - pow(b1, (double)t)),
-                                1.0 / (1.0 - pow(b2, (double)t)) };
+                const mlp_adam ad = mlp_adam_at(&base, ++t);
                 mlp_par_update(&b->par, b->pool, b->g, b->m1, b->m2, &ad);
                 continue;
             }
-            t++;
-            mlp_adam ad = { lr, b1, b2, eps, 1.0 / (1.0 - pow(b1, (double)t)),
-                            1.0 / (1.0 - pow(b2, (double)t)) };
+            const mlp_adam ad = mlp_adam_at(&base, ++t);
             sum = mlp_step(net, &b->w, B, order + start, x, y, b->bx, b->by, b->g, b->m1, b->m2,
                            &ad, sum);
         }
         b->sec[b->pooled] = seconds() - t0;
         /* the validation on the pool if the next epoch is on it (settled at once), else on
          * the lookahead's thread or this one */
-        int next = b->pool && (!b->pick || two_threads(b, epoch + 1));
+        int next = on_pool(b, epoch + 1);
         b->pooled = next;
         int go = mlp_ahead_epoch(b->ah, ctx, epoch, sum / ((double)ntrain * dout), next,
                                  &epochs);

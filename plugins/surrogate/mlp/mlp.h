@@ -137,6 +137,9 @@ struct mlp_adam {
     double lr, b1, b2, eps, c1, c2;
 };
 
+/* a with the bias corrections c1, c2 of Adam's step t (1, 2, ...). */
+mlp_adam mlp_adam_at(const mlp_adam *a, long t);
+
 /* One Adam update of np parameters p from the gradient g and the moments m1, m2; element-wise,
  * so the same bits for any range it is applied to. */
 void mlp_adam_step(long np, const double *g, double *m1, double *m2, double *p,
@@ -254,9 +257,6 @@ typedef struct mlp_ahead mlp_ahead;
 /* Starts a fit's epochs (*out is set even on failure, for mlp_ahead_free); async falls back to
  * at once if no thread can be started. */
 int mlp_ahead_new(mlp_ahead **out, const mlp_ahead_cfg *cfg);
-
-/* Whether the work runs on a second thread. */
-int mlp_ahead_async(const mlp_ahead *h);
 
 /* The order of the training rows for epoch e (0, 1, ... in turn). */
 const int *mlp_ahead_order(mlp_ahead *h, int e);

@@ -92,11 +92,6 @@ int mlp_ahead_new(mlp_ahead **out, const mlp_ahead_cfg *cfg)
     return 0;
 }
 
-int mlp_ahead_async(const mlp_ahead *h)
-{
-    return h->c.async;
-}
-
 const int *mlp_ahead_order(mlp_ahead *h, int e)
 {
     if (!h->c.async) {

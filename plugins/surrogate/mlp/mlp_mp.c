@@ -45,7 +45,7 @@ struct mlp_mp {
     const int *order;
     const double *x, *y;
     double *g, *m1, *m2;
-    double lr, b1, b2, eps;
+    mlp_adam base; /* Adam's constants (its bias corrections per step) */
     long t;
     double sum;
 };
@@ -310,8 +310,7 @@ static void epoch_task(void *arg, int t, int T)
     for (int start = 0; start < s->ntrain; start += s->bs) {
         int B = s->ntrain - start < s->bs ? s->ntrain - start : s->bs;
         step++;
-        mlp_adam ad = { s->lr, s->b1, s->b2, s->eps, 1.0 / (1.0 - pow(s->b1, (double)step)),
-                        1.0 / (1.0 - pow(s->b2, (double)step)) };
+        const mlp_adam ad = mlp_adam_at(&s->base, step);
         const double scale = 2.0 / ((double)B * dout);
         if (B % 2) { /* the last batch: the whole network on thread 0 */
             barrier(s, t);
@@ -346,10 +345,7 @@ double mlp_mp_epoch(mlp_mp *s, mlp_pool *pool, int ntrain, int bs, const int *or
     s->g = g;
     s->m1 = m1;
     s->m2 = m2;
-    s->lr = base->lr;
-    s->b1 = base->b1;
-    s->b2 = base->b2;
-    s->eps = base->eps;
+    s->base = *base;
     s->t = *t;
     s->sum = 0;
     mlp_pool_run(pool, epoch_task, s);

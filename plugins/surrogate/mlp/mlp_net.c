@@ -282,6 +282,14 @@ void mlp_adam_step(long np, const double *g, double *m1, double *m2, double *p,
     mlp_adam_step_to(np, g, m1, m2, p, p, a);
 }
 
+mlp_adam mlp_adam_at(const mlp_adam *a, long t)
+{
+    mlp_adam r = *a;
+    r.c1 = 1.0 / (1.0 - pow(a->b1, (double)t));
+    r.c2 = 1.0 / (1.0 - pow(a->b2, (double)t));
+    return r;
+}
+
 double mlp_step(const mlp_net *net, mlp_work *w, int B, const int *idx, const double *x,
                 const double *y, double *bx, double *by, double *g, double *m1, double *m2,
                 const mlp_adam *ad, double sum)
