@@ -62,16 +62,33 @@ else()
   target_link_libraries(tn_gsl INTERFACE ${GSL_ONLY_LIB} PkgConfig::OPENBLAS m)
 endif()
 
-foreach(lib sundials_cvode sundials_arkode sundials_nvecserial sundials_sunmatrixdense
-            sundials_sunmatrixband sundials_sunlinsoldense sundials_sunlinsolband
-            sundials_sunnonlinsolnewton)
-  string(TOUPPER ${lib} LIBVAR)
-  find_library(${LIBVAR}_LIB ${lib} REQUIRED)
-endforeach()
+# SUNDIALS: the optimised static build of scripts/build-sundials where it is (TN_SUNDIALS_PREFIX),
+# else the distribution's shared libraries (Debian's are compiled without optimisation: the same
+# results, simulations about 20% slower; docs/benchmarks.md, "Seventh round"). The static
+# archives are PIC and linked with hidden copies (--exclude-libs), as GSL's above.
+set(TN_SUNDIALS_PREFIX "/opt/tentacle/sundials" CACHE PATH
+    "where scripts/build-sundials installed SUNDIALS (used when it holds libsundials_cvode.a)")
+set(tn_sundials_libs sundials_cvode sundials_arkode sundials_nvecserial sundials_sunmatrixdense
+    sundials_sunmatrixband sundials_sunlinsoldense sundials_sunlinsolband sundials_sunnonlinsolnewton)
+add_library(tn_sundials INTERFACE)
+if(EXISTS "${TN_SUNDIALS_PREFIX}/lib/libsundials_cvode.a" AND EXISTS "${TN_SUNDIALS_PREFIX}/include/cvode/cvode.h")
+  set(TN_SUNDIALS_FROM "${TN_SUNDIALS_PREFIX} (static, optimised)")
+  target_include_directories(tn_sundials SYSTEM BEFORE INTERFACE "${TN_SUNDIALS_PREFIX}/include")
+  foreach(lib ${tn_sundials_libs})
+    string(TOUPPER ${lib} LIBVAR)
+    set(${LIBVAR}_LIB "${TN_SUNDIALS_PREFIX}/lib/lib${lib}.a")
+    target_link_options(tn_sundials INTERFACE "LINKER:--exclude-libs,lib${lib}.a")
+  endforeach()
+else()
+  set(TN_SUNDIALS_FROM "the system (not optimised: run scripts/build-sundials)")
+  foreach(lib ${tn_sundials_libs})
+    string(TOUPPER ${lib} LIBVAR)
+    find_library(${LIBVAR}_LIB ${lib} REQUIRED)
+  endforeach()
+endif()
 # SUNDIALS' vectors, matrices and solvers, then CVODE or ARKODE on top: each of the two plugin
 # files links only its integrator's library (the sanitizer builds link without --as-needed, so
 # a library listed is a library loaded)
-add_library(tn_sundials INTERFACE)
 target_link_libraries(tn_sundials INTERFACE
   ${SUNDIALS_NVECSERIAL_LIB} ${SUNDIALS_SUNMATRIXDENSE_LIB} ${SUNDIALS_SUNMATRIXBAND_LIB}
   ${SUNDIALS_SUNLINSOLDENSE_LIB} ${SUNDIALS_SUNLINSOLBAND_LIB} ${SUNDIALS_SUNNONLINSOLNEWTON_LIB} m)
@@ -91,4 +108,4 @@ if(NOT TN_MPI STREQUAL "OFF")
     set(TN_HAVE_MPI ON)
   endif()
 endif()
-message(STATUS "tentacle: MPI ${TN_HAVE_MPI}, PLplot ${PLPLOT_FOUND}, giflib ${GIFLIB_FOUND}, Check ${CHECK_FOUND}")
+message(STATUS "tentacle: MPI ${TN_HAVE_MPI}, PLplot ${PLPLOT_FOUND}, giflib ${GIFLIB_FOUND}, Check ${CHECK_FOUND}, SUNDIALS from ${TN_SUNDIALS_FROM}")

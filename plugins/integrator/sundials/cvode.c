@@ -2,8 +2,9 @@
  * cvode-adams (Adams-Moulton). Both solve their implicit equations by Newton's method with a
  * dense or banded direct solver; the Jacobian is a difference quotient (dense or banded) or
  * the model's analytic one. The vector operations, the band matrix operations and the band LU
- * are this plugin's own (cvode_fast.c, cvode_band.c): the distribution's SUNDIALS is built
- * without optimisation. One SUNContext and one CVODE memory per instance, re-initialised
+ * are this plugin's own (cvode_fast.c, cvode_band.c), written when the distribution's
+ * SUNDIALS, built without optimisation, was all there was (scripts/build-sundials now builds
+ * it with -O2). One SUNContext and one CVODE memory per instance, re-initialised
  * (CVodeReInit) from one solve to the next of the same size and kind. */
 #include <math.h>
 #include <stdio.h>

@@ -1,7 +1,7 @@
 /* Compiled kernels for the CVODE plugin: the serial N_Vector operations, the band matrix
- * operations CVODE calls per step, and a band LU linear solver. The distribution's SUNDIALS
- * is built without optimisation (its kernels run at about 20 instructions per element), so
- * these replace the hot ones: same semantics, the same serial vectors and band matrices. */
+ * operations CVODE calls per step, and a band LU linear solver. Debian's SUNDIALS is built
+ * without optimisation (its kernels run at about 20 instructions per element), so these
+ * replace the hot ones: same semantics, the same serial vectors and band matrices. */
 #ifndef TENTACLE_PLUGIN_CVODE_FAST_H
 #define TENTACLE_PLUGIN_CVODE_FAST_H
 
