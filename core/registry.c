@@ -6,6 +6,7 @@
  * the cache's snapshot (plugin_snapshot.c) instead, loading nothing. */
 #define _GNU_SOURCE
 #include <dirent.h>
+#include <sys/stat.h>
 #include <dlfcn.h>
 #include <errno.h>
 #include <limits.h>
@@ -621,27 +622,50 @@ int tn_registry_load_search_path(tn_registry *reg, tn_context *ctx, const char *
     return rc;
 }
 
+/* The folders of one search, each scanned once however it is spelt (the same folder given as
+ * --plugin-path and found as the build tree's would otherwise offer each file twice). */
+typedef struct scanned {
+    int n;
+    dev_t dev[64];
+    ino_t ino[64];
+} scanned;
+
+static void scan_once(tn_registry *reg, tn_context *ctx, const char *dir, scanned *seen) {
+    struct stat st;
+    if (stat(dir, &st) == 0) {
+        for (int i = 0; i < seen->n; i++)
+            if (seen->dev[i] == st.st_dev && seen->ino[i] == st.st_ino) return;
+        if (seen->n < 64) {
+            seen->dev[seen->n] = st.st_dev;
+            seen->ino[seen->n++] = st.st_ino;
+        }
+    }
+    tn_registry_scan(reg, ctx, dir);
+}
+
 static int scan_search_path(tn_registry *reg, tn_context *ctx, const char *const *extra, int nextra) {
+    scanned seen;
+    seen.n = 0;
     for (int i = 0; i < nextra; i++) {
         if (!is_dir(extra[i]))
             return tn_error(ctx, TN_ERR_IO, "--plugin-path '%s': not a readable folder", extra[i]);
-        tn_registry_scan(reg, ctx, extra[i]);
+        scan_once(reg, ctx, extra[i], &seen);
     }
     const char *env = getenv("TENTACLE_PLUGIN_PATH");
     if (env && *env) {
         char *copy = strdup(env), *save = NULL;
         for (char *p = strtok_r(copy, ":", &save); p; p = strtok_r(NULL, ":", &save))
-            if (is_dir(p)) tn_registry_scan(reg, ctx, p);
+            if (is_dir(p)) scan_once(reg, ctx, p, &seen);
             else tn_log(ctx, TN_LOG_WARN, "TENTACLE_PLUGIN_PATH: '%s' is not a readable folder", p);
         free(copy);
     }
     /* The build tree's plugins folder, when the running program is in the build tree. */
-    if (in_build_tree() && is_dir(TN_BUILD_PLUGIN_DIR)) tn_registry_scan(reg, ctx, TN_BUILD_PLUGIN_DIR);
+    if (in_build_tree() && is_dir(TN_BUILD_PLUGIN_DIR)) scan_once(reg, ctx, TN_BUILD_PLUGIN_DIR, &seen);
     /* The install folder: beside the libtentacle that is running (so that an installed tree
      * can be moved), else where it was configured to go. */
     char *here = install_plugin_dir();
-    if (here && is_dir(here)) tn_registry_scan(reg, ctx, here);
+    if (here && is_dir(here)) scan_once(reg, ctx, here, &seen);
     free(here);
-    if (is_dir(TN_INSTALL_PLUGIN_DIR)) tn_registry_scan(reg, ctx, TN_INSTALL_PLUGIN_DIR);
+    if (is_dir(TN_INSTALL_PLUGIN_DIR)) scan_once(reg, ctx, TN_INSTALL_PLUGIN_DIR, &seen);
     return 0;
 }

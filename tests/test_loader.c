@@ -317,6 +317,27 @@ START_TEST(scan_skips_refused) {
 }
 END_TEST
 
+/* A folder named twice in the search path (as --plugin-path and as the build tree's, say) is
+ * scanned once, however it is spelt: its files are not offered again, so none is refused as a
+ * duplicate of itself. */
+START_TEST(same_folder_scanned_once) {
+    tn_context *ctx = tn_context_new(1);
+    tn_context_set_log(ctx, NULL, NULL, TN_LOG_ERROR);
+    tn_registry *once = tn_registry_new(), *twice = tn_registry_new();
+    const char *one[] = { TN_TEST_FIXTURE_DIR "/models" };
+    const char *three[] = { TN_TEST_FIXTURE_DIR "/models", TN_TEST_FIXTURE_DIR "/models/.",
+                            TN_TEST_FIXTURE_DIR "/models" };
+    ck_assert_int_eq(tn_registry_load_search_path(once, ctx, one, 1), 0);
+    ck_assert_int_eq(tn_registry_load_search_path(twice, ctx, three, 3), 0);
+    ck_assert_int_eq(tn_registry_refused_count(twice), tn_registry_refused_count(once));
+    ck_assert_int_eq(tn_registry_count(twice), tn_registry_count(once));
+    ck_assert_ptr_nonnull(tn_registry_find(twice, TN_KIND_MODEL, "fx-decay"));
+    tn_registry_free(once);
+    tn_registry_free(twice);
+    tn_context_free(ctx);
+}
+END_TEST
+
 static Suite *suite(void) {
     Suite *s = suite_create("loader");
     TCase *tc = tcase_create("loader");
@@ -338,6 +359,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, refuses_duplicate_name);
     tcase_add_test(tc, init_failure_is_reported);
     tcase_add_test(tc, scan_skips_refused);
+    tcase_add_test(tc, same_folder_scanned_once);
     suite_add_tcase(s, tc);
     return s;
 }
