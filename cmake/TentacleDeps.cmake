@@ -66,7 +66,12 @@ endif()
 # else the distribution's shared libraries (Debian's are compiled without optimisation: the same
 # results, simulations about 20% slower; docs/benchmarks.md, "Seventh round"). The static
 # archives are PIC and linked with hidden copies (--exclude-libs), as GSL's above.
-set(TN_SUNDIALS_PREFIX "/opt/tentacle/sundials" CACHE PATH
+# (the environment's TN_SUNDIALS_PREFIX, as scripts/build-sundials reads it, sets the default)
+set(tn_sundials_default "/opt/tentacle/sundials")
+if(DEFINED ENV{TN_SUNDIALS_PREFIX})
+  set(tn_sundials_default "$ENV{TN_SUNDIALS_PREFIX}")
+endif()
+set(TN_SUNDIALS_PREFIX "${tn_sundials_default}" CACHE PATH
     "where scripts/build-sundials installed SUNDIALS (used when it holds libsundials_cvode.a)")
 set(tn_sundials_libs sundials_cvode sundials_arkode sundials_nvecserial sundials_sunmatrixdense
     sundials_sunmatrixband sundials_sunlinsoldense sundials_sunlinsolband sundials_sunnonlinsolnewton)
