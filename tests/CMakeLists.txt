@@ -105,6 +105,9 @@ endforeach()
 target_sources(test_band PRIVATE ${PROJECT_SOURCE_DIR}/plugins/integrator/sundials/cvode_band.c)
 target_link_libraries(test_band PRIVATE tn_sundials_cvode)
 
+# The mlp's choice between two threads and one, compiled into its test (internal to the plugin).
+target_sources(test_mlp_pick PRIVATE ${PROJECT_SOURCE_DIR}/plugins/surrogate/mlp/mlp_pick.c)
+
 # The integrator tests run the GSL and SUNDIALS plugins.
 foreach(t test_bench_integrators test_gsl_integrators)
   if(TARGET ${t} AND TARGET tn_plugin_gsl)

@@ -1,5 +1,5 @@
 # mlp: a multi-layer perceptron surrogate (Adam, early stopping); products with CBLAS's bits.
-tn_add_plugin(mlp SOURCES mlp.c mlp_ahead.c mlp_mp.c mlp_net.c mlp_gemm.c mlp_exp.c mlp_io.c mlp_pool.c mlp_par.c
+tn_add_plugin(mlp SOURCES mlp.c mlp_ahead.c mlp_mp.c mlp_net.c mlp_gemm.c mlp_exp.c mlp_io.c mlp_pool.c mlp_par.c mlp_pick.c
               mlp_single.c mlp_single_kern.c ../blas_one.c LIBS tn_gsl PkgConfig::OPENBLAS Threads::Threads)
 # precision = single takes tanh and exp sixteen lanes wide from glibc's vector math library
 # where there is one (else libm's scalar tanhf and expf).

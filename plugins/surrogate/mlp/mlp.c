@@ -19,6 +19,7 @@
 
 #include "../blas_one.h"
 #include "mlp.h"
+#include "mlp_pick.h"
 
 typedef struct mlp {
     /* options */
@@ -36,6 +37,9 @@ typedef struct mlp {
     /* the fitted network and the last fit's losses */
     mlp_net net;
     double *train_loss, *val_loss;
+    /* threads = 0: what the last fit learnt of the two ways (mlp_pick.h), for the next */
+    double pick_row_sec[2]; /* an epoch's seconds per training row on one thread, on two */
+    int pick_gap;           /* epochs between tries of the slower way; 0: nothing learnt */
 } mlp;
 
 static const char *const mlp_kernel_names[] = { "fused", "blas", NULL };
@@ -134,7 +138,7 @@ typedef struct fit_buf {
     mlp_mp *mp;   /* threads = 2: each layer split by units */
     int pick;     /* threads = 0 with mp: each epoch on the faster of two threads or one */
     int pooled;   /* this epoch (and its validation) on the pool */
-    double sec[2];    /* pick: the last seconds an epoch took on one thread, on two */
+    mlp_pick pk;  /* pick: the epochs' times and the next try of the slower way */
     mlp_net prev; /* the last fit's network, for warm_start */
     mlp_ahead *ah;
     mlp_work vw;  /* lookahead: the helper's buffers and its copy of the weights */
@@ -199,24 +203,10 @@ static double seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-#define MLP_PROBE 25 /* threads = 0: epochs between tries of the slower way */
-
-/* threads = 0, where the layers split by units: whether epoch e runs on two threads. The
- * first epochs try both ways, then each epoch takes the one whose last epoch was faster, and
- * every MLP_PROBE-th the other, as a virtual machine's cores drift in how fast they hand data
- * to each other. The bits are the same either way; only the time depends on the choice. */
-static int two_threads(const fit_buf *b, int e)
-{
-    if (e < 4)
-        return e % 2 == 0;
-    int faster = b->sec[1] <= b->sec[0];
-    return e % MLP_PROBE == 0 ? !faster : faster;
-}
-
 /* Whether epoch e (and the validation after the epoch before it) runs on the pool. */
 static int on_pool(const fit_buf *b, int e)
 {
-    return b->pool && (!b->pick || two_threads(b, e));
+    return b->pool && (!b->pick || mlp_pick_two(&b->pk, e));
 }
 
 /* eval_mse with each chunk's rows shared among the fit's threads: the same sum. */
@@ -379,6 +369,8 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     if (mlp_ahead_new(&b->ah, &ac))
         return tn_error(ctx, TN_ERR_NOMEM, "mlp: no memory for the fit's lookahead");
     int epoch = 0, epochs = m->max_epochs;
+    if (b->pick)
+        mlp_pick_start(&b->pk, m->pick_row_sec, m->pick_gap, ntrain);
     long t = 0;
     const mlp_adam base = { m->learning_rate, m->beta1, m->beta2, m->epsilon, 0, 0 };
     for (epoch = 0; epoch < m->max_epochs; epoch++) {
@@ -407,7 +399,8 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
             sum = mlp_step(net, &b->w, B, order + start, x, y, b->bx, b->by, b->g, b->m1, b->m2,
                            &ad, sum);
         }
-        b->sec[b->pooled] = seconds() - t0;
+        if (b->pick)
+            mlp_pick_timed(&b->pk, epoch, b->pooled, seconds() - t0);
         /* the validation on the pool if the next epoch is on it (settled at once), else on
          * the lookahead's thread or this one */
         int next = on_pool(b, epoch + 1);
@@ -422,6 +415,8 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
     int rc = mlp_ahead_finish(b->ah, ctx);
     if (rc)
         return rc;
+    if (b->pick)
+        mlp_pick_keep(&b->pk, ntrain, m->pick_row_sec, &m->pick_gap);
     if (nval > 0)
         memcpy(net->p, b->best, bytes);
     o.epochs = epochs;
