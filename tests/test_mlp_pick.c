@@ -18,17 +18,23 @@ static int run(mlp_pick *p, int n, double t1, double t2, int *tries, int cap) {
     return k;
 }
 
+/* A fresh pick's n epochs at t1 and t2 seconds: asserts that the slower way ran exactly at the
+ * epochs want[0..nwant-1]. */
+static void assert_tries(mlp_pick *p, int n, double t1, double t2, const int *want, int nwant) {
+    double none[2] = { 0, 0 };
+    mlp_pick_start(p, none, 0, 1000);
+    int tries[32];
+    int k = run(p, n, t1, t2, tries, 32);
+    ck_assert_int_eq(k, nwant);
+    for (int i = 0; i < k; i++) ck_assert_int_eq(tries[i], want[i]);
+}
+
 /* One thread faster: epochs 0 and 2 try two threads, then tries at 3 + 25, + 50, + 100, then
  * every 200 epochs. */
 START_TEST(slower_way_tried_ever_less) {
     mlp_pick p;
-    double none[2] = { 0, 0 };
-    mlp_pick_start(&p, none, 0, 1000);
-    int tries[32];
-    int n = run(&p, 1000, 1.0, 1.5, tries, 32);
     const int want[] = { 0, 2, 28, 78, 178, 378, 578, 778, 978 };
-    ck_assert_int_eq(n, (int)(sizeof want / sizeof want[0]));
-    for (int i = 0; i < n; i++) ck_assert_int_eq(tries[i], want[i]);
+    assert_tries(&p, 1000, 1.0, 1.5, want, 9);
     ck_assert_int_eq(p.gap, MLP_PROBE_MAX);
 }
 END_TEST
@@ -36,13 +42,8 @@ END_TEST
 /* Two threads faster: the same schedule with the ways swapped (one thread at 1 and 3). */
 START_TEST(two_threads_when_faster) {
     mlp_pick p;
-    double none[2] = { 0, 0 };
-    mlp_pick_start(&p, none, 0, 1000);
-    int tries[32];
-    int n = run(&p, 200, 1.5, 1.0, tries, 32);
     const int want[] = { 1, 3, 28, 78, 178 };
-    ck_assert_int_eq(n, 5);
-    for (int i = 0; i < n; i++) ck_assert_int_eq(tries[i], want[i]);
+    assert_tries(&p, 200, 1.5, 1.0, want, 5);
 }
 END_TEST
 
