@@ -23,6 +23,7 @@ typedef struct pc_entry {
     char *snapshot; /* NULL: none */
     char *verdicts; /* "NAME=HASH ..." or NULL */
     tn_pcache_key key;
+    int used;       /* looked up or put by this process: written first, never dropped */
 } pc_entry;
 
 /* The entries read from the file point into text, the file's contents read in one piece (one
@@ -82,10 +83,18 @@ static int key_eq(const tn_pcache_key *a, const tn_pcache_key *b) {
            a->mtime_ns == b->mtime_ns && a->ctime_s == b->ctime_s && a->ctime_ns == b->ctime_ns;
 }
 
-static pc_entry *find(const tn_pcache *c, const char *path) {
+static pc_entry *find_in(const tn_pcache *c, const char *path) {
     for (int i = 0; i < c->n; i++)
         if (strcmp(c->e[i].path, path) == 0) return &c->e[i];
     return NULL;
+}
+
+/* The entry of path, marked used (the cache keeps what its users use; the mark is not part of
+ * what a lookup reads). */
+static pc_entry *find(const tn_pcache *c, const char *path) {
+    pc_entry *e = find_in(c, path);
+    if (e) e->used = 1;
+    return e;
 }
 
 /* Appends an entry; its strings are copied, or taken as they are when they lie in c->text. */
@@ -104,6 +113,7 @@ static int add(tn_pcache *c, char *path, const tn_pcache_key *k, char *plugins, 
     e->snapshot = !snapshot || !*snapshot ? NULL : take ? snapshot : strdup(snapshot);
     e->verdicts = !verdicts || !*verdicts ? NULL : take ? verdicts : strdup(verdicts);
     e->key = *k;
+    e->used = 0;
     if (!e->path || !e->plugins || (snapshot && *snapshot && !e->snapshot) || (verdicts && *verdicts && !e->verdicts)) {
         pc_free(c, e->path);
         pc_free(c, e->plugins);
@@ -141,7 +151,7 @@ static void parse_line(tn_pcache *c, char *line) {
     }
     tn_pcache_key k;
     if (parse_key(t1 + 1, &k) || line[0] != '/' || !t2[1]) return;
-    if (!find(c, line)) add(c, line, &k, t2 + 1, t3 ? t3 + 1 : NULL, t4 ? t4 + 1 : NULL);
+    if (!find_in(c, line)) add(c, line, &k, t2 + 1, t3 ? t3 + 1 : NULL, t4 ? t4 + 1 : NULL);
 }
 
 tn_pcache *tn_pcache_open(void) {
@@ -211,6 +221,8 @@ void tn_pcache_put(tn_pcache *c, const char *path, const tn_pcache_key *k, const
         e->key = *k;
     } else if (add(c, (char *)path, k, (char *)plugins, (char *)snapshot, NULL)) {
         return;
+    } else {
+        c->e[c->n - 1].used = 1;
     }
     c->dirty = 1;
 }
@@ -273,6 +285,16 @@ static void make_parent(const char *file) {
     mkdir(d, 0700);
 }
 
+static void write_entry(FILE *f, const pc_entry *e) {
+    fprintf(f, "%s\t%llu %llu %llu %lld %lld %lld %lld\t%s", e->path, e->key.dev, e->key.ino, e->key.size,
+            e->key.mtime_s, e->key.mtime_ns, e->key.ctime_s, e->key.ctime_ns, e->plugins);
+    if (e->snapshot) fprintf(f, "\t%s%s%s", e->snapshot, e->verdicts ? "\t" : "", e->verdicts ? e->verdicts : "");
+    fputc('\n', f);
+}
+
+/* The entries this process used first, then the others in their order, at most
+ * TN_PCACHE_MAX_ENTRIES in all but for the used ones (every build tree a user ever ran would
+ * otherwise stay in the file that each start reads); those of files gone are dropped. */
 static void write_cache(const tn_pcache *c) {
     char tmp[PATH_MAX + 32];
     if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", c->file, (long)getpid()) >= (int)sizeof tmp) return;
@@ -280,14 +302,14 @@ static void write_cache(const tn_pcache *c) {
     FILE *f = fopen(tmp, "w");
     if (!f) return;
     fprintf(f, PC_HEAD_FMT, tn_version(), TN_ABI_MAJOR, TN_ABI_MINOR);
-    for (int i = 0; i < c->n; i++) {
-        const pc_entry *e = &c->e[i];
-        if (access(e->path, F_OK) != 0) continue;
-        fprintf(f, "%s\t%llu %llu %llu %lld %lld %lld %lld\t%s", e->path, e->key.dev, e->key.ino, e->key.size,
-                e->key.mtime_s, e->key.mtime_ns, e->key.ctime_s, e->key.ctime_ns, e->plugins);
-        if (e->snapshot) fprintf(f, "\t%s%s%s", e->snapshot, e->verdicts ? "\t" : "", e->verdicts ? e->verdicts : "");
-        fputc('\n', f);
-    }
+    int kept = 0;
+    for (int pass = 1; pass >= 0; pass--)
+        for (int i = 0; i < c->n; i++) {
+            const pc_entry *e = &c->e[i];
+            if (e->used != pass || (!pass && kept >= TN_PCACHE_MAX_ENTRIES) || access(e->path, F_OK) != 0) continue;
+            write_entry(f, e);
+            kept++;
+        }
     if (fclose(f) != 0 || rename(tmp, c->file) != 0) unlink(tmp);
 }
 

@@ -55,7 +55,9 @@ void tn_pcache_flush(tn_pcache *c);
 
 /* Writes the cache if an entry was put (to a temporary file renamed into place, dropping the
  * entries of files that no longer exist; a failure to write is ignored), and frees it. NULL
- * is allowed. */
+ * is allowed. The entries this process looked up or put come first and are all kept; the
+ * others follow, up to TN_PCACHE_MAX_ENTRIES entries in all. */
+#define TN_PCACHE_MAX_ENTRIES 128
 void tn_pcache_close(tn_pcache *c);
 
 #endif

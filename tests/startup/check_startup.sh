@@ -213,4 +213,27 @@ done
 n=$(tail -n +2 "$TMP/cache.tsv" | wc -l)
 [ "$n" -ge 10 ] || fail "the cache was not rewritten after a truncation: $n entries"
 echo "ok: a truncated cache, or one with NULs, gives the same outputs and is rewritten"
+
+# 5. A cache of many other files (every build tree run once) is cut back when next written: the
+# entries this command used first and all kept, then the others, 128 in all.
+M="$TMP/many"
+mkdir -p "$M"
+i=0
+while [ $i -lt 200 ]; do
+    : >"$M/f$i.so"
+    printf '%s\t1 2 3 4 5 6 7\t2:fx-many%d\n' "$M/f$i.so" $i >>"$TMP/cache.tsv"
+    i=$((i + 1))
+done
+[ "$(tail -n +2 "$TMP/cache.tsv" | wc -l)" -gt 200 ] || fail "the many entries were not appended"
+D2="$TMP/plugins2"
+mkdir -p "$D2"
+cp "$FIX/fx_good.so" "$D2/y.so"
+$BIN plugins --plugin-path "$D2" >/dev/null 2>&1 || fail "plugins --plugin-path $D2"
+n=$(tail -n +2 "$TMP/cache.tsv" | wc -l)
+[ "$n" = 128 ] || fail "the cache holds $n entries after its write, expected 128"
+grep -q "^$D2/y.so	" "$TMP/cache.tsv" || fail "the new entry y.so is not in the cut cache"
+grep -q "/waveforms.so	" "$TMP/cache.tsv" || fail "the cut cache lost waveforms.so, which the command used"
+first=$(sed -n 2p "$TMP/cache.tsv" | cut -f1)
+case "$first" in "$M"/*) fail "the cut cache starts with an unused entry ($first)" ;; esac
+echo "ok: a cache of many other files is cut to 128 entries, those used kept first"
 echo "startup: all passed"
