@@ -43,10 +43,10 @@ TN_API uint64_t tn_context_seed(const tn_context *ctx);
 TN_API void tn_context_set_seed(tn_context *ctx, uint64_t seed);
 
 /** Sets the threads a call on this context may use (a fit, an optimisation: the caller's share
- * of the cores); 0 (the default) leaves the choice to the callee. */
+ * of the cores); 0 (the default) leaves the choice to the callee. Since ABI 2.4. */
 TN_API void tn_context_set_threads(tn_context *ctx, int threads);
 
-/** The threads set by tn_context_set_threads (0: not set). */
+/** The threads set by tn_context_set_threads (0: not set). Since ABI 2.4. */
 TN_API int tn_context_threads(const tn_context *ctx);
 
 /** Sets the log sink (NULL restores stderr) and the most verbose level it receives. */

@@ -41,11 +41,12 @@ extern "C" {
 #endif
 
 #define TN_ABI_MAJOR 2
-#define TN_ABI_MINOR 3 /* 2.0: required/optional ops, frozen minimum sizes, tn_rng;
+#define TN_ABI_MINOR 4 /* 2.0: required/optional ops, frozen minimum sizes, tn_rng;
                         * 2.1: tn_ode_shape.mean_from, tn_model_ops.shape_materials and shape,
                         * tn_optimizer_ops.check, tn_plugin_desc.design_sigma;
                         * 2.2: tn_problem.ncon and eval_con, tn_optimizer_ops.constraints;
-                        * 2.3: tn_model_ops.features */
+                        * 2.3: tn_model_ops.features;
+                        * 2.4: tn_context_threads and tn_context_set_threads (context.h) */
 
 /** Nonzero if the ops table ops (a pointer to a kind's ops struct, starting with struct_size)
  * covers the member field and that member is not NULL. The only way the core reads an optional
