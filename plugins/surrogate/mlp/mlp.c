@@ -10,7 +10,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <pthread.h>
-#include <time.h>
 #include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
@@ -196,13 +195,6 @@ static int fit_threads(const mlp *m, tn_context *ctx, const mlp_net *net, int bs
     return T < 1 ? 1 : (int)T;
 }
 
-static double seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Whether epoch e (and the validation after the epoch before it) runs on the pool. */
 static int on_pool(const fit_buf *b, int e)
 {
@@ -379,7 +371,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
         const int *order = mlp_ahead_order(b->ah, epoch);
         double sum = 0;
         b->pooled = on_pool(b, epoch);
-        const double t0 = seconds();
+        const double t0 = tn_now();
         if (b->mp && b->pooled) {
             sum = mlp_mp_epoch(b->mp, b->pool, ntrain, bs, order, x, y, b->g, b->m1, b->m2,
                                &base, &t);
@@ -400,7 +392,7 @@ static int fit_run(mlp *m, tn_context *ctx, int n, int din, int dout, const doub
                            &ad, sum);
         }
         if (b->pick)
-            mlp_pick_timed(&b->pk, epoch, b->pooled, seconds() - t0);
+            mlp_pick_timed(&b->pk, epoch, b->pooled, tn_now() - t0);
         /* the validation on the pool if the next epoch is on it (settled at once), else on
          * the lookahead's thread or this one */
         int next = on_pool(b, epoch + 1);
