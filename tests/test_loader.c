@@ -252,6 +252,31 @@ START_TEST(loads_plugin_built_for_2_2) {
 }
 END_TEST
 
+/* A plugin built against the frozen 2.3 headers (the last release's, before 2.4 numbered the
+ * core's thread grant) loads: its features op, at the end of its table, is seen, and its call
+ * of tn_context_threads resolves. */
+START_TEST(loads_plugin_built_for_2_3) {
+    tn_context *ctx = tn_context_new(1);
+    tn_registry *reg = tn_registry_new();
+    const tn_model_ops *ops = load_abi_fixture_minor(ctx, reg, "fx_abi23", "fx-abi23", 3);
+    ck_assert_uint_eq(ops->struct_size, TN_SIZE_THROUGH(tn_model_ops, features));
+    ck_assert(TN_HAS_OP(ops, features));
+    double v[1] = { 0.7 }, u[1] = { -1 };
+    ck_assert_int_eq(ops->features(NULL, v, 1, u), 1);
+    ck_assert(u[0] == 1.0);
+    tn_ode_shape sh;
+    memset(&sh, 0, sizeof sh);
+    tn_waveform_ref w = { NULL, NULL };
+    ck_assert_int_eq(ops->setup(NULL, ctx, v, w, &sh), 0);
+    ck_assert_int_eq(sh.neq, 1);
+    double y = 1.0, yd = 0;
+    ck_assert_int_eq(ops->rhs(NULL, 0, &y, &yd), 0);
+    ck_assert(yd == -3.0);
+    tn_registry_free(reg);
+    tn_context_free(ctx);
+}
+END_TEST
+
 /* A plugin built with one more op than this core knows (same minor) loads; the core reads only
  * the 2.0 part, and the extra op is there for a core that knows it. */
 START_TEST(loads_plugin_with_a_newer_op) {
@@ -355,6 +380,7 @@ static Suite *suite(void) {
     tcase_add_test(tc, refusals_are_reported);
     tcase_add_test(tc, loads_plugin_built_for_2_0);
     tcase_add_test(tc, loads_plugin_built_for_2_2);
+    tcase_add_test(tc, loads_plugin_built_for_2_3);
     tcase_add_test(tc, loads_plugin_with_a_newer_op);
     tcase_add_test(tc, refuses_duplicate_name);
     tcase_add_test(tc, init_failure_is_reported);
